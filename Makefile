@@ -1,0 +1,55 @@
+# Thin wrapper over CMake presets. CMake is the build; see README.md.
+#   make deps       install the Debian packages the project needs (idempotent)
+#   make            build the host tools, tests and benchmarks (build/host-release)
+#   make test       host tests (CTest) + the Cortex-M4F core build with its no-heap check
+#   make sanitize   the whole suite under AddressSanitizer and UBSan
+#   make bench      observer benchmarks (Google Benchmark, Orocos KDL for comparison)
+#   make demo       the main job (for now: the dynamics inspection of the Spirit-40 leg)
+#   make cross      the core libraries for Cortex-M4F
+
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+
+DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libcpputest-dev \
+  libyaml-cpp-dev libbenchmark-dev liborocos-kdl-dev python3-matplotlib \
+  gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi \
+  qemu-system-arm
+
+.PHONY: all deps build test sanitize bench demo cross clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(DEB_PACKAGES); do \
+	    dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || echo $$p; done); \
+	if [ -z "$$missing" ]; then echo "deps: all Debian packages present"; exit 0; fi; \
+	echo "deps: installing:$$(echo $$missing)"; \
+	if [ "$$(id -u)" -ne 0 ]; then \
+	  echo "deps: not root. Run as root (or: sudo make deps), or install by hand:"; \
+	  echo "  apt-get install --no-install-recommends $$(echo $$missing)"; exit 1; fi; \
+	apt-get update -qq && \
+	DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing
+
+build:
+	cmake --preset host-release
+	cmake --build --preset host-release -j $(JOBS)
+
+test: build cross
+	ctest --preset host-release -j $(JOBS)
+
+sanitize:
+	cmake --preset host-asan
+	cmake --build --preset host-asan -j $(JOBS)
+	ctest --preset host-asan -j $(JOBS)
+
+bench: build
+	./build/host-release/bench/observer_bench
+
+demo: build
+	./build/host-release/sim_host/sim_host dynamics --leg spirit3 --corner FL --q 0,0.76,1.52 --qd 0,2,-4
+
+cross:
+	cmake --preset cortex-m4f
+	cmake --build --preset cortex-m4f -j $(JOBS)
+
+clean:
+	rm -rf build

@@ -1,0 +1,138 @@
+// Scalar functions the core needs, written without libm.
+//
+// Why not <cmath>: glibc and newlib differ in the last bit of sin, cos and exp,
+// and a fixed-point build has no libm at all. Everything here is a fixed
+// sequence of +, -, * and comparisons, so with -ffp-contract=off the float
+// build gives the same bits on the host and on the Cortex-M4F (DESIGN.md s.4).
+//
+// Nothing here relies on NaN, infinity or denormals: arguments are clamped to a
+// stated range before any conversion to an integer.
+#pragma once
+
+#include <cstdint>
+
+namespace untangle {
+
+// ----------------------------------------------------------------- basics
+template <typename T> constexpr T abs_value(T x) { return x < T(0) ? -x : x; }
+template <typename T> constexpr T min_value(T a, T b) { return b < a ? b : a; }
+template <typename T> constexpr T max_value(T a, T b) { return a < b ? b : a; }
+template <typename T> constexpr T clamp_value(T x, T lo, T hi) { return x < lo ? lo : (hi < x ? hi : x); }
+
+/// True when lo <= x <= hi. Written as two comparisons so that a NaN (which
+/// compares false with everything) is reported as out of range, and so that
+/// the same code is valid for a fixed-point type that has no NaN at all.
+template <typename T> constexpr bool in_range(T x, T lo, T hi) { return x >= lo && x <= hi; }
+
+/// -1, 0 or +1.
+template <typename T> constexpr T sign_of(T x) { return x > T(0) ? T(1) : (x < T(0) ? T(-1) : T(0)); }
+
+// ----------------------------------------------------------------- sin, cos
+/// Per-type constants for sin/cos. pi/2 is split in three (Cody-Waite) so that
+/// k * kPio2Hi is exact for the |k| that kMaxTrigArgRad allows.
+template <typename T> struct TrigTraits;
+
+template <> struct TrigTraits<double> {
+  static constexpr double kTwoOverPi = 0.63661977236758134308;
+  static constexpr double kPio2Hi = 1.5707963267341256;      // 33 significant bits
+  static constexpr double kPio2Mid = 6.077100506303966e-11;  // 33 significant bits
+  static constexpr double kPio2Lo = 2.0222662487959506e-21;
+  static constexpr int kSinTerms = 8;  // x .. x^15: truncation < 5e-17 on |r| <= pi/4
+  static constexpr int kCosTerms = 8;  // x^2 .. x^16: truncation < 3e-18
+};
+
+template <> struct TrigTraits<float> {
+  static constexpr float kTwoOverPi = 0.636619772f;
+  static constexpr float kPio2Hi = 1.5703125f;                 // 11 significant bits
+  static constexpr float kPio2Mid = 0.0004837512969970703f;    // 11 significant bits
+  static constexpr float kPio2Lo = 7.549790126404332e-08f;
+  static constexpr int kSinTerms = 5;  // x .. x^9: truncation < 2e-9
+  static constexpr int kCosTerms = 5;  // x^2 .. x^10: truncation < 2e-10
+};
+
+/// Largest |angle| the trigonometric functions accept; larger inputs are
+/// clamped. Joint angles and their sums are far inside this.
+constexpr int kMaxTrigArgRad = 1024;
+
+template <typename T> struct SinCos {
+  T sin;
+  T cos;
+};
+
+namespace detail {
+
+// Taylor coefficients 1/n!, with alternating sign, evaluated by Horner's rule
+// in r^2. Computed in double at compile time and rounded once to T.
+constexpr double inverse_factorial(int n) {
+  double f = 1.0;
+  for (int i = 2; i <= n; ++i) f *= static_cast<double>(i);
+  return 1.0 / f;
+}
+
+template <typename T, int Terms>
+constexpr T sin_poly(T r) {
+  const T r2 = r * r;
+  T acc = T(0);
+  for (int n = Terms - 1; n >= 1; --n) {
+    const T c = static_cast<T>(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n + 1));
+    acc = (acc + c) * r2;
+  }
+  return r + r * acc;
+}
+
+template <typename T, int Terms>
+constexpr T cos_poly(T r) {
+  const T r2 = r * r;
+  T acc = T(0);
+  for (int n = Terms; n >= 1; --n) {
+    const T c = static_cast<T>(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n));
+    acc = (acc + c) * r2;
+  }
+  return T(1) + acc;
+}
+
+}  // namespace detail
+
+/// sin and cos of one angle in radians, |x| <= kMaxTrigArgRad (clamped).
+/// Range reduction to |r| <= pi/4 around the nearest multiple of pi/2, then
+/// Taylor polynomials. Error against the exact value: see tests/test_scalar_math.
+template <typename T>
+SinCos<T> sin_cos(T x) {
+  using Tr = TrigTraits<T>;
+  const T bound = T(kMaxTrigArgRad);
+  x = clamp_value(x, -bound, bound);
+  const T scaled = x * Tr::kTwoOverPi;
+  // Round half away from zero; |scaled| < 700 so the conversion is defined.
+  const int32_t k = static_cast<int32_t>(scaled + (scaled < T(0) ? T(-0.5) : T(0.5)));
+  const T kf = static_cast<T>(k);
+  const T r = ((x - kf * Tr::kPio2Hi) - kf * Tr::kPio2Mid) - kf * Tr::kPio2Lo;
+  const T s = detail::sin_poly<T, Tr::kSinTerms>(r);
+  const T c = detail::cos_poly<T, Tr::kCosTerms>(r);
+  switch (static_cast<uint32_t>(k) & 3u) {
+    case 0u: return {s, c};
+    case 1u: return {c, -s};
+    case 2u: return {-s, -c};
+    default: return {-c, s};
+  }
+}
+
+template <typename T> T sin_rad(T x) { return sin_cos(x).sin; }
+template <typename T> T cos_rad(T x) { return sin_cos(x).cos; }
+
+// ----------------------------------------------------------------- exp
+/// e^{-a} for 0 <= a <= 1 (clamped to that range). Used at configuration time
+/// for the observer's exact discretisation, e^{-K_O T}, where K_O T < 1 is
+/// enforced. Taylor series of e^{-a/16}, then squared four times.
+template <typename T>
+T exp_neg_unit(T a) {
+  a = clamp_value(a, T(0), T(1));
+  const T x = a * T(0.0625);
+  T acc = T(1);
+  for (int n = 12; n >= 1; --n) {
+    acc = T(1) - x * acc * static_cast<T>(1.0 / static_cast<double>(n));
+  }
+  for (int i = 0; i < 4; ++i) acc = acc * acc;
+  return acc;
+}
+
+}  // namespace untangle

@@ -1,0 +1,230 @@
+// `spirit3`: ab/ad about the body x axis, then hip and knee about y, as on the
+// Spirit-40 (and most quadrupeds of its kind).
+//
+// Derivation, in the ab/ad frame (frame 1, rotated phi1 = s1 q1 about x): every
+// body b below the hip has COM p = (x, y_b, z) with y_b fixed and (x, z) from
+// the sagittal chain, and velocity
+//     v = phi1dot (x_hat cross p) + (xdot, 0, zdot) = (xdot, -z phi1dot, y_b phi1dot + zdot),
+// angular velocity (phi1dot, thetadot, 0), and inertia R_y(theta) I R_y^T, of which
+// only I_xx(theta) = Ixx cos^2 + Izz sin^2 and Iyy meet that angular velocity.
+// Kinetic energy, its q-gradient (C^T qd) and M's time derivative (for
+// C qd = Mdot qd - C^T qd) follow in closed form; they are written out below.
+#pragma once
+
+#include "leg_model/leg_dynamics.hpp"
+#include "leg_model/sagittal_chain.hpp"
+
+namespace untangle {
+
+template <typename T> class Spirit3Leg {
+ public:
+  static constexpr int kDof = 3;
+  using Scalar = T;
+  using Vector = Eigen::Matrix<T, 3, 1>;
+  using Matrix = Eigen::Matrix<T, 3, 3>;
+  using Point = Vec3<T>;      ///< in the base frame
+  using Jacobian = Eigen::Matrix<T, 3, 3>;
+  using Params = LegParams<T, 3>;
+  using Dynamics = LegDynamics<T, 3>;
+
+  /// Topology: joint 0 about +-x, joints 1 and 2 about +-y.
+  static ParamStatus validate(const Params& p) {
+    const ParamStatus s = detail::check_common(p);
+    if (s != ParamStatus::kOk) return s;
+    if (detail::axis_sign(p.joints[0].axis, 0) == T(0) || detail::axis_sign(p.joints[1].axis, 1) == T(0) ||
+        detail::axis_sign(p.joints[2].axis, 1) == T(0))
+      return ParamStatus::kAxisNotSupported;
+    return ParamStatus::kOk;
+  }
+
+  /// Valid parameters replace the current ones; invalid ones are refused.
+  ParamStatus set_params(const Params& p) {
+    const ParamStatus s = validate(p);
+    if (s != ParamStatus::kOk) return s;
+    params_ = p;
+    abad_sign_ = detail::axis_sign(p.joints[0].axis, 0);
+    geo_.hip_origin = Vec2<T>(p.joints[1].origin_m.x(), p.joints[1].origin_m.z());
+    geo_.hip_sign = detail::axis_sign(p.joints[1].axis, 1);
+    geo_.knee_sign = detail::axis_sign(p.joints[2].axis, 1);
+    geo_.knee_origin = Vec2<T>(p.joints[2].origin_m.x(), p.joints[2].origin_m.z());
+    geo_.com[0] = Vec2<T>(p.links[1].com_m.x(), p.links[1].com_m.z());
+    geo_.com[1] = Vec2<T>(p.links[2].com_m.x(), p.links[2].com_m.z());
+    lateral_[0] = p.joints[1].origin_m.y() + p.links[1].com_m.y();
+    lateral_[1] = p.joints[1].origin_m.y() + p.joints[2].origin_m.y() + p.links[2].com_m.y();
+    configured_ = true;
+    return ParamStatus::kOk;
+  }
+
+  bool configured() const { return configured_; }
+  const Params& params() const { return params_; }
+  void set_gravity(const Vec3<T>& g_mps2) { params_.gravity_mps2 = g_mps2; }
+
+  /// M, G, C qd and C^T qd in one pass.
+  void dynamics(const Vector& q, const Vector& qd, Dynamics& out) const {
+    SagittalState<T> s;
+    geo_.evaluate(q(1), q(2), s);
+    const Vec3<T> g1 = gravity_in_abad_frame(q(0));
+    const T w1 = abad_sign_ * qd(0);  // phi1dot
+    const T w1sq = w1 * w1;
+    const LinkParams<T>& pod = params_.links[0];
+
+    Matrix m = Matrix::Zero();
+    m(0, 0) = params_.joints[0].rotor_inertia_kgm2 + pod.inertia_diag_kgm2.x() +
+              pod.mass_kg * (pod.com_m.y() * pod.com_m.y() + pod.com_m.z() * pod.com_m.z());
+    m(1, 1) = params_.joints[1].rotor_inertia_kgm2;
+    m(2, 2) = params_.joints[2].rotor_inertia_kgm2;
+    Vector g(-pod.mass_kg * (g1.z() * pod.com_m.y() - g1.y() * pod.com_m.z()), T(0), T(0));
+    Vector c = Vector::Zero();
+    Vector ct = Vector::Zero();
+
+    for (int b = 0; b < 2; ++b) {
+      const SagittalBody<T>& body = s.body[b];
+      const LinkParams<T>& link = params_.links[b + 1];
+      const T mass = link.mass_kg;
+      const T y = lateral_[b];
+      const T z = body.p.y();
+      const T d_inertia = link.inertia_diag_kgm2.z() - link.inertia_diag_kgm2.x();
+      const T sc = body.sin_theta * body.cos_theta;
+      const Vec2<T> v = body.dp[0] * qd(1) + body.dp[1] * qd(2);
+      Vec2<T> dv[2];
+      for (int l = 0; l < 2; ++l) dv[l] = body.ddp[0][l] * qd(1) + body.ddp[1][l] * qd(2);
+      const Vec2<T> a_vel = dv[0] * qd(1) + dv[1] * qd(2);
+      const T theta_dot = body.dtheta[0] * qd(1) + body.dtheta[1] * qd(2);
+
+      m(0, 0) += mass * (y * y + z * z) + link.inertia_diag_kgm2.x() * body.cos_theta * body.cos_theta +
+                 link.inertia_diag_kgm2.z() * body.sin_theta * body.sin_theta;
+      g(0) -= mass * (g1.z() * y - g1.y() * z);
+      c(0) += T(2) * mass * z * v.y() * w1 + T(2) * d_inertia * sc * theta_dot * w1 + mass * y * a_vel.y();
+      for (int j = 0; j < 2; ++j) {
+        m(0, j + 1) += mass * y * body.dp[j].y();
+        for (int k = j; k < 2; ++k) {
+          m(j + 1, k + 1) += mass * body.dp[j].dot(body.dp[k]) +
+                             link.inertia_diag_kgm2.y() * body.dtheta[j] * body.dtheta[k];
+        }
+        g(j + 1) -= mass * (g1.x() * body.dp[j].x() + g1.z() * body.dp[j].y());
+        const T spin = w1sq * (mass * z * body.dp[j].y() + d_inertia * sc * body.dtheta[j]);
+        c(j + 1) += mass * body.dp[j].dot(a_vel) - spin;
+        ct(j + 1) += mass * (v.dot(dv[j]) + y * w1 * dv[j].y()) + spin;
+      }
+    }
+    // From phi1 back to q1 = phi1 / s1: the q1 row and column change sign with s1.
+    m(0, 1) *= abad_sign_;
+    m(0, 2) *= abad_sign_;
+    m(1, 0) = m(0, 1);
+    m(2, 0) = m(0, 2);
+    m(2, 1) = m(1, 2);
+    g(0) *= abad_sign_;
+    c(0) *= abad_sign_;
+    out.mass = m;
+    out.gravity = g;
+    out.coriolis = c;
+    out.coriolis_transpose = ct;
+  }
+
+  Matrix mass_matrix(const Vector& q) const {
+    Dynamics d;
+    dynamics(q, Vector::Zero(), d);
+    return d.mass;
+  }
+  Vector gravity(const Vector& q) const {
+    Dynamics d;
+    dynamics(q, Vector::Zero(), d);
+    return d.gravity;
+  }
+
+  /// dM/dq_k (M does not depend on the ab/ad angle: the partial for k = 0 is 0).
+  Matrix mass_matrix_partial(const Vector& q, int k) const {
+    Matrix dm = Matrix::Zero();
+    if (k == 0) return dm;
+    const int l = k - 1;
+    SagittalState<T> s;
+    geo_.evaluate(q(1), q(2), s);
+    for (int b = 0; b < 2; ++b) {
+      const SagittalBody<T>& body = s.body[b];
+      const LinkParams<T>& link = params_.links[b + 1];
+      const T mass = link.mass_kg;
+      const T d_inertia = link.inertia_diag_kgm2.z() - link.inertia_diag_kgm2.x();
+      dm(0, 0) += T(2) * mass * body.p.y() * body.dp[l].y() +
+                  T(2) * d_inertia * body.sin_theta * body.cos_theta * body.dtheta[l];
+      for (int j = 0; j < 2; ++j) {
+        dm(0, j + 1) += abad_sign_ * mass * lateral_[b] * body.ddp[j][l].y();
+        for (int i = 0; i < 2; ++i)
+          dm(i + 1, j + 1) += mass * (body.ddp[i][l].dot(body.dp[j]) + body.dp[i].dot(body.ddp[j][l]));
+      }
+    }
+    dm(1, 0) = dm(0, 1);
+    dm(2, 0) = dm(0, 2);
+    return dm;
+  }
+
+  Vector friction(const Vector& qd) const { return detail::leg_friction<T, 3>(params_, qd); }
+
+  /// A point fixed in link `link` (0 hip pod, 1 upper, 2 lower), given in that
+  /// link's joint frame, in the base frame.
+  Point point_position(const Vector& q, int link, const Vec3<T>& offset) const {
+    Jacobian unused;
+    return point(q, link, offset, unused);
+  }
+  /// Contact Jacobian of that point: tau = J^T f for a force f (base frame) there.
+  Jacobian point_jacobian(const Vector& q, int link, const Vec3<T>& offset) const {
+    Jacobian jac;
+    point(q, link, offset, jac);
+    return jac;
+  }
+  Point knee_position(const Vector& q) const { return point_position(q, 2, Vec3<T>::Zero()); }
+  Point foot_position(const Vector& q) const { return point_position(q, 2, params_.foot_m); }
+  Jacobian foot_jacobian(const Vector& q) const { return point_jacobian(q, 2, params_.foot_m); }
+
+  T kinetic_energy(const Vector& q, const Vector& qd) const { return T(0.5) * qd.dot(mass_matrix(q) * qd); }
+  /// -sum m g . p over the three links' COMs, from the kinematics alone.
+  T potential_energy(const Vector& q) const {
+    T v = T(0);
+    for (int i = 0; i < 3; ++i)
+      v -= params_.links[i].mass_kg * params_.gravity_mps2.dot(point_position(q, i, params_.links[i].com_m));
+    return v;
+  }
+
+  /// Sign of joint i's axis along its nominal direction (x for ab/ad, y otherwise).
+  T axis_sign(int joint) const {
+    return joint == 0 ? abad_sign_ : (joint == 1 ? geo_.hip_sign : geo_.knee_sign);
+  }
+
+ private:
+  Vec3<T> gravity_in_abad_frame(T q_abad) const {
+    const SinCos<T> r = sin_cos(abad_sign_ * q_abad);
+    const Vec3<T>& g = params_.gravity_mps2;
+    return Vec3<T>(g.x(), r.cos * g.y() + r.sin * g.z(), -r.sin * g.y() + r.cos * g.z());
+  }
+
+  Point point(const Vector& q, int link, const Vec3<T>& offset, Jacobian& jac) const {
+    Vec3<T> p1;                 // in the ab/ad frame
+    Vec3<T> d1[2] = {Vec3<T>::Zero(), Vec3<T>::Zero()};
+    if (link <= 0) {
+      p1 = offset;
+    } else {
+      Vec2<T> xz;
+      Vec2<T> dxz[2];
+      geo_.point(q(1), q(2), link - 1, Vec2<T>(offset.x(), offset.z()), xz, dxz);
+      T y = params_.joints[1].origin_m.y() + offset.y();
+      if (link >= 2) y += params_.joints[2].origin_m.y();
+      p1 = Vec3<T>(xz.x(), y, xz.y());
+      for (int j = 0; j < 2; ++j) d1[j] = Vec3<T>(dxz[j].x(), T(0), dxz[j].y());
+    }
+    const SinCos<T> r = sin_cos(abad_sign_ * q(0));
+    auto rot_x = [&r](const Vec3<T>& v) {
+      return Vec3<T>(v.x(), r.cos * v.y() - r.sin * v.z(), r.sin * v.y() + r.cos * v.z());
+    };
+    jac.col(0) = abad_sign_ * rot_x(Vec3<T>(T(0), -p1.z(), p1.y()));
+    jac.col(1) = rot_x(d1[0]);
+    jac.col(2) = rot_x(d1[1]);
+    return params_.joints[0].origin_m + rot_x(p1);
+  }
+
+  Params params_{};
+  SagittalGeometry<T> geo_{};
+  T abad_sign_ = T(1);
+  T lateral_[2] = {T(0), T(0)};  ///< y of the upper and lower COMs in the ab/ad frame
+  bool configured_ = false;
+};
+
+}  // namespace untangle

@@ -1,0 +1,1 @@
+#include "observer/momentum_observer.hpp"
