@@ -1,0 +1,37 @@
+# CppUTest suites, one executable per layer, one CTest test per CppUTest group.
+find_package(PkgConfig REQUIRED)
+# CppUTest's own CMake package is broken on Debian 12: use pkg-config.
+pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
+
+# Shared main(): runs CppUTest with its memory-leak detector on.
+add_library(test_main STATIC test_main.cpp)
+target_link_libraries(test_main PUBLIC PkgConfig::CPPUTEST Eigen3::Eigen)
+# Eigen's runtime no-malloc guard is available to every suite (see no_heap.hpp).
+target_compile_definitions(test_main PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_include_directories(test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# CppUTest and Eigen headers are third-party: SYSTEM, so -Werror does not apply to them.
+get_target_property(_cpputest_inc PkgConfig::CPPUTEST INTERFACE_INCLUDE_DIRECTORIES)
+if(_cpputest_inc)
+  target_include_directories(test_main SYSTEM PUBLIC ${_cpputest_inc})
+endif()
+
+# untangle_add_suite(NAME SOURCES ... LIBS ...): one test executable, with its
+# groups registered in CTest as NAME.<Group> after every build.
+function(untangle_add_suite name)
+  cmake_parse_arguments(S "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${S_SOURCES})
+  target_link_libraries(${name} PRIVATE test_main ${S_LIBS})
+  untangle_host_flags(${name})
+  set(ctest_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_groups.cmake")
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -D EXE=$<TARGET_FILE:${name}> -D OUT=${ctest_file} -D PREFIX=${name}
+            -P ${PROJECT_SOURCE_DIR}/cmake/CppUTestDiscover.cmake
+    VERBATIM)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${ctest_file})
+endfunction()
+
+foreach(layer leg_model observer hal sim_host)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
