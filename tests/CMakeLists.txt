@@ -35,3 +35,11 @@ foreach(layer leg_model observer hal sim_host)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# The firmware-side proof (cmake/NoHeapScan.cmake) is itself tested: it must
+# reject an object that allocates and accept one that does not.
+add_test(NAME build.NoHeapScanDetectsHeap
+  COMMAND ${CMAKE_COMMAND} -D SRC=${CMAKE_CURRENT_SOURCE_DIR}/build_checks
+          -D SCAN=${PROJECT_SOURCE_DIR}/cmake/NoHeapScan.cmake
+          -D WORK=${CMAKE_CURRENT_BINARY_DIR}/build_checks
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/build_checks/no_heap_scan_test.cmake)

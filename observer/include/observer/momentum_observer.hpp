@@ -9,9 +9,11 @@
 // period T gives, with w = dp/dt - u taken constant over the step,
 //   exponential: r_k = e^{-KT} r_{k-1} + (1 - e^{-KT}) (dp_k / T - u_bar)
 //   trapezoidal: r_k = [(1 - KT/2) r_{k-1} + K (dp_k - T u_bar)] / (1 + KT/2)
-// where u_bar = (u_{k-1} + u_k) / 2. Taking u at one end of the step instead
-// (the reference's explicit Euler) leaves an error of order T; both of these
-// are of order T^2 or better (DESIGN.md section 2).
+// where u_bar is u's mean over the step: the trapezoidal mean of the state
+// terms (tau_f - beta), and the measured torque as the motors held it over
+// the step (see TorqueSampling). Taking u at one end of the step instead (the
+// reference's explicit Euler) leaves an error of order T; both of these are
+// of order T^2 (DESIGN.md section 2; measured in tests/observer).
 //
 // Re-initialisation: for a window after lift-off the observer holds
 // p_hat := p (r = 0), so the large stance torques do not linger into swing.
