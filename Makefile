@@ -45,7 +45,7 @@ bench: build
 	./build/host-release/bench/observer_bench
 
 demo: build
-	./build/host-release/sim_host/sim_host dynamics --leg spirit3 --corner FL --q 0,0.76,1.52 --qd 0,2,-4
+	./build/host-release/bin/sim_host dynamics --leg spirit3 --corner FL --q 0,0.76,1.52 --qd 0,2,-4
 
 cross:
 	cmake --preset cortex-m4f

@@ -1,0 +1,16 @@
+# sim_host/cli: the `sim_host` command line. The logic (argument parsing, the
+# JSON writer, one function per subcommand) is the library sim_cli, so the tests
+# can call it in-process; main.cpp only dispatches.
+add_library(sim_cli STATIC
+  src/args.cpp
+  src/cli.cpp
+  src/dynamics_command.cpp
+  src/json_writer.cpp)
+target_include_directories(sim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sim_cli PUBLIC leg_model)
+untangle_host_flags(sim_cli)
+
+add_executable(sim_host main.cpp)
+target_link_libraries(sim_host PRIVATE sim_cli)
+untangle_host_flags(sim_host)
+set_target_properties(sim_host PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,45 @@
+// `sim_host dynamics`: the dynamics terms of one Spirit-40 leg at (q, qd), as
+// one JSON object (DESIGN.md section 5), for checking the model from outside.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "leg_model/leg_params.hpp"
+
+namespace sim_cli {
+
+enum class LegKind { kPlanar, kSpirit3 };
+
+/// A checked request: q and qd have the leg's number of joints, every value is
+/// finite, q is within the joint limits and |qd| within the speed limits.
+struct DynamicsRequest {
+  LegKind leg = LegKind::kPlanar;
+  untangle::Corner corner = untangle::Corner::kFrontLeft;
+  std::vector<double> q;
+  std::vector<double> qd;
+};
+
+struct DynamicsArgs {
+  bool help = false;  ///< --help was given; `request` is then empty
+  DynamicsRequest request;
+};
+
+/// Parses and checks the words after "dynamics"; throws UsageError.
+DynamicsArgs parse_dynamics_args(const std::vector<std::string>& args);
+
+/// The JSON document for a checked request. Throws (not UsageError) only on a
+/// bug: a parameter set the model refuses, or a non-finite result.
+std::string dynamics_json(const DynamicsRequest& request);
+
+const char* dynamics_usage();
+
+/// The subcommand: parse, compute, print the JSON (or the usage) to `out`.
+/// Throws UsageError for a bad command line; prints nothing to `out` then.
+int run_dynamics(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+const char* to_string(LegKind leg);
+const char* corner_name(untangle::Corner corner);
+
+}  // namespace sim_cli

@@ -1,0 +1,88 @@
+#include "sim_cli/cli.hpp"
+
+#include <exception>
+#include <ostream>
+
+#include "sim_cli/args.hpp"
+#include "sim_cli/dynamics_command.hpp"
+
+namespace sim_cli {
+
+namespace {
+
+// One row per subcommand. A new subcommand is one function and one row here.
+const Subcommand kSubcommands[] = {
+    {"dynamics", "print M, G, C qd and beta of one Spirit-40 leg at (q, qd) as JSON", &run_dynamics},
+};
+
+}  // namespace
+
+SubcommandList subcommands() { return {kSubcommands, sizeof kSubcommands / sizeof kSubcommands[0]}; }
+
+std::string top_usage() {
+  std::string text = "usage: sim_host <subcommand> [options]\n\nsubcommands:\n";
+  for (const Subcommand& s : subcommands()) {
+    std::string name = s.name;
+    name.resize(12, ' ');
+    text += "  " + name + s.summary + "\n";
+  }
+  text += "\n`sim_host <subcommand> --help` describes one subcommand.\n";
+  text += "exit status: 0 success, 2 bad command line, 1 internal error\n";
+  return text;
+}
+
+namespace {
+
+const Subcommand* find_subcommand(const std::string& name) {
+  for (const Subcommand& s : subcommands()) {
+    if (name == s.name) return &s;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+int run_subcommand(const Subcommand& s, const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    const int status = s.run(args, out, err);
+    out.flush();
+    if (!out) {
+      err << "sim_host " << s.name << ": error writing to standard output\n";
+      return kExitInternalError;
+    }
+    return status;
+  } catch (const UsageError& e) {
+    err << "sim_host " << s.name << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    err << "sim_host " << s.name << ": internal error: " << e.what() << "\n";
+    return kExitInternalError;
+  }
+}
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty()) {
+    err << "sim_host: missing subcommand (try sim_host --help)\n";
+    return kExitUsage;
+  }
+  const std::string& first = args.front();
+  if (first == "-h" || first == "--help") {
+    out << top_usage();
+    return kExitOk;
+  }
+  const Subcommand* s = find_subcommand(first);
+  if (s == nullptr) {
+    const char* kind = (!first.empty() && first[0] == '-') ? "unknown option" : "unknown subcommand";
+    err << "sim_host: " << kind << " \"" << first << "\" (try sim_host --help)\n";
+    return kExitUsage;
+  }
+  return run_subcommand(*s, std::vector<std::string>(args.begin() + 1, args.end()), out, err);
+}
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
+  return run_cli(args, out, err);
+}
+
+}  // namespace sim_cli

@@ -1,0 +1,13 @@
+# sim_host tests: the JSON writer, the dynamics command line, and the dynamics
+# output (in-process through sim_cli, and once through the real binary).
+untangle_add_suite(sim_host_tests
+  SOURCES
+    test_json_writer.cpp
+    test_dynamics_args.cpp
+    test_dynamics_command.cpp
+  LIBS sim_cli)
+
+# The real executable, as other tools see it. /usr/bin/python3 on purpose: a
+# bare `python3` may be a pyenv shim; the system one has the json module.
+add_test(NAME sim_host.dynamics_cli
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_dynamics_cli.py $<TARGET_FILE:sim_host>)
