@@ -33,7 +33,7 @@ add_subdirectory(hal)
 
 if(CMAKE_CROSSCOMPILING)
   include(CheckNoHeap)
-  untangle_check_no_heap(leg_model observer)
+  untangle_check_no_heap(leg_model observer hal)
 endif()
 
 if(UNTANGLE_BUILD_HOST)

@@ -1,0 +1,55 @@
+// Float <-> fixed-point conversion for the planner link. Every float field on
+// the wire is an integer count of a fixed resolution (lsb) within a stated raw
+// range. Quantising clamps first, then rounds to nearest (halves away from
+// zero), so an out-of-range value saturates at the range end instead of
+// wrapping into a neighbouring field (the bug in bgkatz's float_to_uint).
+//
+// NaN is never relied on: values are tested with comparisons that NaN fails,
+// and a NaN maps to a defined value and is reported.
+#pragma once
+
+#include <cstdint>
+
+namespace untangle {
+namespace link {
+
+/// One fixed-point field: raw = round(value * counts_per_unit), raw_min <= raw <= raw_max.
+/// |raw_min|, |raw_max| <= 2^30 so that the float comparisons below are exact.
+struct FieldSpec {
+  float counts_per_unit;  ///< 1 / resolution, e.g. 10000 for 0.1 mm per count of a value in m
+  int32_t raw_min;
+  int32_t raw_max;
+};
+
+enum class QuantStatus : uint8_t {
+  kExact = 0,     ///< in range (rounded to the nearest count)
+  kClamped = 1,   ///< outside the range (including +-infinity): saturated at the nearer end
+  kNotANumber = 2 ///< NaN: mapped to the in-range count nearest zero
+};
+
+struct Quantised {
+  int32_t raw;
+  QuantStatus status;
+};
+
+/// Rounds to the nearest integer, halves away from zero, for |x| < 2^31.
+/// Exact for every float: it never forms x + 0.5 (which rounds 0.49999997f up).
+int32_t round_half_away(float x);
+
+/// Clamps then rounds `value` into `spec`'s range.
+Quantised quantise(float value, const FieldSpec& spec);
+
+/// Clamps an integer into `spec`'s raw range (for fields already in counts).
+Quantised clamp_raw(int64_t value, const FieldSpec& spec);
+
+/// The engineering value of a raw count. Division, not multiplication by the
+/// resolution, so the result is the correctly rounded float of raw / counts.
+float dequantise(int32_t raw, const FieldSpec& spec);
+
+/// True when a received raw count is inside the field's range.
+constexpr bool raw_in_range(int32_t raw, const FieldSpec& spec) {
+  return raw >= spec.raw_min && raw <= spec.raw_max;
+}
+
+}  // namespace link
+}  // namespace untangle
