@@ -20,11 +20,12 @@ template <typename T, int N> struct LegDynamics {
 namespace detail {
 
 template <typename T, int N>
-Eigen::Matrix<T, N, 1> leg_friction(const LegParams<T, N>& p, const Eigen::Matrix<T, N, 1>& qd) {
+Eigen::Matrix<T, N, 1> leg_friction(const LegParams<T, N>& p, T inverse_smoothing_spr,
+                                    const Eigen::Matrix<T, N, 1>& qd) {
   Eigen::Matrix<T, N, 1> tau;
   for (int i = 0; i < N; ++i) {
     tau(i) = friction_torque_Nm(qd(i), p.joints[i].coulomb_friction_Nm, p.joints[i].viscous_friction_Nms,
-                                p.friction_smoothing_radps);
+                                inverse_smoothing_spr);
   }
   return tau;
 }

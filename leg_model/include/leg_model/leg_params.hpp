@@ -116,13 +116,14 @@ template <typename T, int N> ParamStatus check_common(const LegParams<T, N>& p) 
 
 }  // namespace detail
 
-/// Joint friction, tau_f = -c s(qd / v_s) - d qd, where s is a smooth sign:
+/// Joint friction, tau_f = -c s(qd / v_s) - d qd, where s is a smooth sign
+/// (the caller passes 1 / v_s, computed once with the parameters):
 /// s(x) = x (3 - x^2) / 2 for |x| <= 1 (C1-continuous at |x| = 1), sign(x) beyond.
 /// A hard sign() would flip the compensation by 2c (0.87 N m at the knee) on
 /// every velocity-noise zero crossing.
 template <typename T>
-T friction_torque_Nm(T qd_radps, T coulomb_Nm, T viscous_Nms, T smoothing_radps) {
-  const T x = qd_radps / smoothing_radps;
+T friction_torque_Nm(T qd_radps, T coulomb_Nm, T viscous_Nms, T inverse_smoothing_spr) {
+  const T x = qd_radps * inverse_smoothing_spr;
   T s;
   if (x >= T(1)) {
     s = T(1);

@@ -45,6 +45,7 @@ template <typename T> class PlanarLeg {
     geo_.knee_origin = Vec2<T>(p.joints[1].origin_m.x(), p.joints[1].origin_m.z());
     for (int b = 0; b < 2; ++b) geo_.com[b] = Vec2<T>(p.links[b].com_m.x(), p.links[b].com_m.z());
     gravity_ = Vec2<T>(p.gravity_mps2.x(), p.gravity_mps2.z());
+    inverse_smoothing_ = T(1) / p.friction_smoothing_radps;
     configured_ = true;
     return ParamStatus::kOk;
   }
@@ -114,7 +115,7 @@ template <typename T> class PlanarLeg {
   }
 
   /// Estimated joint friction torque tau_f for joint velocities qd.
-  Vector friction(const Vector& qd) const { return detail::leg_friction<T, 2>(params_, qd); }
+  Vector friction(const Vector& qd) const { return detail::leg_friction<T, 2>(params_, inverse_smoothing_, qd); }
 
   /// A point fixed in link `link` (0 upper, 1 lower), given in that link's
   /// joint frame (its y is ignored), in base-frame (x, z).
@@ -164,6 +165,7 @@ template <typename T> class PlanarLeg {
   Params params_{};
   SagittalGeometry<T> geo_{};
   Vec2<T> gravity_ = Vec2<T>::Zero();
+  T inverse_smoothing_ = T(10);  ///< 1 / friction_smoothing_radps
   bool configured_ = false;
 };
 

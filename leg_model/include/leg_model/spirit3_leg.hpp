@@ -51,6 +51,8 @@ template <typename T> class Spirit3Leg {
     geo_.com[1] = Vec2<T>(p.links[2].com_m.x(), p.links[2].com_m.z());
     lateral_[0] = p.joints[1].origin_m.y() + p.links[1].com_m.y();
     lateral_[1] = p.joints[1].origin_m.y() + p.joints[2].origin_m.y() + p.links[2].com_m.y();
+    form_constants();
+    inverse_smoothing_ = T(1) / p.friction_smoothing_radps;
     configured_ = true;
     return ParamStatus::kOk;
   }
@@ -65,60 +67,28 @@ template <typename T> class Spirit3Leg {
     geo_.evaluate(q(1), q(2), s);
     const Vec3<T> g1 = gravity_in_abad_frame(q(0));
     const T w1 = abad_sign_ * qd(0);  // phi1dot
-    const T w1sq = w1 * w1;
-    const LinkParams<T>& pod = params_.links[0];
-
-    Matrix m = Matrix::Zero();
-    m(0, 0) = params_.joints[0].rotor_inertia_kgm2 + pod.inertia_diag_kgm2.x() +
-              pod.mass_kg * (pod.com_m.y() * pod.com_m.y() + pod.com_m.z() * pod.com_m.z());
-    m(1, 1) = params_.joints[1].rotor_inertia_kgm2;
-    m(2, 2) = params_.joints[2].rotor_inertia_kgm2;
-    Vector g(-pod.mass_kg * (g1.z() * pod.com_m.y() - g1.y() * pod.com_m.z()), T(0), T(0));
-    Vector c = Vector::Zero();
-    Vector ct = Vector::Zero();
-
-    for (int b = 0; b < 2; ++b) {
-      const SagittalBody<T>& body = s.body[b];
-      const LinkParams<T>& link = params_.links[b + 1];
-      const T mass = link.mass_kg;
-      const T y = lateral_[b];
-      const T z = body.p.y();
-      const T d_inertia = link.inertia_diag_kgm2.z() - link.inertia_diag_kgm2.x();
-      const T sc = body.sin_theta * body.cos_theta;
-      const Vec2<T> v = body.dp[0] * qd(1) + body.dp[1] * qd(2);
-      Vec2<T> dv[2];
-      for (int l = 0; l < 2; ++l) dv[l] = body.ddp[0][l] * qd(1) + body.ddp[1][l] * qd(2);
-      const Vec2<T> a_vel = dv[0] * qd(1) + dv[1] * qd(2);
-      const T theta_dot = body.dtheta[0] * qd(1) + body.dtheta[1] * qd(2);
-
-      m(0, 0) += mass * (y * y + z * z) + link.inertia_diag_kgm2.x() * body.cos_theta * body.cos_theta +
-                 link.inertia_diag_kgm2.z() * body.sin_theta * body.sin_theta;
-      g(0) -= mass * (g1.z() * y - g1.y() * z);
-      c(0) += T(2) * mass * z * v.y() * w1 + T(2) * d_inertia * sc * theta_dot * w1 + mass * y * a_vel.y();
-      for (int j = 0; j < 2; ++j) {
-        m(0, j + 1) += mass * y * body.dp[j].y();
-        for (int k = j; k < 2; ++k) {
-          m(j + 1, k + 1) += mass * body.dp[j].dot(body.dp[k]) +
-                             link.inertia_diag_kgm2.y() * body.dtheta[j] * body.dtheta[k];
-        }
-        g(j + 1) -= mass * (g1.x() * body.dp[j].x() + g1.z() * body.dp[j].y());
-        const T spin = w1sq * (mass * z * body.dp[j].y() + d_inertia * sc * body.dtheta[j]);
-        c(j + 1) += mass * body.dp[j].dot(a_vel) - spin;
-        ct(j + 1) += mass * (v.dot(dv[j]) + y * w1 * dv[j].y()) + spin;
-      }
-    }
+    Terms t;
+    t.m = Matrix::Zero();
+    t.m(0, 0) = pod_m00_;
+    t.m(1, 1) = params_.joints[1].rotor_inertia_kgm2;
+    t.m(2, 2) = params_.joints[2].rotor_inertia_kgm2;
+    t.g = Vector(-(g1.z() * pod_mass_y_ - g1.y() * pod_mass_z_), T(0), T(0));
+    t.c = Vector::Zero();
+    t.ct = Vector::Zero();
+    accumulate_body<0>(s.body[0], qd, w1, g1, t);
+    accumulate_body<1>(s.body[1], qd, w1, g1, t);
     // From phi1 back to q1 = phi1 / s1: the q1 row and column change sign with s1.
-    m(0, 1) *= abad_sign_;
-    m(0, 2) *= abad_sign_;
-    m(1, 0) = m(0, 1);
-    m(2, 0) = m(0, 2);
-    m(2, 1) = m(1, 2);
-    g(0) *= abad_sign_;
-    c(0) *= abad_sign_;
-    out.mass = m;
-    out.gravity = g;
-    out.coriolis = c;
-    out.coriolis_transpose = ct;
+    t.m(0, 1) *= abad_sign_;
+    t.m(0, 2) *= abad_sign_;
+    t.m(1, 0) = t.m(0, 1);
+    t.m(2, 0) = t.m(0, 2);
+    t.m(2, 1) = t.m(1, 2);
+    t.g(0) *= abad_sign_;
+    t.c(0) *= abad_sign_;
+    out.mass = t.m;
+    out.gravity = t.g;
+    out.coriolis = t.c;
+    out.coriolis_transpose = t.ct;
   }
 
   Matrix mass_matrix(const Vector& q) const {
@@ -157,7 +127,7 @@ template <typename T> class Spirit3Leg {
     return dm;
   }
 
-  Vector friction(const Vector& qd) const { return detail::leg_friction<T, 3>(params_, qd); }
+  Vector friction(const Vector& qd) const { return detail::leg_friction<T, 3>(params_, inverse_smoothing_, qd); }
 
   /// A point fixed in link `link` (0 hip pod, 1 upper, 2 lower), given in that
   /// link's joint frame, in the base frame.
@@ -220,10 +190,92 @@ template <typename T> class Spirit3Leg {
     return params_.joints[0].origin_m + rot_x(p1);
   }
 
+  struct Terms {
+    Matrix m;
+    Vector g;
+    Vector c;
+    Vector ct;
+  };
+
+  /// Per-body constants, formed once in set_params().
+  struct BodyConstants {
+    T mass;
+    T mass_y;        ///< m y_b
+    T mass_yy;       ///< m y_b^2
+    T ixx;
+    T izz;
+    T d_inertia;     ///< Izz - Ixx
+    T iyy_dtheta[2][2];  ///< Iyy dtheta_j dtheta_k
+  };
+
+  /// Adds body B's share (B = 0 upper link, moved by the hip alone; B = 1
+  /// lower link, moved by hip and knee). The joint count is a compile-time
+  /// constant so the upper link's structural zeros are never multiplied.
+  template <int B>
+  void accumulate_body(const SagittalBody<T>& body, const Vector& qd, T w1, const Vec3<T>& g1, Terms& t) const {
+    constexpr int nj = B + 1;
+    const BodyConstants& k = body_[B];
+    const T z = body.p.y();
+    const T sc = body.sin_theta * body.cos_theta;
+    Vec2<T> v = body.dp[0] * qd(1);
+    T theta_dot = body.dtheta[0] * qd(1);
+    if constexpr (nj == 2) {
+      v += body.dp[1] * qd(2);
+      theta_dot += body.dtheta[1] * qd(2);
+    }
+    Vec2<T> dv[nj];  // d v / d q_l
+    for (int l = 0; l < nj; ++l) {
+      dv[l] = body.ddp[0][l] * qd(1);
+      if constexpr (nj == 2) dv[l] += body.ddp[1][l] * qd(2);
+    }
+    Vec2<T> a_vel = dv[0] * qd(1);  // Jdot qd
+    if constexpr (nj == 2) a_vel += dv[1] * qd(2);
+
+    t.m(0, 0) += k.mass_yy + k.mass * z * z + k.ixx * body.cos_theta * body.cos_theta +
+                 k.izz * body.sin_theta * body.sin_theta;
+    t.g(0) -= g1.z() * k.mass_y - g1.y() * k.mass * z;
+    t.c(0) += T(2) * (k.mass * z * v.y() + k.d_inertia * sc * theta_dot) * w1 + k.mass_y * a_vel.y();
+    const T w1sq = w1 * w1;
+    for (int j = 0; j < nj; ++j) {
+      t.m(0, j + 1) += k.mass_y * body.dp[j].y();
+      for (int l = j; l < nj; ++l) t.m(j + 1, l + 1) += k.mass * body.dp[j].dot(body.dp[l]) + k.iyy_dtheta[j][l];
+      t.g(j + 1) -= k.mass * (g1.x() * body.dp[j].x() + g1.z() * body.dp[j].y());
+      const T spin = w1sq * (k.mass * z * body.dp[j].y() + k.d_inertia * sc * body.dtheta[j]);
+      t.c(j + 1) += k.mass * body.dp[j].dot(a_vel) - spin;
+      t.ct(j + 1) += k.mass * v.dot(dv[j]) + k.mass_y * w1 * dv[j].y() + spin;
+    }
+  }
+
+  void form_constants() {
+    const LinkParams<T>& pod = params_.links[0];
+    pod_m00_ = params_.joints[0].rotor_inertia_kgm2 + pod.inertia_diag_kgm2.x() +
+               pod.mass_kg * (pod.com_m.y() * pod.com_m.y() + pod.com_m.z() * pod.com_m.z());
+    pod_mass_y_ = pod.mass_kg * pod.com_m.y();
+    pod_mass_z_ = pod.mass_kg * pod.com_m.z();
+    const T dtheta[2][2] = {{geo_.hip_sign, T(0)}, {geo_.hip_sign, geo_.knee_sign}};
+    for (int b = 0; b < 2; ++b) {
+      const LinkParams<T>& link = params_.links[b + 1];
+      BodyConstants& k = body_[b];
+      k.mass = link.mass_kg;
+      k.mass_y = link.mass_kg * lateral_[b];
+      k.mass_yy = k.mass_y * lateral_[b];
+      k.ixx = link.inertia_diag_kgm2.x();
+      k.izz = link.inertia_diag_kgm2.z();
+      k.d_inertia = k.izz - k.ixx;
+      for (int j = 0; j < 2; ++j)
+        for (int l = 0; l < 2; ++l) k.iyy_dtheta[j][l] = link.inertia_diag_kgm2.y() * dtheta[b][j] * dtheta[b][l];
+    }
+  }
+
   Params params_{};
   SagittalGeometry<T> geo_{};
+  BodyConstants body_[2] = {};
+  T pod_m00_ = T(0);
+  T pod_mass_y_ = T(0);
+  T pod_mass_z_ = T(0);
   T abad_sign_ = T(1);
   T lateral_[2] = {T(0), T(0)};  ///< y of the upper and lower COMs in the ab/ad frame
+  T inverse_smoothing_ = T(10);  ///< 1 / friction_smoothing_radps
   bool configured_ = false;
 };
 

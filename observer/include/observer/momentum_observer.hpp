@@ -183,7 +183,7 @@ template <typename Model> class MomentumObserver {
     } else if (!seeded_) {
       // First good sample after start-up or a fault: keep r, take p and u as
       // the new start of the integration.
-      p_hat_ = p - r_.cwiseQuotient(gain_);
+      p_hat_ = p - r_.cwiseProduct(inverse_gain_);
     } else {
       integrate(p, tau_m, u_state);
     }
@@ -196,8 +196,12 @@ template <typename Model> class MomentumObserver {
 
   /// The estimate of tau_ext, N m, per joint.
   const Vector& residual() const { return r_; }
-  /// Generalised momentum estimate p_hat.
-  const Vector& momentum_estimate() const { return p_hat_; }
+  /// Generalised momentum estimate p_hat (only the Euler form keeps it as
+  /// state; the others carry r and recover p_hat = p - r / K_O on request).
+  Vector momentum_estimate() const {
+    if (cfg_.discretisation == Discretisation::kEulerReference) return p_hat_;
+    return p_prev_ - r_.cwiseProduct(inverse_gain_);
+  }
   uint8_t last_fault() const { return fault_; }
   bool in_reset_window() const { return reset_ticks_left_ > 0; }
   int32_t reset_window_ticks() const { return reset_window_ticks_; }
@@ -209,11 +213,23 @@ template <typename Model> class MomentumObserver {
       const T k = cfg.gain_per_s[i];
       const T kt = k * cfg.period_s;
       gain_(i) = k;
+      inverse_gain_(i) = T(1) / k;
       exp_decay_(i) = exp_neg_unit(kt);
       tustin_pole_(i) = (T(1) - T(0.5) * kt) / (T(1) + T(0.5) * kt);
       tustin_input_(i) = k / (T(1) + T(0.5) * kt);
     }
     inv_period_ = T(1) / cfg.period_s;
+    // Input bounds, formed once so each step only compares.
+    const auto& params = model_->params();
+    for (int i = 0; i < kDof; ++i) {
+      const auto& j = params.joints[i];
+      q_low_(i) = j.q_min_rad - cfg.position_margin_rad;
+      q_high_(i) = j.q_max_rad + cfg.position_margin_rad;
+      qd_bound_(i) = cfg.velocity_bound_factor * j.qd_max_radps;
+      tau_bound_(i) = cfg.torque_bound_factor * j.tau_max_Nm;
+    }
+    period_low_ = T(0.9) * cfg.period_s;
+    period_high_ = T(1.1) * cfg.period_s;
     reset_window_ticks_ = static_cast<int32_t>(cfg.reset_window_s * inv_period_ + T(0.5));
     configured_ = true;
   }
@@ -221,17 +237,12 @@ template <typename Model> class MomentumObserver {
   uint8_t validate(const Vector& q, const Vector& qd, const Vector& tau, T elapsed_s) const {
     if (!configured_) return kObserverFaultNotConfigured;
     uint8_t f = kObserverFaultNone;
-    const auto& params = model_->params();
     for (int i = 0; i < kDof; ++i) {
-      const auto& j = params.joints[i];
-      if (!in_range(q(i), j.q_min_rad - cfg_.position_margin_rad, j.q_max_rad + cfg_.position_margin_rad))
-        f |= kObserverFaultPosition;
-      const T qd_bound = cfg_.velocity_bound_factor * j.qd_max_radps;
-      if (!in_range(qd(i), -qd_bound, qd_bound)) f |= kObserverFaultVelocity;
-      const T tau_bound = cfg_.torque_bound_factor * j.tau_max_Nm;
-      if (!in_range(tau(i), -tau_bound, tau_bound)) f |= kObserverFaultTorque;
+      if (!in_range(q(i), q_low_(i), q_high_(i))) f |= kObserverFaultPosition;
+      if (!in_range(qd(i), -qd_bound_(i), qd_bound_(i))) f |= kObserverFaultVelocity;
+      if (!in_range(tau(i), -tau_bound_(i), tau_bound_(i))) f |= kObserverFaultTorque;
     }
-    if (!in_range(elapsed_s, T(0.9) * cfg_.period_s, T(1.1) * cfg_.period_s)) f |= kObserverFaultPeriod;
+    if (!in_range(elapsed_s, period_low_, period_high_)) f |= kObserverFaultPeriod;
     return f;
   }
 
@@ -258,14 +269,12 @@ template <typename Model> class MomentumObserver {
       case Discretisation::kTrapezoidal: {
         const Vector drive = (p - p_prev_) - period * mean_drive(tau_m, u_state);  // dp - T u_bar
         r_ = tustin_pole_.cwiseProduct(r_) + tustin_input_.cwiseProduct(drive);
-        p_hat_ = p - r_.cwiseQuotient(gain_);
         break;
       }
       case Discretisation::kExponential: {
         const Vector w = (p - p_prev_) * inv_period_ - mean_drive(tau_m, u_state);
         const Vector one = Vector::Constant(T(1));
         r_ = exp_decay_.cwiseProduct(r_) + (one - exp_decay_).cwiseProduct(w);
-        p_hat_ = p - r_.cwiseQuotient(gain_);
         break;
       }
       case Discretisation::kEulerReference: {
@@ -284,6 +293,13 @@ template <typename Model> class MomentumObserver {
   bool has_pending_ = false;
   bool configured_ = false;
   Vector gain_ = Vector::Constant(T(25));
+  Vector inverse_gain_ = Vector::Constant(T(0.04));
+  Vector q_low_ = Vector::Zero();
+  Vector q_high_ = Vector::Zero();
+  Vector qd_bound_ = Vector::Zero();
+  Vector tau_bound_ = Vector::Zero();
+  T period_low_ = T(0);
+  T period_high_ = T(0);
   Vector exp_decay_ = Vector::Zero();
   Vector tustin_pole_ = Vector::Zero();
   Vector tustin_input_ = Vector::Zero();
