@@ -61,22 +61,34 @@ template <typename T> struct SinCos {
 
 namespace detail {
 
-// Taylor coefficients 1/n!, with alternating sign, evaluated by Horner's rule
-// in r^2. Computed in double at compile time and rounded once to T.
+// Taylor coefficients (-1)^n / (2n+1)! and (-1)^n / (2n)!, computed in double
+// at compile time and rounded once to T. They live in constexpr tables so no
+// call ever recomputes a factorial or divides.
 constexpr double inverse_factorial(int n) {
   double f = 1.0;
   for (int i = 2; i <= n; ++i) f *= static_cast<double>(i);
   return 1.0 / f;
 }
 
+template <typename T, int Terms> struct TaylorTable {
+  T sin[Terms];  ///< sin[n] multiplies r^(2n+1)
+  T cos[Terms + 1];  ///< cos[n] multiplies r^(2n)
+  constexpr TaylorTable() : sin(), cos() {
+    for (int n = 0; n < Terms; ++n) sin[n] = static_cast<T>(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n + 1));
+    for (int n = 0; n <= Terms; ++n) cos[n] = static_cast<T>(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n));
+  }
+};
+
+template <typename T, int Terms> struct Taylor {
+  static constexpr TaylorTable<T, Terms> table{};
+};
+
+// Horner's rule in r^2.
 template <typename T, int Terms>
 constexpr T sin_poly(T r) {
   const T r2 = r * r;
   T acc = T(0);
-  for (int n = Terms - 1; n >= 1; --n) {
-    const T c = static_cast<T>(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n + 1));
-    acc = (acc + c) * r2;
-  }
+  for (int n = Terms - 1; n >= 1; --n) acc = (acc + Taylor<T, Terms>::table.sin[n]) * r2;
   return r + r * acc;
 }
 
@@ -84,10 +96,7 @@ template <typename T, int Terms>
 constexpr T cos_poly(T r) {
   const T r2 = r * r;
   T acc = T(0);
-  for (int n = Terms; n >= 1; --n) {
-    const T c = static_cast<T>(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n));
-    acc = (acc + c) * r2;
-  }
+  for (int n = Terms; n >= 1; --n) acc = (acc + Taylor<T, Terms>::table.cos[n]) * r2;
   return T(1) + acc;
 }
 

@@ -1,0 +1,12 @@
+# sim_plant: the host simulator's walking plant (body + four planar legs +
+# ground contact), the gait scheduler, the nominal Quad-SDK-style controller
+# and the fixed-tick Simulation that steps them. Host-only code.
+add_library(sim_plant STATIC
+  src/plant.cpp
+  src/leg_ik.cpp
+  src/gait.cpp
+  src/nominal_controller.cpp
+  src/simulation.cpp)
+target_include_directories(sim_plant PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(sim_plant PUBLIC leg_model Eigen3::Eigen)
+untangle_host_flags(sim_plant)

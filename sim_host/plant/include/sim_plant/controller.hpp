@@ -1,0 +1,149 @@
+// The controller seam and the nominal ("default" strategy) Quad-SDK-style
+// walking controller.
+//
+// The seam: a controller sees only a ControllerInput (measured joint state,
+// measured joint torque, the gait phase, the body estimate) and returns a
+// ControllerOutput (per-joint impedance commands and the torque they give).
+// Sensors, the observer and the reaction strategies plug in here without
+// touching the plant: a sensor layer fills ControllerInput from the plant, a
+// strategy replaces or wraps NominalController.
+//
+// NominalController (Quad-SDK "default", DESIGN.md section 2), every control tick:
+//   Body force law (what the stance feet must put on the robot, m = 13.3 kg):
+//     f_z = m (g + kp_z (h_ref - z) - kd_z vz),  f_x = m (a_ref + k_v (v_ref - vx)),
+//     v_ref ramps from 0 to the gait speed at 1 m/s^2 (a_ref its slope),
+//     shared equally by the legs the schedule has in stance, each foot's
+//     |f_x| capped at 0.5 f_z (planned friction below the ground's 0.7).
+//     So the torso moves forward only through what the stance feet push.
+//   Stance leg: q_des = IK(toe where it is along the ground, on the ground, torso at
+//     (x measured, h_ref)); qd_des = J^-1 (-v_ref, 0); tau_ff = G(q) - J^T f
+//     - friction_model(qd_des) (the last cancels the joint friction that
+//     would otherwise drag the torso: 0.05 m/s of speed error without it).
+//   Swing leg: toe from its lift-off point to the Raibert foothold (hip x at
+//     mid-stance of the coming stance, predicted from the measured speed and
+//     re-planned every tick), x by one rest-to-rest Hermite, z by two to the
+//     apex; q_des = IK, qd_des = J^-1 v, qdd_des = J^-1 (a - Jdot qd), tau_ff =
+//     M qdd_des + C qd + G (inverse dynamics of the fixed-base leg).
+//   Joint law kp (q_des - q) + kd (qd_des - qd) + tau_ff, kp 10, kd 1 in both,
+//   saturated at tau_max. An IK failure holds the last valid q_des and is
+//   reported in LegCommand::ik.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "sim_plant/gait.hpp"
+#include "sim_plant/leg_ik.hpp"
+#include "sim_plant/plant.hpp"
+
+namespace untangle {
+namespace sim {
+
+/// What the board measures on one leg.
+struct LegMeasurement {
+  Vec2d q = Vec2d::Zero();     ///< joint angles, rad (URDF convention)
+  Vec2d qd = Vec2d::Zero();    ///< joint speeds, rad/s
+  Vec2d tau = Vec2d::Zero();   ///< joint torque from the motor current, N m
+};
+
+/// The torso state the planner knows (MOCAP / state estimate on hardware;
+/// the true state for now).
+struct BodyEstimate {
+  Vec2d position_m = Vec2d::Zero();    ///< (x, z), z above the ground
+  Vec2d velocity_mps = Vec2d::Zero();
+};
+
+struct ControllerInput {
+  int64_t tick = 0;
+  double control_period_s = 1e-3;
+  std::array<LegMeasurement, kLegCount> legs{};
+  std::array<GaitPhase, kLegCount> gait{};
+  BodyEstimate body{};
+};
+
+/// One joint's impedance command: tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff.
+struct JointCommand {
+  double q_des_rad = 0.0;
+  double qd_des_radps = 0.0;
+  double kp_Nmprad = 0.0;
+  double kd_Nmsprad = 0.0;
+  double tau_ff_Nm = 0.0;
+};
+
+struct LegCommand {
+  std::array<JointCommand, kLegJoints> joints{};
+  Vec2d tau_Nm = Vec2d::Zero();  ///< the joint law evaluated and saturated at the torque limits
+  bool stance = true;
+  IkStatus ik = IkStatus::kOk;   ///< kOk, or why the last IK failed (the previous target is held)
+  Vec2d foot_target_m = Vec2d::Zero();  ///< world (x, z) of the toe-centre target
+};
+
+struct ControllerOutput {
+  std::array<LegCommand, kLegCount> legs{};
+};
+
+/// The joint law, saturated at +-tau_max.
+Vec2d joint_law(const std::array<JointCommand, kLegJoints>& cmd, const LegMeasurement& m, const Leg& leg);
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual ControllerOutput compute(const ControllerInput& in) = 0;
+};
+
+/// What the controller knows of the robot (here: the true model).
+struct RobotModel {
+  std::array<Leg, kLegCount> legs{};
+  double total_mass_kg = 0.0;
+  double gravity_mps2 = 9.81;
+  double ground_height_m = 0.0;
+};
+RobotModel robot_model_of(const Plant& plant);
+
+struct NominalControllerConfig {
+  GaitParams gait{};
+  double kp_swing_Nmprad = 10.0;
+  double kd_swing_Nmsprad = 1.0;
+  double kp_stance_Nmprad = 10.0;
+  double kd_stance_Nmsprad = 1.0;
+  /// Body velocity law: f_x = m_total (a_ref + k_v (v_ref - v)).
+  double velocity_gain_per_s = 4.0;
+  /// Body height law: f_z = m_total (g + kp (h_ref - z) - kd vz).
+  double height_kp_per_s2 = 100.0;
+  double height_kd_per_s = 20.0;
+  /// The controller keeps each foot's |f_x| below this times f_z (below the
+  /// ground's true friction, so planned forces do not slip).
+  double planned_friction_coefficient = 0.5;
+  /// Stance feed-forward cancels the model's joint friction at the planned joint speed.
+  bool stance_friction_compensation = true;
+  /// The speed command ramps from 0 at this acceleration (start-up).
+  double start_acceleration_mps2 = 1.0;
+};
+
+class NominalController : public Controller {
+ public:
+  NominalController(const NominalControllerConfig& config, const RobotModel& model);
+  ControllerOutput compute(const ControllerInput& in) override;
+
+  /// The ramped speed and acceleration reference at a tick.
+  void speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const;
+  const NominalControllerConfig& config() const { return config_; }
+
+ private:
+  struct LegMemory {
+    bool initialised = false;
+    bool was_stance = true;
+    Vec2d liftoff_m = Vec2d::Zero();    ///< world toe position at lift-off
+    Vec2d touchdown_m = Vec2d::Zero();  ///< world toe position at touchdown
+    Vec2d q_des = Vec2d::Zero();        ///< last valid IK result
+  };
+  void stance_leg(int i, const ControllerInput& in, const Vec2d& leg_force, double v_ref, LegCommand& out);
+  void swing_leg(int i, const ControllerInput& in, LegCommand& out);
+
+  NominalControllerConfig config_;
+  RobotModel model_;
+  std::array<LegMemory, kLegCount> memory_{};
+};
+
+}  // namespace sim
+}  // namespace untangle

@@ -1,0 +1,223 @@
+// The walking plant of the host simulator: a Spirit-40 in the sagittal plane.
+//
+// Bodies and masses
+//   - The torso is a point mass in x and z; its pitch is held level (the
+//     paper's assumption). The moments the feet put on it are taken up by that
+//     (ideal, workless) pitch constraint, so they do not appear below.
+//   - Rigid with the torso ("body mass", moves with r = (x, z)): the torso
+//     7.388 kg plus the four hip pods 4 x 0.575 kg (the planar leg has no
+//     ab/ad joint, so the pod, whose COM sits at the ab/ad joint, is fixed to
+//     the torso) = 9.688 kg. The motor rotors' mass is part of these.
+//   - Each leg: the planar PlanarLeg<double> of leg_model, upper link 0.792 kg
+//     and lower link + toe 0.111 kg, with reflected rotor inertia on M's
+//     diagonal. 4 x 0.903 = 3.612 kg. Total robot 13.300 kg.
+//
+// Leg-body coupling (exact, no pseudo-force approximation)
+//   Generalised coordinates (r, q_1..q_4), r the torso position in the world,
+//   q_i leg i's joint angles. A link COM is at r + p_l(q_i), its velocity
+//   rd + J_l qd_i, so the kinetic energy is
+//     T = 1/2 m_tot |rd|^2 + sum_i rd^T A_i qd_i + sum_i 1/2 qd_i^T M_i qd_i,
+//     A_i = sum_{l in leg i} m_l J_l  (2x2),
+//   (rotational kinetic energy does not depend on rd: pitch is fixed) and the
+//   potential V = -m_tot g.r + sum_i V_i(q_i). Lagrange's equations give
+//     leg i:  M_i qdd_i + C_i qd_i + G_i + A_i^T rdd = tau_m + tau_f + J_foot^T F_i
+//     body:   m_tot rdd + sum_i (A_i qdd_i + h_i) = m_tot g + sum_i F_i,
+//             h_i = sum_l m_l (Jdot_l qd_i)  (the links' centripetal terms)
+//   (the rd-dependent terms of the leg equation cancel exactly). The leg
+//   equation's A_i^T rdd = sum_l J_l^T (m_l rdd) is the pseudo-force -m_l a_body
+//   on each link; the body equation is Newton for the whole robot: the
+//   external forces (gravity, ground) equal the rate of change of the total
+//   momentum m_tot rd + sum A_i qd_i. The two are solved together, exactly, by
+//   eliminating qdd_i (Schur complement, one 2x2 solve for rdd, then one 2x2
+//   solve per leg).
+//
+// Integrator: semi-implicit (symplectic) Euler at a fixed step (0.1 ms
+//   default): velocities from the accelerations at the start of the step, then
+//   positions from the new velocities. It is first order but symplectic, so
+//   with no dissipation the energy error stays bounded (it does not drift),
+//   which RK4 does not guarantee; with stiff contact springs it is stable for
+//   omega * dt < 2 (here omega * dt is about 0.03). One force evaluation per
+//   step, so it is four times cheaper than RK4, and the contact/friction state
+//   updates once per step (RK4's sub-stages would see a hybrid switch mid-step).
+//
+// Ground contact (toe sphere, radius from the leg params, 0.02 m)
+//   Normal: spring-damper on the penetration d = r_toe - (z_toe - z_ground),
+//     N = max(0, k_n d + c_n dd) (no pulling).
+//   Tangential: a stiff spring-damper to an anchor point laid down at
+//     touchdown, capped by mu N; when capped the anchor is dragged with the
+//     foot (it slips). So a loaded foot sticks (creeps < 1 mm) and an overloaded
+//     one slips, with Coulomb's law as the cap.
+//
+// Motor: the commanded torque is limited by a torque-speed envelope (full
+//   torque up to a corner speed, then falling linearly to zero at the speed
+//   limit, in the motoring direction; braking torque is never limited), so the
+//   motors cannot drive a joint above its speed limit. The plant's velocity is
+//   not clamped (that would break the momentum balance): external forces can
+//   in principle push a joint beyond the limit, as on the real robot.
+// Joint friction: the true Coulomb + viscous friction, with the model's
+//   smoothed sign (smoothing 0.1 rad/s) so that the explicit integrator does
+//   not chatter around zero speed.
+// Joint end stops: a stiff rotational spring-damper outside the URDF limits.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "leg_model/planar_leg.hpp"
+#include "leg_model/spirit40_params.hpp"
+
+namespace untangle {
+namespace sim {
+
+constexpr int kLegCount = 4;
+constexpr int kLegJoints = 2;  // hip, knee
+
+using Vec2d = Eigen::Vector2d;
+using Mat2d = Eigen::Matrix2d;
+using Leg = PlanarLeg<double>;
+
+/// Legs in Spirit order; index = the Corner value.
+constexpr Corner kCorners[kLegCount] = {Corner::kFrontLeft, Corner::kBackLeft, Corner::kFrontRight,
+                                        Corner::kBackRight};
+const char* leg_name(int leg);
+
+/// Spirit-40 masses not in the planar leg model (DESIGN.md section 2).
+constexpr double kSpiritTorsoMass_kg = 7.388;
+constexpr double kSpiritHipPodMass_kg = 0.575;
+
+struct ContactParams {
+  double normal_stiffness_Npm = 2.0e4;      ///< 3 mm sag per foot standing on four feet
+  double normal_damping_Nspm = 300.0;       ///< about critical for the ~1 kg the foot carries with it
+  double tangential_stiffness_Npm = 2.0e4;
+  double tangential_damping_Nspm = 300.0;
+  double friction_coefficient = 0.7;        ///< assumed (indoor floor)
+  double ground_height_m = 0.0;
+};
+
+struct MotorEnvelope {
+  bool enabled = true;
+  /// Fraction of the speed limit up to which the full torque is available
+  /// (assumed; a current-limited region, then the voltage-limited line).
+  double corner_speed_fraction = 0.5;
+};
+
+struct EndStopParams {
+  bool enabled = true;
+  double stiffness_Nmprad = 300.0;
+  double damping_Nmsprad = 3.0;
+};
+
+struct PlantConfig {
+  double step_s = 1.0e-4;         ///< fixed integration step
+  double gravity_mps2 = 9.81;     ///< magnitude, along -z
+  bool body_fixed = false;        ///< torso held in place (legs-in-the-air rigs)
+  bool ground_contact = true;
+  bool joint_friction = true;
+  ContactParams contact{};
+  MotorEnvelope motor{};
+  EndStopParams end_stops{};
+};
+
+/// One foot's contact state.
+struct FootContact {
+  bool active = false;      ///< toe touches the ground this step
+  bool slipping = false;    ///< the tangential force is at the friction cap
+  double anchor_x_m = 0.0;  ///< tangential spring anchor (world x)
+  Vec2d force_N = Vec2d::Zero();  ///< ground force on the foot (world x, z)
+  double penetration_m = 0.0;
+  double slip_m = 0.0;      ///< anchor travel since this contact began (how far it slid)
+};
+
+struct LegJointState {
+  Vec2d q = Vec2d::Zero();
+  Vec2d qd = Vec2d::Zero();
+};
+
+class Plant {
+ public:
+  explicit Plant(const PlantConfig& config);
+
+  const PlantConfig& config() const { return config_; }
+  const Leg& leg(int i) const { return legs_[static_cast<size_t>(i)]; }
+  double total_mass_kg() const { return total_mass_kg_; }
+  double body_mass_kg() const { return body_mass_kg_; }
+  double leg_mass_kg(int i) const;
+  Vec2d hip_offset_m(int i) const;  ///< hip joint relative to the torso centre
+
+  // ---- state
+  void set_body(const Vec2d& position_m, const Vec2d& velocity_mps);
+  void set_leg(int i, const Vec2d& q, const Vec2d& qd);
+  const Vec2d& body_position() const { return body_pos_; }
+  const Vec2d& body_velocity() const { return body_vel_; }
+  const Vec2d& body_acceleration() const { return body_acc_; }
+  const LegJointState& leg_state(int i) const { return joints_[static_cast<size_t>(i)]; }
+  const FootContact& contact(int i) const { return contact_[static_cast<size_t>(i)]; }
+  /// Motor torque actually applied in the last step (after the envelope).
+  const Vec2d& applied_torque(int i) const { return applied_[static_cast<size_t>(i)]; }
+  /// External torque on leg i from the ground in the last step (J^T F).
+  const Vec2d& ground_torque(int i) const { return ground_tau_[static_cast<size_t>(i)]; }
+  int64_t steps() const { return steps_; }
+
+  Vec2d foot_world(int i) const;
+  Vec2d foot_world_velocity(int i) const;
+
+  /// One integration step with these motor torque commands (held over the step).
+  void step(const std::array<Vec2d, kLegCount>& tau_command_Nm);
+
+  // ---- invariants, for tests
+  double kinetic_energy_J() const;
+  double potential_energy_J() const;
+  Vec2d total_momentum_Nspm() const;  ///< m_tot rd + sum A_i qd_i
+
+  /// Motor torque the envelope lets through for `command` at joint speed qd.
+  double motor_torque(int i, int joint, double command_Nm, double qd_radps) const;
+
+ private:
+  struct LegTerms;
+  void leg_terms(int i, LegTerms& t) const;
+  Vec2d contact_force(int i, const Vec2d& foot, const Vec2d& velocity, FootContact& c) const;
+
+  PlantConfig config_;
+  std::array<Leg, kLegCount> legs_{};
+  double body_mass_kg_ = 0.0;
+  double total_mass_kg_ = 0.0;
+  Vec2d gravity_ = Vec2d::Zero();
+  Vec2d body_pos_ = Vec2d::Zero();
+  Vec2d body_vel_ = Vec2d::Zero();
+  Vec2d body_acc_ = Vec2d::Zero();
+  std::array<LegJointState, kLegCount> joints_{};
+  std::array<FootContact, kLegCount> contact_{};
+  std::array<Vec2d, kLegCount> applied_{};
+  std::array<Vec2d, kLegCount> ground_tau_{};
+  int64_t steps_ = 0;
+};
+
+/// One leg's link rotations at one q, evaluated once and reused for every
+/// point, Jacobian and centripetal term the plant needs in a step (the leg
+/// model re-evaluates sin/cos on every call, which made up 85 % of a step).
+/// Same arithmetic as leg_model's SagittalGeometry::point(), so the results
+/// are bit-identical to PlanarLeg::point_position / point_jacobian.
+struct LegKinematics {
+  LegKinematics(const Leg& leg, const Vec2d& q);
+  Vec2d point(int link, const Vec3<double>& offset) const;      ///< in the torso frame
+  Mat2d jacobian(int link, const Vec3<double>& offset) const;   ///< d point / dq
+  /// Jdot qd of that point: -(p - hip) w_u^2 on the upper link, -(knee - hip) w_u^2 - (p - knee) w_l^2 on the lower.
+  Vec2d centripetal(int link, const Vec3<double>& offset, const Vec2d& qd) const;
+
+  Vec2d hip;           ///< hip joint in the torso frame
+  Vec2d knee_rel;      ///< knee - hip
+  SinCos<double> upper;
+  SinCos<double> lower;
+  double hip_sign;
+  double knee_sign;
+};
+
+/// The centripetal (Jdot qd) accelerations of a point fixed in a link of the
+/// planar chain, relative to the hip: for the upper link -a w_u^2, for the
+/// lower -(knee) w_u^2 - (point - knee) w_l^2, w the links' angular rates.
+Vec2d centripetal_acceleration(const Leg& leg, const Vec2d& q, const Vec2d& qd, int link, const Vec3<double>& offset);
+
+}  // namespace sim
+}  // namespace untangle

@@ -1,0 +1,108 @@
+// Fixed-tick closed loop: plant + gait scheduler + controller.
+//
+// Time is an integer control tick (1 ms default); each tick the controller
+// runs once on the state at that tick and its torques are held over the
+// plant's substeps (0.1 ms default: 10 per tick). Nothing is accumulated in
+// floating-point seconds, so a run is exactly repeatable.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "sim_plant/controller.hpp"
+#include "sim_plant/gait.hpp"
+#include "sim_plant/plant.hpp"
+
+namespace untangle {
+namespace sim {
+
+/// A configuration the simulator refuses (gait infeasible, steps not whole, ...).
+class ConfigError : public std::invalid_argument {
+ public:
+  ConfigError(GaitStatus status, const std::string& what) : std::invalid_argument(what), status_(status) {}
+  GaitStatus status() const { return status_; }
+
+ private:
+  GaitStatus status_;
+};
+
+struct SimulationConfig {
+  PlantConfig plant{};
+  NominalControllerConfig controller{};
+  double control_period_s = 1e-3;  ///< must be a whole number of plant steps
+};
+
+struct LegTickState {
+  Vec2d q = Vec2d::Zero();
+  Vec2d qd = Vec2d::Zero();
+  Vec2d tau_command_Nm = Vec2d::Zero();  ///< the controller's (saturated) command over the last tick
+  Vec2d tau_applied_Nm = Vec2d::Zero();  ///< after the motor envelope, at the last plant step
+  Vec2d contact_force_N = Vec2d::Zero(); ///< ground force on the toe (world x, z)
+  bool in_contact = false;
+  bool slipping = false;
+  double slip_m = 0.0;                   ///< slide of the toe since this contact began
+  bool stance = true;                    ///< the gait's plan at the last tick
+  double phase = 0.0;
+  IkStatus ik = IkStatus::kOk;
+};
+
+struct TickState {
+  int64_t tick = 0;
+  double time_s = 0.0;                   ///< tick * control period (computed, not accumulated)
+  Vec2d body_position_m = Vec2d::Zero();
+  Vec2d body_velocity_mps = Vec2d::Zero();
+  std::array<LegTickState, kLegCount> legs{};
+  /// Electrical power over the last tick, averaged over its plant steps: per
+  /// joint, mechanical tau qd plus copper loss (tau / kt)^2 R, each joint's sum
+  /// clamped at 0 (no regeneration credit: a joint that brakes draws nothing
+  /// but gives nothing back to the battery either), summed over the 8 joints.
+  double electrical_power_W = 0.0;
+};
+
+class Simulation {
+ public:
+  /// Validates the gait and the steps (throws ConfigError with a status) and
+  /// puts the robot standing on four feet under the hips at the gait's body height.
+  explicit Simulation(const SimulationConfig& config);
+  /// Same, with a custom controller (a reaction strategy, a test rig).
+  Simulation(const SimulationConfig& config, std::unique_ptr<Controller> controller);
+
+  /// One control tick.
+  void step();
+  void run_ticks(int64_t ticks) {
+    for (int64_t k = 0; k < ticks; ++k) step();
+  }
+
+  const TickState& state() const { return state_; }
+  const Plant& plant() const { return plant_; }
+  Plant& plant() { return plant_; }
+  const GaitScheduler& gait() const { return gait_; }
+  int64_t tick() const { return tick_; }
+  int64_t plant_steps_per_tick() const { return substeps_; }
+  double control_period_s() const { return config_.control_period_s; }
+  const ControllerOutput& last_output() const { return last_output_; }
+  ControllerInput controller_input() const;
+
+ private:
+  void stand_up();
+  void record(double energy_J);
+
+  SimulationConfig config_;
+  Plant plant_;
+  GaitScheduler gait_;
+  std::unique_ptr<Controller> controller_;
+  int64_t substeps_ = 10;
+  int64_t tick_ = 0;
+  ControllerOutput last_output_{};
+  TickState state_{};
+};
+
+/// Validates a simulation config: the gait against the control period and the
+/// plant step against the control period. Throws ConfigError.
+void validate_simulation_config(const SimulationConfig& config);
+
+}  // namespace sim
+}  // namespace untangle

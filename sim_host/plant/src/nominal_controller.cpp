@@ -1,0 +1,199 @@
+#include "sim_plant/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/LU>
+
+namespace untangle {
+namespace sim {
+
+Vec2d joint_law(const std::array<JointCommand, kLegJoints>& cmd, const LegMeasurement& m, const Leg& leg) {
+  Vec2d tau;
+  for (int j = 0; j < kLegJoints; ++j) {
+    const JointCommand& c = cmd[static_cast<size_t>(j)];
+    const double t = c.kp_Nmprad * (c.q_des_rad - m.q(j)) + c.kd_Nmsprad * (c.qd_des_radps - m.qd(j)) + c.tau_ff_Nm;
+    const double limit = leg.params().joints[j].tau_max_Nm;
+    tau(j) = std::clamp(t, -limit, limit);
+  }
+  return tau;
+}
+
+RobotModel robot_model_of(const Plant& plant) {
+  RobotModel m;
+  for (int i = 0; i < kLegCount; ++i) m.legs[static_cast<size_t>(i)] = plant.leg(i);
+  m.total_mass_kg = plant.total_mass_kg();
+  m.gravity_mps2 = plant.config().gravity_mps2;
+  m.ground_height_m = plant.config().contact.ground_height_m;
+  return m;
+}
+
+NominalController::NominalController(const NominalControllerConfig& config, const RobotModel& model)
+    : config_(config), model_(model) {}
+
+void NominalController::speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const {
+  const double target = config_.gait.stand_still ? 0.0 : config_.gait.speed_mps;
+  const double accel = config_.start_acceleration_mps2;
+  const double ramp = accel * static_cast<double>(tick) * dt;
+  if (ramp < std::fabs(target)) {
+    v_ref = std::copysign(ramp, target);
+    a_ref = std::copysign(accel, target);
+  } else {
+    v_ref = target;
+    a_ref = 0.0;
+  }
+}
+
+ControllerOutput NominalController::compute(const ControllerInput& in) {
+  const double dt = in.control_period_s;
+  double v_ref = 0.0;
+  double a_ref = 0.0;
+  speed_reference(in.tick, dt, v_ref, a_ref);
+
+  // Body force the stance feet must put on the robot: weight, a PD on height,
+  // and the velocity law. Shared equally by the legs the schedule has in stance.
+  const BodyEstimate& b = in.body;
+  const double m = model_.total_mass_kg;
+  const double z_ref = model_.ground_height_m + config_.gait.body_height_m;
+  const double f_z = m * (model_.gravity_mps2 + config_.height_kp_per_s2 * (z_ref - b.position_m.y()) -
+                          config_.height_kd_per_s * b.velocity_mps.y());
+  const double f_x = m * (a_ref + config_.velocity_gain_per_s * (v_ref - b.velocity_mps.x()));
+  int stance_count = 0;
+  for (const GaitPhase& g : in.gait) stance_count += g.stance ? 1 : 0;
+  Vec2d leg_force = Vec2d::Zero();
+  if (stance_count > 0) {
+    const double fz = std::max(0.0, f_z / stance_count);
+    const double cap = config_.planned_friction_coefficient * fz;
+    leg_force = Vec2d(std::clamp(f_x / stance_count, -cap, cap), fz);
+  }
+
+  ControllerOutput out;
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    LegCommand& cmd = out.legs[k];
+    LegMemory& mem = memory_[k];
+    const Leg& leg = model_.legs[k];
+    if (!mem.initialised) {
+      mem.q_des = in.legs[k].q;
+      mem.touchdown_m = b.position_m + leg.foot_position(in.legs[k].q);
+      mem.liftoff_m = mem.touchdown_m;
+      mem.was_stance = in.gait[k].stance;
+      mem.initialised = true;
+    }
+    if (in.gait[k].stance) {
+      stance_leg(i, in, leg_force, v_ref, cmd);
+    } else {
+      swing_leg(i, in, cmd);
+    }
+    cmd.stance = in.gait[k].stance;
+    mem.was_stance = in.gait[k].stance;
+    cmd.tau_Nm = joint_law(cmd.joints, in.legs[k], leg);
+  }
+  return out;
+}
+
+void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d& leg_force, double v_ref,
+                                   LegCommand& out) {
+  const size_t k = static_cast<size_t>(i);
+  const Leg& leg = model_.legs[k];
+  LegMemory& mem = memory_[k];
+  const LegMeasurement& meas = in.legs[k];
+  const BodyEstimate& b = in.body;
+  // Remember where the stance began (for logs and strategies).
+  const Vec2d foot_world = b.position_m + leg.foot_position(meas.q);
+  if (!mem.was_stance) mem.touchdown_m = foot_world;
+
+  // Target: the toe where it is now (along the ground), on the ground, with
+  // the torso at the commanded height, moving back relative to the torso at
+  // the reference speed. Taking x from the measured toe, not from a stored
+  // touchdown point, means the stance PD never fights the ground: a stored
+  // point that the toe did not land on (late touchdown, a slip) would make
+  // the joints push the toe toward it and the ground push the torso the
+  // other way, with nothing in the velocity-only law to stop the drift.
+  const double toe_z = model_.ground_height_m + leg.params().foot_radius_m;
+  const Vec2d target_world(foot_world.x(), toe_z);
+  const Vec2d body_ref(b.position_m.x(), model_.ground_height_m + config_.gait.body_height_m);
+  out.foot_target_m = target_world;
+  const IkResult ik = leg_inverse_kinematics(leg, target_world - body_ref);
+  out.ik = ik.status;
+  if (ik.status == IkStatus::kOk) mem.q_des = ik.q;
+  Vec2d qd_des = Vec2d::Zero();
+  if (foot_velocity_to_joint(leg, mem.q_des, Vec2d(-v_ref, 0.0), qd_des) != IkStatus::kOk) qd_des.setZero();
+
+  // Feed-forward: the joint torques that make the ground push on the foot
+  // with leg_force in statics, G(q) - J^T f (G is the leg's own weight, which
+  // the stance legs carry too: f includes it through m_total).
+  Leg::Dynamics dyn;
+  leg.dynamics(meas.q, meas.qd, dyn);
+  Vec2d ff = dyn.gravity - leg.foot_jacobian(meas.q).transpose() * leg_force;
+  // The stance joints turn at the body speed; their friction would act as a
+  // drag on the body (about 1.6 N, 0.05 m/s of speed error through the
+  // velocity law). Cancel the identified friction at the planned joint speed
+  // (qd_des, smooth: the measured speed would chatter the Coulomb term).
+  if (config_.stance_friction_compensation) ff -= leg.friction(qd_des);
+  for (int j = 0; j < kLegJoints; ++j) {
+    JointCommand& c = out.joints[static_cast<size_t>(j)];
+    c.q_des_rad = mem.q_des(j);
+    c.qd_des_radps = qd_des(j);
+    c.kp_Nmprad = config_.kp_stance_Nmprad;
+    c.kd_Nmsprad = config_.kd_stance_Nmsprad;
+    c.tau_ff_Nm = ff(j);
+  }
+}
+
+void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& out) {
+  const size_t k = static_cast<size_t>(i);
+  const Leg& leg = model_.legs[k];
+  LegMemory& mem = memory_[k];
+  const LegMeasurement& meas = in.legs[k];
+  const BodyEstimate& b = in.body;
+  const GaitPhase& g = in.gait[k];
+  const double dt = in.control_period_s;
+  // Swing starts at the planned lift-off, from wherever the toe is.
+  if (mem.was_stance) mem.liftoff_m = b.position_m + leg.foot_position(meas.q);
+
+  // Foothold (Raibert): under the hip at mid-stance of the coming stance,
+  // predicted from the current torso speed; re-planned every tick.
+  const double swing_s = static_cast<double>(g.mode_ticks) * dt;
+  const double stance_s = config_.gait.duty * config_.gait.period_s;
+  const double remaining_s = static_cast<double>(g.mode_ticks - g.ticks_into_mode) * dt;
+  const double hip_x = b.position_m.x() + leg.params().joints[0].origin_m.x();
+  const double foothold_x = hip_x + b.velocity_mps.x() * (remaining_s + 0.5 * stance_s);
+
+  const double toe_z = model_.ground_height_m + leg.params().foot_radius_m;
+  const SwingSample s = swing_foot(mem.liftoff_m.x(), foothold_x, mem.liftoff_m.y(), toe_z + config_.gait.ground_clearance_m,
+                                   toe_z, g.progress, swing_s);
+  const Vec2d p_world(s.x.p, s.z.p);
+  out.foot_target_m = p_world;
+  // Relative to the torso (its acceleration is not known to the planner; taken as zero).
+  const Vec2d p_rel = p_world - b.position_m;
+  const Vec2d v_rel = Vec2d(s.x.v, s.z.v) - b.velocity_mps;
+  const Vec2d a_rel(s.x.a, s.z.a);
+  const IkResult ik = leg_inverse_kinematics(leg, p_rel);
+  out.ik = ik.status;
+  if (ik.status == IkStatus::kOk) mem.q_des = ik.q;
+  Vec2d qd_des = Vec2d::Zero();
+  Vec2d qdd_des = Vec2d::Zero();
+  if (foot_velocity_to_joint(leg, mem.q_des, v_rel, qd_des) == IkStatus::kOk) {
+    // qdd = J^-1 (a - Jdot qd), Jdot qd being the foot's centripetal term.
+    const Vec2d centripetal = centripetal_acceleration(leg, mem.q_des, qd_des, 1, leg.params().foot_m);
+    if (foot_velocity_to_joint(leg, mem.q_des, a_rel - centripetal, qdd_des) != IkStatus::kOk) qdd_des.setZero();
+  } else {
+    qd_des.setZero();
+  }
+  // Inverse-dynamics feed-forward of the swing: M qdd_des + C qd + G.
+  Leg::Dynamics dyn;
+  leg.dynamics(meas.q, meas.qd, dyn);
+  const Vec2d ff = dyn.mass * qdd_des + dyn.coriolis + dyn.gravity;
+  for (int j = 0; j < kLegJoints; ++j) {
+    JointCommand& c = out.joints[static_cast<size_t>(j)];
+    c.q_des_rad = mem.q_des(j);
+    c.qd_des_radps = qd_des(j);
+    c.kp_Nmprad = config_.kp_swing_Nmprad;
+    c.kd_Nmsprad = config_.kd_swing_Nmsprad;
+    c.tau_ff_Nm = ff(j);
+  }
+}
+
+}  // namespace sim
+}  // namespace untangle

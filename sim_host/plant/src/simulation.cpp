@@ -1,0 +1,130 @@
+#include "sim_plant/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace untangle {
+namespace sim {
+
+void validate_simulation_config(const SimulationConfig& config) {
+  const GaitStatus s = validate_gait(config.controller.gait, config.control_period_s);
+  if (s != GaitStatus::kOk) {
+    std::string what = std::string("gait refused: ") + to_string(s);
+    if (s == GaitStatus::kPeriodTooShortForJointSpeed)
+      what += " (period " + std::to_string(config.controller.gait.period_s) + " s < minimum " +
+              std::to_string(minimum_gait_period_s(config.controller.gait)) + " s)";
+    throw ConfigError(s, what);
+  }
+  const double n = std::round(config.control_period_s / config.plant.step_s);
+  if (!(n >= 1.0) || std::fabs(n * config.plant.step_s - config.control_period_s) > 1e-12)
+    throw ConfigError(GaitStatus::kPeriodNotWholeTicks, "control period must be a whole number of plant steps");
+}
+
+namespace {
+
+const SimulationConfig& checked(const SimulationConfig& c) {
+  validate_simulation_config(c);
+  return c;
+}
+
+}  // namespace
+
+Simulation::Simulation(const SimulationConfig& config) : Simulation(config, nullptr) {}
+
+Simulation::Simulation(const SimulationConfig& config, std::unique_ptr<Controller> controller)
+    : config_(checked(config)),
+      plant_(config.plant),
+      gait_(config.controller.gait, config.control_period_s),
+      controller_(std::move(controller)),
+      substeps_(static_cast<int64_t>(std::llround(config.control_period_s / config.plant.step_s))) {
+  if (!controller_) controller_ = std::make_unique<NominalController>(config_.controller, robot_model_of(plant_));
+  stand_up();
+  record(0.0);
+}
+
+void Simulation::stand_up() {
+  // Standing: every toe under its hip, pressed into the ground by its static
+  // share of the weight, torso at the gait's height, at rest.
+  const ContactParams& c = config_.plant.contact;
+  const double sag_m = plant_.total_mass_kg() * config_.plant.gravity_mps2 / (kLegCount * c.normal_stiffness_Npm);
+  const double body_z = c.ground_height_m + config_.controller.gait.body_height_m;
+  plant_.set_body(Vec2d(0.0, body_z), Vec2d::Zero());
+  for (int i = 0; i < kLegCount; ++i) {
+    const Leg& leg = plant_.leg(i);
+    const double toe_z = c.ground_height_m + leg.params().foot_radius_m - sag_m;
+    const Vec2d foot_rel(plant_.hip_offset_m(i).x(), toe_z - body_z);
+    const IkResult ik = leg_inverse_kinematics(leg, foot_rel);
+    if (ik.status != IkStatus::kOk)
+      throw ConfigError(GaitStatus::kBadHeight, std::string("cannot stand at this height: ") + to_string(ik.status));
+    plant_.set_leg(i, ik.q, Vec2d::Zero());
+  }
+}
+
+ControllerInput Simulation::controller_input() const {
+  ControllerInput in;
+  in.tick = tick_;
+  in.control_period_s = config_.control_period_s;
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    // True joint state for now; the sensor layer (hal host port) goes here.
+    in.legs[k].q = plant_.leg_state(i).q;
+    in.legs[k].qd = plant_.leg_state(i).qd;
+    in.legs[k].tau = plant_.applied_torque(i);
+    in.gait[k] = gait_.phase(i, tick_);
+  }
+  in.body.position_m = plant_.body_position();
+  in.body.velocity_mps = plant_.body_velocity();
+  return in;
+}
+
+void Simulation::step() {
+  const ControllerInput in = controller_input();
+  last_output_ = controller_->compute(in);
+  std::array<Vec2d, kLegCount> tau;
+  for (int i = 0; i < kLegCount; ++i) tau[static_cast<size_t>(i)] = last_output_.legs[static_cast<size_t>(i)].tau_Nm;
+  double energy_J = 0.0;
+  for (int64_t s = 0; s < substeps_; ++s) {
+    plant_.step(tau);
+    // Electrical power at this plant step, from the torque applied during it
+    // and the speed it reached (the same qd the positions advanced with).
+    for (int i = 0; i < kLegCount; ++i) {
+      const Leg& leg = plant_.leg(i);
+      for (int j = 0; j < kLegJoints; ++j) {
+        const JointParams<double>& jp = leg.params().joints[j];
+        const double t = plant_.applied_torque(i)(j);
+        const double current_A = t / jp.torque_constant_NmpA;
+        const double p = t * plant_.leg_state(i).qd(j) + current_A * current_A * jp.winding_resistance_ohm;
+        energy_J += std::max(0.0, p) * config_.plant.step_s;
+      }
+    }
+  }
+  ++tick_;
+  record(energy_J);
+}
+
+void Simulation::record(double energy_J) {
+  state_.tick = tick_;
+  state_.time_s = static_cast<double>(tick_) * config_.control_period_s;
+  state_.body_position_m = plant_.body_position();
+  state_.body_velocity_mps = plant_.body_velocity();
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    LegTickState& l = state_.legs[k];
+    const FootContact& c = plant_.contact(i);
+    l.q = plant_.leg_state(i).q;
+    l.qd = plant_.leg_state(i).qd;
+    l.tau_command_Nm = last_output_.legs[k].tau_Nm;
+    l.tau_applied_Nm = plant_.applied_torque(i);
+    l.contact_force_N = c.force_N;
+    l.in_contact = c.active;
+    l.slipping = c.slipping;
+    l.slip_m = c.slip_m;
+    l.stance = last_output_.legs[k].stance;
+    l.phase = gait_.phase(i, tick_ > 0 ? tick_ - 1 : 0).phase;
+    l.ik = last_output_.legs[k].ik;
+  }
+  state_.electrical_power_W = energy_J / config_.control_period_s;
+}
+
+}  // namespace sim
+}  // namespace untangle

@@ -1,0 +1,230 @@
+// The plant alone: masses, the leg-body coupling terms, energy and momentum
+// conservation when unactuated and frictionless, and the motor envelope.
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Core>
+
+#include "sim_plant/plant.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace untangle;
+using namespace untangle::sim;
+
+namespace {
+
+PlantConfig conservative_config(bool body_fixed) {
+  PlantConfig c;
+  c.body_fixed = body_fixed;
+  c.ground_contact = false;
+  c.joint_friction = false;
+  c.end_stops.enabled = false;  // their damping would dissipate; the swings below stay inside the limits anyway
+  return c;
+}
+
+/// Legs in different poses, swinging: hip and knee speeds of a few rad/s.
+void swing_legs(Plant& plant) {
+  const double q0[kLegCount][2] = {{0.76, 1.52}, {0.3, 1.0}, {1.2, 2.0}, {-0.2, 0.8}};
+  const double qd0[kLegCount][2] = {{3.0, -5.0}, {-4.0, 6.0}, {2.0, 2.0}, {-1.0, -8.0}};
+  for (int i = 0; i < kLegCount; ++i) plant.set_leg(i, Vec2d(q0[i][0], q0[i][1]), Vec2d(qd0[i][0], qd0[i][1]));
+}
+
+const std::array<Vec2d, kLegCount> kNoTorque = {Vec2d::Zero(), Vec2d::Zero(), Vec2d::Zero(), Vec2d::Zero()};
+
+}  // namespace
+
+TEST_GROUP(Plant){};
+
+TEST(Plant, MassesAreSpirit40) {
+  const Plant plant(PlantConfig{});
+  // Torso 7.388 + 4 hip pods 0.575 rigid with the body; 4 legs of 0.792 + 0.096 + 0.015.
+  DOUBLES_EQUAL(9.688, plant.body_mass_kg(), 1e-12);
+  DOUBLES_EQUAL(0.903, plant.leg_mass_kg(0), 1e-12);
+  DOUBLES_EQUAL(13.300, plant.total_mass_kg(), 1e-12);
+  DOUBLES_EQUAL(0.2263, plant.hip_offset_m(0).x(), 1e-12);   // FL front
+  DOUBLES_EQUAL(-0.2263, plant.hip_offset_m(1).x(), 1e-12);  // BL back
+}
+
+// The body equation needs sum_l m_l Jdot_l qd (vector); the leg model gives
+// C qd = sum_l m_l J_l^T Jdot_l qd. The centripetal formula must agree with it.
+TEST(Plant, CentripetalTermsMatchTheModelsCoriolis) {
+  const Plant plant(PlantConfig{});
+  const Leg& leg = plant.leg(0);
+  const double qs[3][4] = {{0.76, 1.52, 3.0, -5.0}, {-0.4, 0.3, -12.0, 20.0}, {2.0, 2.8, 7.0, 1.0}};
+  for (const auto& s : qs) {
+    const Vec2d q(s[0], s[1]);
+    const Vec2d qd(s[2], s[3]);
+    Leg::Dynamics dyn;
+    leg.dynamics(q, qd, dyn);
+    Vec2d cqd = Vec2d::Zero();
+    for (int l = 0; l < 2; ++l) {
+      const auto& link = leg.params().links[l];
+      cqd += link.mass_kg * leg.point_jacobian(q, l, link.com_m).transpose() *
+             centripetal_acceleration(leg, q, qd, l, link.com_m);
+    }
+    DOUBLES_EQUAL(dyn.coriolis(0), cqd(0), 1e-12);
+    DOUBLES_EQUAL(dyn.coriolis(1), cqd(1), 1e-12);
+  }
+}
+
+// The plant's once-per-step kinematics must be the leg model's, bit for bit.
+TEST(Plant, CachedKinematicsEqualTheLegModelsExactly) {
+  const Plant plant(PlantConfig{});
+  for (int i = 0; i < kLegCount; ++i) {
+    const Leg& leg = plant.leg(i);
+    const Vec2d q(0.3 + 0.2 * i, 1.7 - 0.3 * i);
+    const LegKinematics kin(leg, q);
+    for (int l = 0; l < 2; ++l) {
+      const Vec3<double> offsets[2] = {leg.params().links[l].com_m, leg.params().foot_m};
+      for (const Vec3<double>& o : offsets) {
+        CHECK(kin.point(l, o) == leg.point_position(q, l, o));
+        CHECK(kin.jacobian(l, o) == leg.point_jacobian(q, l, o));
+        const Vec2d qd(4.0, -7.0);
+        const Vec2d a = kin.centripetal(l, o, qd);
+        const Vec2d b = centripetal_acceleration(leg, q, qd, l, o);
+        DOUBLES_EQUAL(b.x(), a.x(), 1e-12);
+        DOUBLES_EQUAL(b.y(), a.y(), 1e-12);
+      }
+    }
+  }
+}
+
+// Body held, legs swinging in the air under gravity, no motor, no friction:
+// each leg is a conservative double pendulum. Semi-implicit Euler keeps the
+// energy error bounded at O(dt): tolerance 2e-3 J on a ~1.5 J swing energy
+// (measured: see the printed figure).
+TEST(Plant, UnactuatedFrictionlessLegsOnAHeldBodyConserveEnergy) {
+  Plant plant(conservative_config(true));
+  plant.set_body(Vec2d(0.0, 1.0), Vec2d::Zero());
+  swing_legs(plant);
+  const double e0 = plant.kinetic_energy_J() + plant.potential_energy_J();
+  const double ke0 = plant.kinetic_energy_J();
+  double worst = 0.0;
+  for (int k = 0; k < 20000; ++k) {  // 2 s
+    plant.step(kNoTorque);
+    worst = std::fmax(worst, std::fabs(plant.kinetic_energy_J() + plant.potential_energy_J() - e0));
+  }
+  std::printf("\n  held body: kinetic energy %.3f J, worst energy error over 2 s %.2e J\n", ke0, worst);
+  CHECK(worst < 2e-3);
+}
+
+// Body free-falling with the legs swinging: the whole robot is conservative;
+// horizontal momentum is constant and the vertical momentum falls by m g t.
+// In free fall semi-implicit Euler's energy error is not bounded by a constant
+// but by its shadow-energy term, (dt / 2) p . g, which grows with the fall
+// speed: for the body alone m g^2 t dt / 2 = 0.032 J after 0.5 s at 0.1 ms.
+// So: the energy error must be within 1e-3 of the energy exchanged (157 J)
+// and must halve when dt halves (first order, as the integrator is; a wrong
+// coupling term would leave an error that does not shrink with dt).
+namespace {
+
+struct FreeFallErrors {
+  double energy_J = 0.0;
+  double momentum_x_Ns = 0.0;
+  double momentum_z_Ns = 0.0;
+  double exchanged_J = 0.0;
+};
+
+FreeFallErrors free_fall(double step_s) {
+  PlantConfig c = conservative_config(false);
+  c.step_s = step_s;
+  Plant plant(c);
+  plant.set_body(Vec2d(0.0, 10.0), Vec2d(0.3, 0.0));
+  swing_legs(plant);
+  const double e0 = plant.kinetic_energy_J() + plant.potential_energy_J();
+  const double pe0 = plant.potential_energy_J();
+  const Vec2d p0 = plant.total_momentum_Nspm();
+  FreeFallErrors out;
+  const int steps = static_cast<int>(std::lround(0.5 / step_s));  // 0.5 s, 1.2 m of fall
+  for (int k = 1; k <= steps; ++k) {
+    plant.step(kNoTorque);
+    const Vec2d p = plant.total_momentum_Nspm();
+    const double t = k * step_s;
+    out.energy_J = std::fmax(out.energy_J, std::fabs(plant.kinetic_energy_J() + plant.potential_energy_J() - e0));
+    out.momentum_x_Ns = std::fmax(out.momentum_x_Ns, std::fabs(p.x() - p0.x()));
+    out.momentum_z_Ns = std::fmax(out.momentum_z_Ns, std::fabs(p.y() - (p0.y() - plant.total_mass_kg() * 9.81 * t)));
+  }
+  out.exchanged_J = pe0 - plant.potential_energy_J();
+  return out;
+}
+
+}  // namespace
+
+TEST(Plant, UnactuatedFrictionlessFreeFallConservesEnergyAndMomentum) {
+  const FreeFallErrors coarse = free_fall(1e-4);
+  const FreeFallErrors fine = free_fall(5e-5);
+  std::printf("\n  free fall 0.5 s: energy error %.2e J of %.1f J exchanged (%.2e J at dt/2: ratio %.2f),"
+              " momentum error x %.2e z %.2e N s\n",
+              coarse.energy_J, coarse.exchanged_J, fine.energy_J, coarse.energy_J / fine.energy_J, coarse.momentum_x_Ns,
+              coarse.momentum_z_Ns);
+  CHECK(coarse.energy_J < 1e-3 * coarse.exchanged_J);
+  CHECK(coarse.energy_J / fine.energy_J > 1.8);
+  CHECK(coarse.energy_J / fine.energy_J < 2.2);
+  CHECK(coarse.momentum_x_Ns < 1e-3);  // of 4 N s
+  CHECK(coarse.momentum_z_Ns < 1e-3);  // of 65 N s gained
+}
+
+TEST(Plant, MotorCannotDriveAJointPastItsSpeedLimit) {
+  const Plant plant(PlantConfig{});
+  const double qd_max = plant.leg(0).params().joints[1].qd_max_radps;  // knee 25.1 rad/s
+  DOUBLES_EQUAL(32.0, plant.motor_torque(0, 1, 50.0, 0.0), 1e-12);       // saturated at the limit
+  DOUBLES_EQUAL(32.0, plant.motor_torque(0, 1, 50.0, 0.5 * qd_max), 1e-12);  // full torque up to the corner
+  DOUBLES_EQUAL(16.0, plant.motor_torque(0, 1, 50.0, 0.75 * qd_max), 1e-9);  // halfway down the line
+  DOUBLES_EQUAL(0.0, plant.motor_torque(0, 1, 50.0, qd_max), 1e-12);
+  DOUBLES_EQUAL(0.0, plant.motor_torque(0, 1, 5.0, 1.2 * qd_max), 1e-12);
+  DOUBLES_EQUAL(-32.0, plant.motor_torque(0, 1, -50.0, 1.2 * qd_max), 1e-12);  // braking is not limited
+}
+
+// Closed loop on the plant: full torque on a hip in the air (no gravity, body
+// held) spins it up to, but not past, its 37.7 rad/s limit.
+TEST(Plant, FullTorqueSpinsAJointUpToItsSpeedLimitAndNoFurther) {
+  PlantConfig c = conservative_config(true);
+  c.gravity_mps2 = 0.0;
+  Plant plant(c);
+  plant.set_body(Vec2d(0.0, 1.0), Vec2d::Zero());
+  for (int i = 0; i < kLegCount; ++i) plant.set_leg(i, Vec2d(-1.5, 1.5), Vec2d::Zero());
+  std::array<Vec2d, kLegCount> tau = kNoTorque;
+  tau[0] = Vec2d(21.0, 0.0);  // FL hip at its torque limit; the knee is left free
+  const double qd_max = plant.leg(0).params().joints[0].qd_max_radps;
+  double fastest = 0.0;
+  while (plant.leg_state(0).q(0) < 3.0) {  // 4.5 rad of travel, inside the front hip's range
+    plant.step(tau);
+    fastest = std::fmax(fastest, std::fabs(plant.leg_state(0).qd(0)));
+  }
+  std::printf("\n  hip at full torque: top speed %.2f rad/s (limit %.1f)\n", fastest, qd_max);
+  CHECK(fastest <= qd_max);
+  CHECK(fastest > 0.9 * qd_max);
+}
+
+// A foot resting on the ground: the normal spring carries the load at the
+// static penetration and the tangential spring holds the toe in place.
+TEST(Plant, ContactCarriesAStaticLoadWithoutSlipping) {
+  PlantConfig c;
+  c.body_fixed = true;
+  Plant plant(c);
+  plant.set_body(Vec2d(0.0, 0.27), Vec2d::Zero());
+  // FL in its standing pose with the toe 2 mm into the ground, others in the air.
+  const Vec2d stand(0.76, 1.52);
+  for (int i = 0; i < kLegCount; ++i) plant.set_leg(i, Vec2d(0.0, 0.5), Vec2d::Zero());
+  plant.set_leg(0, stand, Vec2d::Zero());
+  const double toe_z = plant.foot_world(0).y();
+  plant.set_body(Vec2d(0.0, 0.27 - (toe_z - 0.018)), Vec2d::Zero());
+  const Vec2d x0 = plant.foot_world(0);
+  // Push down with 60 N and back with 20 N through the joints (tau = -J^T f).
+  const Vec2d push(-20.0, 60.0);
+  std::array<Vec2d, kLegCount> tau = kNoTorque;
+  for (int k = 0; k < 5000; ++k) {
+    Leg::Dynamics dyn;
+    plant.leg(0).dynamics(plant.leg_state(0).q, plant.leg_state(0).qd, dyn);
+    tau[0] = dyn.gravity - plant.leg(0).foot_jacobian(plant.leg_state(0).q).transpose() * push;
+    plant.step(tau);
+  }
+  const FootContact& fc = plant.contact(0);
+  CHECK(fc.active);
+  CHECK(!fc.slipping);
+  DOUBLES_EQUAL(60.0, fc.force_N.y(), 0.05);
+  DOUBLES_EQUAL(-20.0, fc.force_N.x(), 0.05);
+  CHECK(std::fabs(plant.foot_world(0).x() - x0.x()) < 2e-3);
+}

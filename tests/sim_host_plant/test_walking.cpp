@@ -1,0 +1,201 @@
+// Closed loop: standing still, free walking at 0.5 m/s, and run-to-run
+// determinism.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+#include <Eigen/Core>
+
+#include "sim_plant/simulation.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace untangle;
+using namespace untangle::sim;
+
+namespace {
+
+struct WalkFigures {
+  double mean_speed_mps = 0.0;
+  double z_min_m = 1e9;
+  double z_max_m = -1e9;
+  double worst_slip_m = 0.0;          ///< largest toe slide within one contact
+  double worst_tau_ratio = 0.0;       ///< max |applied tau| / tau_max over all joints
+  double saturated_fraction = 0.0;    ///< share of joint-ticks with the command at the limit
+  int ik_failures = 0;
+  double mean_power_W = 0.0;
+  double distance_m = 0.0;
+};
+
+/// 5 s of free walking at the default gait, figures taken after a 1 s start-up.
+/// Computed once (plain data, no heap kept) and shared by the walking tests.
+const WalkFigures& free_walk() {
+  static bool done = false;
+  static WalkFigures f;
+  if (done) return f;
+  const auto wall_start = std::chrono::steady_clock::now();
+  Simulation sim(SimulationConfig{});
+  const int64_t startup = 1000;
+  const int64_t end = 5000;
+  double v_sum = 0.0;
+  double p_sum = 0.0;
+  int64_t saturated = 0;
+  double x_start = 0.0;
+  for (int64_t k = 0; k < end; ++k) {
+    sim.step();
+    const TickState& s = sim.state();
+    if (s.tick == startup) x_start = s.body_position_m.x();
+    if (s.tick <= startup) continue;
+    v_sum += s.body_velocity_mps.x();
+    p_sum += s.electrical_power_W;
+    f.z_min_m = std::min(f.z_min_m, s.body_position_m.y());
+    f.z_max_m = std::max(f.z_max_m, s.body_position_m.y());
+    for (int i = 0; i < kLegCount; ++i) {
+      const LegTickState& l = s.legs[static_cast<size_t>(i)];
+      f.worst_slip_m = std::max(f.worst_slip_m, l.slip_m);
+      if (l.ik != IkStatus::kOk) ++f.ik_failures;
+      for (int j = 0; j < kLegJoints; ++j) {
+        const double limit = sim.plant().leg(i).params().joints[j].tau_max_Nm;
+        f.worst_tau_ratio = std::max(f.worst_tau_ratio, std::fabs(l.tau_applied_Nm(j)) / limit);
+        f.worst_tau_ratio = std::max(f.worst_tau_ratio, std::fabs(l.tau_command_Nm(j)) / limit);
+        if (std::fabs(l.tau_command_Nm(j)) >= limit) ++saturated;
+      }
+    }
+  }
+  const double n = static_cast<double>(end - startup);
+  f.mean_speed_mps = v_sum / n;
+  f.mean_power_W = p_sum / n;
+  f.saturated_fraction = static_cast<double>(saturated) / (n * kLegCount * kLegJoints);
+  f.distance_m = sim.state().body_position_m.x() - x_start;
+  done = true;
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::printf("\n  free walk: 5 s simulated in %.3f s wall (%.0f x real time, shared machine)", wall_s, 5.0 / wall_s);
+  std::printf("\n  free walk 1-5 s: mean speed %.4f m/s (distance/time %.4f), height [%.4f, %.4f] m, worst slip %.2f mm,"
+              " peak |tau|/limit %.2f, saturated %.3f %%, power %.1f W\n",
+              f.mean_speed_mps, f.distance_m / 4.0, f.z_min_m, f.z_max_m, 1e3 * f.worst_slip_m, f.worst_tau_ratio,
+              100.0 * f.saturated_fraction, f.mean_power_W);
+  return f;
+}
+
+/// Every double of a tick's state, as bits, for exact comparison.
+void append_bits(const TickState& s, std::array<uint64_t, 128>& out, size_t& n) {
+  auto put = [&](double v) {
+    uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    out[n++] = b;
+  };
+  n = 0;
+  put(s.time_s);
+  put(s.body_position_m.x());
+  put(s.body_position_m.y());
+  put(s.body_velocity_mps.x());
+  put(s.body_velocity_mps.y());
+  put(s.electrical_power_W);
+  for (const LegTickState& l : s.legs) {
+    for (int j = 0; j < 2; ++j) {
+      put(l.q(j));
+      put(l.qd(j));
+      put(l.tau_command_Nm(j));
+      put(l.tau_applied_Nm(j));
+      put(l.contact_force_N(j));
+    }
+    put(l.slip_m);
+    put(l.phase);
+  }
+}
+
+}  // namespace
+
+TEST_GROUP(Standing){};
+
+// Standing on four feet at 0.27 m: in steady state each stance leg carries a
+// quarter of the robot's weight (13.3 kg: 32.6 N), and its joint torques are
+// the static load G(q) - J^T f, f = (0, m g / 4). Tolerance 0.1 N m on
+// torques of about 5 N m (hip) and 9 N m (knee) and 0.5 N on the force:
+// what is left is the stance PD acting on the few-mm contact sag.
+TEST(Standing, StanceTorquesMatchTheStaticLoad) {
+  SimulationConfig c;
+  c.controller.gait.stand_still = true;
+  Simulation sim(c);
+  sim.run_ticks(2000);
+  const double share_N = sim.plant().total_mass_kg() * 9.81 / kLegCount;
+  double worst_tau = 0.0;
+  double worst_force = 0.0;
+  for (int i = 0; i < kLegCount; ++i) {
+    const LegTickState& l = sim.state().legs[static_cast<size_t>(i)];
+    const Leg& leg = sim.plant().leg(i);
+    const Vec2d expected = leg.gravity(l.q) - leg.foot_jacobian(l.q).transpose() * Vec2d(0.0, share_N);
+    CHECK(l.in_contact);
+    for (int j = 0; j < 2; ++j) worst_tau = std::max(worst_tau, std::fabs(l.tau_applied_Nm(j) - expected(j)));
+    worst_force = std::max(worst_force, std::fabs(l.contact_force_N.y() - share_N));
+    worst_force = std::max(worst_force, std::fabs(l.contact_force_N.x()));
+  }
+  // Quasi-static: the nominal law holds velocity, not position, so the torso
+  // may creep (measured about 1 mm/s); what matters is that it is not accelerating
+  // and that the joints are nearly still.
+  CHECK(sim.state().body_velocity_mps.norm() < 2e-3);
+  CHECK(sim.plant().body_acceleration().norm() < 1e-2);
+  const LegTickState& fl = sim.state().legs[0];
+  std::printf("\n  standing: FL tau (%.3f, %.3f) N m, worst torque error %.4f N m, worst force error %.3f N, height %.4f m\n",
+              fl.tau_applied_Nm(0), fl.tau_applied_Nm(1), worst_tau, worst_force, sim.state().body_position_m.y());
+  // Standing still the joints do no work: the electrical power is the copper
+  // loss alone, sum (tau / kt)^2 R.
+  double copper_W = 0.0;
+  for (int i = 0; i < kLegCount; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const auto& jp = sim.plant().leg(i).params().joints[j];
+      const double current_A = sim.state().legs[static_cast<size_t>(i)].tau_applied_Nm(j) / jp.torque_constant_NmpA;
+      copper_W += current_A * current_A * jp.winding_resistance_ohm;
+    }
+  std::printf("  standing: electrical power %.3f W, copper loss %.3f W\n", sim.state().electrical_power_W, copper_W);
+  DOUBLES_EQUAL(copper_W, sim.state().electrical_power_W, 0.01 * copper_W);
+  CHECK(worst_tau < 0.1);
+  CHECK(worst_force < 0.5);
+  DOUBLES_EQUAL(0.27, sim.state().body_position_m.y(), 0.005);
+}
+
+TEST_GROUP(FreeWalking){};
+
+TEST(FreeWalking, HoldsTheCommandedSpeed) {
+  const WalkFigures& f = free_walk();
+  DOUBLES_EQUAL(0.5, f.mean_speed_mps, 0.05);
+  DOUBLES_EQUAL(0.5 * 4.0, f.distance_m, 0.2);
+  LONGS_EQUAL(0, f.ik_failures);
+}
+
+// Body height band: within 1 cm of the commanded 0.27 m.
+TEST(FreeWalking, HoldsTheBodyHeight) {
+  const WalkFigures& f = free_walk();
+  CHECK(f.z_min_m > 0.26);
+  CHECK(f.z_max_m < 0.28);
+}
+
+// No toe slides more than 5 mm within one stance (the tangential spring creeps
+// a little at every touchdown; a real slip would be centimetres).
+TEST(FreeWalking, FeetDoNotSlip) { CHECK(free_walk().worst_slip_m < 0.005); }
+
+TEST(FreeWalking, StaysWithinTheTorqueLimits) { CHECK(free_walk().worst_tau_ratio <= 1.0); }
+
+// Same configuration, two runs: bit-identical state at every tick.
+TEST(FreeWalking, TwoRunsAreBitIdentical) {
+  Simulation a(SimulationConfig{});
+  Simulation b(SimulationConfig{});
+  std::array<uint64_t, 128> bits_a{};
+  std::array<uint64_t, 128> bits_b{};
+  size_t na = 0;
+  size_t nb = 0;
+  bool same = true;
+  for (int k = 0; k < 2000 && same; ++k) {
+    a.step();
+    b.step();
+    append_bits(a.state(), bits_a, na);
+    append_bits(b.state(), bits_b, nb);
+    same = na == nb && a.state().tick == b.state().tick && bits_a == bits_b;
+  }
+  CHECK(same);
+  LONGS_EQUAL(2000, a.state().tick);
+}
