@@ -17,7 +17,9 @@ namespace untangle {
 template <typename T> constexpr T abs_value(T x) { return x < T(0) ? -x : x; }
 template <typename T> constexpr T min_value(T a, T b) { return b < a ? b : a; }
 template <typename T> constexpr T max_value(T a, T b) { return a < b ? b : a; }
-template <typename T> constexpr T clamp_value(T x, T lo, T hi) { return x < lo ? lo : (hi < x ? hi : x); }
+/// x limited to [lo, hi]. Written so that a NaN (every comparison false)
+/// comes out as lo, a defined value, instead of passing through.
+template <typename T> constexpr T clamp_value(T x, T lo, T hi) { return x >= lo ? (x <= hi ? x : hi) : lo; }
 
 /// True when lo <= x <= hi. Written as two comparisons so that a NaN (which
 /// compares false with everything) is reported as out of range, and so that
