@@ -87,6 +87,10 @@ template <typename T> T axis_sign(const Vec3<T>& axis, int k) {
 // model forms inside a fixed-point type's range and reject garbage early.
 template <typename T> bool plausible_length(T v) { return in_range(v, T(-4), T(4)); }
 
+template <typename T> bool plausible_gravity(const Vec3<T>& g) {
+  return in_range(g.x(), T(-100), T(100)) && in_range(g.y(), T(-100), T(100)) && in_range(g.z(), T(-100), T(100));
+}
+
 template <typename T, int N> ParamStatus check_common(const LegParams<T, N>& p) {
   for (int i = 0; i < N; ++i) {
     const JointParams<T>& j = p.joints[i];
@@ -106,8 +110,8 @@ template <typename T, int N> ParamStatus check_common(const LegParams<T, N>& p) 
   }
   for (int k = 0; k < 3; ++k) {
     if (!plausible_length(p.foot_m(k))) return ParamStatus::kOutOfRange;
-    if (!in_range(p.gravity_mps2(k), T(-100), T(100))) return ParamStatus::kOutOfRange;
   }
+  if (!plausible_gravity(p.gravity_mps2)) return ParamStatus::kOutOfRange;
   if (!in_range(p.friction_smoothing_radps, T(1e-4), T(100))) return ParamStatus::kBadSmoothing;
   if (!in_range(p.foot_radius_m, T(0), T(1)) || !in_range(p.shin_radius_m, T(0), T(1)))
     return ParamStatus::kOutOfRange;

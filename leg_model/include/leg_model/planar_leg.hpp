@@ -53,10 +53,14 @@ template <typename T> class PlanarLeg {
   bool configured() const { return configured_; }
   const Params& params() const { return params_; }
 
-  /// Gravity in the base frame, e.g. from the IMU. Only x and z act on this leg.
-  void set_gravity(const Vec3<T>& g_mps2) {
+  /// Gravity in the base frame, e.g. from the IMU. Only x and z act on this
+  /// leg. A non-finite or implausible vector (any component beyond 100 m/s^2)
+  /// is refused and the previous one kept.
+  ParamStatus set_gravity(const Vec3<T>& g_mps2) {
+    if (!detail::plausible_gravity(g_mps2)) return ParamStatus::kOutOfRange;
     params_.gravity_mps2 = g_mps2;
     gravity_ = Vec2<T>(g_mps2.x(), g_mps2.z());
+    return ParamStatus::kOk;
   }
 
   /// M, G, C qd and C^T qd in one pass (the observer's and the plant's call).

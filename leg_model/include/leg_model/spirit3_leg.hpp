@@ -59,7 +59,13 @@ template <typename T> class Spirit3Leg {
 
   bool configured() const { return configured_; }
   const Params& params() const { return params_; }
-  void set_gravity(const Vec3<T>& g_mps2) { params_.gravity_mps2 = g_mps2; }
+  /// Gravity in the base frame, e.g. from the IMU; refused (previous kept) when
+  /// non-finite or beyond 100 m/s^2 in any component.
+  ParamStatus set_gravity(const Vec3<T>& g_mps2) {
+    if (!detail::plausible_gravity(g_mps2)) return ParamStatus::kOutOfRange;
+    params_.gravity_mps2 = g_mps2;
+    return ParamStatus::kOk;
+  }
 
   /// M, G, C qd and C^T qd in one pass.
   void dynamics(const Vector& q, const Vector& qd, Dynamics& out) const {
