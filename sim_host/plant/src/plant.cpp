@@ -188,10 +188,37 @@ void Plant::leg_terms(int i, LegTerms& t) const {
   t.foot_m = kin.point(1, p.foot_m);
 }
 
+void ExternalLoadSet::clear() {
+  for (int i = 0; i < kLegCount; ++i) {
+    leg_torque_Nm[static_cast<size_t>(i)].setZero();
+    leg_force_N[static_cast<size_t>(i)].setZero();
+    links_touched[static_cast<size_t>(i)] = 0;
+  }
+  torso_force_N.setZero();
+}
+
+void ExternalLoadSet::add_link_force(const Plant& plant, int leg, int link, const Vec3<double>& offset_m,
+                                     const Vec2d& force_N) {
+  const size_t k = static_cast<size_t>(leg);
+  const Mat2d jac = plant.leg(leg).point_jacobian(plant.leg_state(leg).q, link, offset_m);
+  leg_torque_Nm[k] += jac.transpose() * force_N;
+  leg_force_N[k] += force_N;
+  links_touched[k] = static_cast<uint8_t>(links_touched[k] | (1u << link));
+}
+
+Vec2d ExternalLoadSet::total_force_N() const {
+  Vec2d f = torso_force_N;
+  for (const Vec2d& leg : leg_force_N) f += leg;
+  return f;
+}
+
 void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
   const double dt = config_.step_s;
   std::array<LegTerms, kLegCount> terms;
-  Vec2d body_force = total_mass_kg_ * gravity_;  // external force on the whole robot
+  loads_.clear();
+  if (load_source_ != nullptr) load_source_->apply(*this, steps_, loads_);
+  // External force on the whole robot: gravity, obstacles; the ground's is added per foot.
+  Vec2d body_force = total_mass_kg_ * gravity_ + loads_.total_force_N();
   Mat2d schur = total_mass_kg_ * Mat2d::Identity();
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
@@ -216,7 +243,7 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
     }
     if (config_.joint_friction) tau += model.friction(s.qd);
     ground_tau_[k] = t.foot_jacobian.transpose() * ground;
-    t.generalised = tau + ground_tau_[k] - t.dyn.coriolis - t.dyn.gravity;
+    t.generalised = tau + ground_tau_[k] + loads_.leg_torque_Nm[k] - t.dyn.coriolis - t.dyn.gravity;
     body_force += ground - t.coupling * (t.mass_inverse * t.generalised) - t.centripetal;
     schur -= t.coupling * t.mass_inverse * t.coupling.transpose();
   }

@@ -135,6 +135,34 @@ struct LegJointState {
   Vec2d qd = Vec2d::Zero();
 };
 
+class Plant;
+
+/// Forces other than the ground's, for one plant step: obstacles, scripted
+/// test forces. Each force acts at a point fixed in a leg link or on the torso;
+/// the set keeps what the plant needs (J^T F per leg, the sum on the robot)
+/// and what ground truth needs (the torque on each leg).
+struct ExternalLoadSet {
+  std::array<Vec2d, kLegCount> leg_torque_Nm{};  ///< sum of J^T F over the forces on each leg
+  std::array<Vec2d, kLegCount> leg_force_N{};    ///< sum of the forces on each leg (world x, z)
+  Vec2d torso_force_N = Vec2d::Zero();           ///< forces on the torso itself
+  std::array<uint8_t, kLegCount> links_touched{};  ///< bit 0 upper link, bit 1 lower link
+
+  void clear();
+  /// A force (world x, z) at `offset_m`, given in link `link`'s frame (0 upper, 1 lower) of leg `leg`.
+  void add_link_force(const Plant& plant, int leg, int link, const Vec3<double>& offset_m, const Vec2d& force_N);
+  void add_torso_force(const Vec2d& force_N) { torso_force_N += force_N; }
+  Vec2d total_force_N() const;
+};
+
+/// A source of external loads, asked once per plant step before integration
+/// with the state at the start of the step. Obstacles and scripted profiles
+/// implement it; the plant does not know which.
+class ExternalLoads {
+ public:
+  virtual ~ExternalLoads() = default;
+  virtual void apply(const Plant& plant, int64_t plant_step, ExternalLoadSet& out) = 0;
+};
+
 class Plant {
  public:
   explicit Plant(const PlantConfig& config);
@@ -158,6 +186,10 @@ class Plant {
   const Vec2d& applied_torque(int i) const { return applied_[static_cast<size_t>(i)]; }
   /// External torque on leg i from the ground in the last step (J^T F).
   const Vec2d& ground_torque(int i) const { return ground_tau_[static_cast<size_t>(i)]; }
+  /// Loads other than the ground's (obstacles, scripted forces) in the last step.
+  const ExternalLoadSet& external_loads() const { return loads_; }
+  /// Attach a load source (not owned; nullptr detaches). Asked every step.
+  void set_external_loads(ExternalLoads* source) { load_source_ = source; }
   int64_t steps() const { return steps_; }
 
   Vec2d foot_world(int i) const;
@@ -191,6 +223,8 @@ class Plant {
   std::array<FootContact, kLegCount> contact_{};
   std::array<Vec2d, kLegCount> applied_{};
   std::array<Vec2d, kLegCount> ground_tau_{};
+  ExternalLoads* load_source_ = nullptr;
+  ExternalLoadSet loads_{};
   int64_t steps_ = 0;
 };
 
