@@ -47,6 +47,17 @@ struct LegTickState {
   bool stance = true;                    ///< the gait's plan at the last tick
   double phase = 0.0;
   IkStatus ik = IkStatus::kOk;
+  // What the board sees and concludes (sensors -> observer -> detector).
+  Vec2d q_measured = Vec2d::Zero();      ///< from the encoder counts
+  Vec2d qd_measured = Vec2d::Zero();     ///< the board's velocity estimate
+  Vec2d tau_measured_Nm = Vec2d::Zero(); ///< from the phase current and kt
+  Vec2d residual_Nm = Vec2d::Zero();     ///< observer estimate r of tau_ext
+  Vec2d opposing_Nm = Vec2d::Zero();     ///< s_j r_j: the part that opposes travel
+  bool stuck = false;                    ///< detector's latched decision
+  uint8_t board_faults = 0;              ///< observer / sensor fault bits this tick
+  // Ground truth the hardware cannot see.
+  Vec2d obstacle_torque_Nm = Vec2d::Zero();  ///< true J^T F of obstacle and scripted forces (not the ground)
+  uint8_t obstacle_links = 0;                ///< bit 0 upper, bit 1 lower link touched by an obstacle
 };
 
 struct TickState {
