@@ -100,6 +100,12 @@ template <typename Model> class MomentumObserver {
 
   /// The model must outlive the observer; it is read, never changed.
   explicit MomentumObserver(const Model& model) : model_(&model) {}
+  /// An observer without a model refuses to configure until attach().
+  MomentumObserver() = default;
+  void attach(const Model& model) {
+    model_ = &model;
+    configured_ = false;
+  }
 
   /// Checks and applies a configuration at once, and restarts the filter.
   ObserverConfigStatus configure(const Config& cfg) {
@@ -122,7 +128,7 @@ template <typename Model> class MomentumObserver {
   }
 
   ObserverConfigStatus check(const Config& cfg) const {
-    if (!model_->configured()) return ObserverConfigStatus::kModelNotConfigured;
+    if (model_ == nullptr || !model_->configured()) return ObserverConfigStatus::kModelNotConfigured;
     if (!in_range(cfg.period_s, T(1e-5), T(0.1))) return ObserverConfigStatus::kBadPeriod;
     for (int i = 0; i < kDof; ++i) {
       if (!in_range(cfg.gain_per_s[i], T(1e-3), T(1000))) return ObserverConfigStatus::kGainNotPositive;
@@ -287,7 +293,7 @@ template <typename Model> class MomentumObserver {
     }
   }
 
-  const Model* model_;
+  const Model* model_ = nullptr;
   Config cfg_{};
   Config pending_{};
   bool has_pending_ = false;

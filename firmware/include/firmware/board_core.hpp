@@ -1,0 +1,176 @@
+// The motor board's per-tick computation, independent of any port: the same
+// code runs in the firmware image and, through the host port, inside
+// sim_host. One tick:
+//   1. planner bytes -> link receiver (COBS, CRC, sequence checks; the last
+//      good command is kept; a timeout is reported);
+//   2. per leg, per joint: raw encoder and current counts -> q, qd, tau;
+//   3. per leg: a stance -> swing transition in the planner's leg mode is the
+//      (planned) lift-off: the observer's re-initialisation window opens and
+//      the detector's swing clock starts;
+//   4. per leg: observer step, and in swing the detector;
+//   5. telemetry out (estimates, decisions, faults).
+// Everything is fixed-size; the loop count is the same every tick.
+#pragma once
+
+#include <cstdint>
+
+#include "hal/joint_sensor.hpp"
+#include "hal/link/frames.hpp"
+#include "hal/link/link_receiver.hpp"
+#include "observer/entanglement_detector.hpp"
+#include "observer/momentum_observer.hpp"
+
+namespace untangle {
+
+/// Most planner bytes a single tick carries (a whole command frame is 125).
+constexpr int kMaxPlannerBytesPerTick = 160;
+
+template <int NLegs, int Dof> struct BoardTickInput {
+  uint32_t tick;                               ///< the board's control tick
+  RawJointSample joints[NLegs][Dof];
+  uint16_t planner_byte_count;                 ///< bytes that arrived from the planner since the last tick
+  uint8_t planner_bytes[kMaxPlannerBytesPerTick];
+};
+
+template <typename T, int NLegs, int Dof> struct BoardTickOutput {
+  T q_rad[NLegs][Dof];
+  T qd_radps[NLegs][Dof];
+  T tau_measured_Nm[NLegs][Dof];
+  T residual_Nm[NLegs][Dof];     ///< observer estimate r
+  T opposing_Nm[NLegs][Dof];     ///< s_j r_j
+  bool in_swing[NLegs];
+  bool stuck[NLegs];
+  uint8_t sensor_faults[NLegs];  ///< OR of the leg's JointSensorFault bits
+  uint8_t observer_faults[NLegs];
+  bool link_timed_out;
+};
+
+enum class BoardConfigStatus : uint8_t {
+  kOk = 0,
+  kBadLegParams,
+  kBadObserverConfig,
+  kBadDetectorConfig,
+  kBadSensorConfig,
+};
+
+template <typename Model, int NLegs> struct BoardConfig {
+  using T = typename Model::Scalar;
+  static constexpr int kDof = Model::kDof;
+  typename Model::Params legs[NLegs];
+  ObserverConfig<T, kDof> observer;
+  DetectorConfig<T> detector;
+  JointSensorConfig<T> sensors[NLegs][kDof];
+  TravelDirection travel = TravelDirection::kForward;
+  uint32_t link_timeout_ticks = 100;
+};
+
+template <typename Model, int NLegs> class BoardCore {
+ public:
+  using T = typename Model::Scalar;
+  static constexpr int kDof = Model::kDof;
+  using Config = BoardConfig<Model, NLegs>;
+  using Input = BoardTickInput<NLegs, kDof>;
+  using Output = BoardTickOutput<T, NLegs, kDof>;
+  using Vector = typename Model::Vector;
+
+  BoardCore() : receiver_(100) {
+    for (int i = 0; i < NLegs; ++i) observers_[i].attach(models_[i]);
+  }
+  // The observers point at the models inside this object: not copyable.
+  BoardCore(const BoardCore&) = delete;
+  BoardCore& operator=(const BoardCore&) = delete;
+
+  BoardConfigStatus configure(const Config& cfg) {
+    for (int i = 0; i < NLegs; ++i) {
+      if (models_[i].set_params(cfg.legs[i]) != ParamStatus::kOk) return BoardConfigStatus::kBadLegParams;
+      if (observers_[i].configure(cfg.observer) != ObserverConfigStatus::kOk)
+        return BoardConfigStatus::kBadObserverConfig;
+      if (detectors_[i].configure(cfg.detector, cfg.legs[i], cfg.travel) != DetectorConfigStatus::kOk)
+        return BoardConfigStatus::kBadDetectorConfig;
+      for (int j = 0; j < kDof; ++j)
+        if (!sensors_[i][j].configure(cfg.sensors[i][j])) return BoardConfigStatus::kBadSensorConfig;
+      was_swing_[i] = false;
+    }
+    receiver_ = link::LinkReceiver<link::PlannerCommand>(cfg.link_timeout_ticks);
+    period_s_ = cfg.observer.period_s;
+    configured_ = true;
+    return BoardConfigStatus::kOk;
+  }
+
+  bool configured() const { return configured_; }
+
+  void tick(const Input& in, Output& out) {
+    feed_planner(in);
+    const link::PlannerCommand& cmd = receiver_.last_good();
+    out.link_timed_out = receiver_.link_timed_out();
+    for (int i = 0; i < NLegs; ++i) leg_tick(i, in, cmd, out);
+  }
+
+  const Model& model(int leg) const { return models_[leg]; }
+  const link::LinkStats& link_stats() const { return receiver_.stats(); }
+
+ private:
+  void feed_planner(const Input& in) {
+    const int n = in.planner_byte_count < kMaxPlannerBytesPerTick ? in.planner_byte_count : kMaxPlannerBytesPerTick;
+    receiver_.feed(in.planner_bytes, static_cast<std::size_t>(n));
+    receiver_.tick();
+  }
+
+  /// A leg swings when a live planner says so; on a timed-out link every leg
+  /// is held (damped hold), never in swing.
+  bool leg_in_swing(const link::PlannerCommand& cmd, int leg) const {
+    return !receiver_.link_timed_out() && leg < link::kNumLegs && cmd.mode == link::BoardMode::kWalk &&
+           cmd.legs[leg].mode == link::LegMode::kSwing;
+  }
+
+  void leg_tick(int i, const Input& in, const link::PlannerCommand& cmd, Output& out) {
+    Vector q;
+    Vector qd;
+    Vector tau;
+    uint8_t sensor_faults = 0;
+    for (int j = 0; j < kDof; ++j) {
+      const JointReading<T> r = sensors_[i][j].update(in.joints[i][j], in.tick);
+      q(j) = r.q_rad;
+      qd(j) = r.qd_radps;
+      tau(j) = r.tau_Nm;
+      sensor_faults = static_cast<uint8_t>(sensor_faults | r.faults);
+      out.q_rad[i][j] = r.q_rad;
+      out.qd_radps[i][j] = r.qd_radps;
+      out.tau_measured_Nm[i][j] = r.tau_Nm;
+    }
+    const bool swing = leg_in_swing(cmd, i);
+    if (swing && !was_swing_[i]) {
+      observers_[i].start_swing();
+      detectors_[i].start_swing();
+    }
+    was_swing_[i] = swing;
+    MomentumObserver<Model>& obs = observers_[i];
+    // A sensor fault is a missing sample for the observer: it holds r and
+    // re-seeds on the next good one (a period of 0 is refused by design).
+    const T elapsed = sensor_faults == 0 ? period_s_ : T(0);
+    out.observer_faults[i] = obs.step(q, qd, tau, elapsed);
+    const Vector& r = obs.residual();
+    bool stuck = false;
+    for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = T(0);
+    if (swing) {
+      const DetectorOutput<T, kDof> d = detectors_[i].update(r);
+      stuck = d.stuck;
+      for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = d.opposing_Nm[j];
+    }
+    for (int j = 0; j < kDof; ++j) out.residual_Nm[i][j] = r(j);
+    out.in_swing[i] = swing;
+    out.stuck[i] = stuck;
+    out.sensor_faults[i] = sensor_faults;
+  }
+
+  Model models_[NLegs];
+  MomentumObserver<Model> observers_[NLegs];
+  EntanglementDetector<T, kDof> detectors_[NLegs];
+  JointSensor<T> sensors_[NLegs][kDof];
+  link::LinkReceiver<link::PlannerCommand> receiver_;
+  bool was_swing_[NLegs] = {};
+  T period_s_ = T(0.001);
+  bool configured_ = false;
+};
+
+}  // namespace untangle
