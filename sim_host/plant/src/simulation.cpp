@@ -39,6 +39,8 @@ Simulation::Simulation(const SimulationConfig& config, std::unique_ptr<Controlle
       substeps_(static_cast<int64_t>(std::llround(config.control_period_s / config.plant.step_s))) {
   if (!controller_) controller_ = std::make_unique<NominalController>(config_.controller, robot_model_of(plant_));
   stand_up();
+  board_ = std::make_unique<SimBoard>(config_.board, plant_, config_.control_period_s);
+  board_->tick(plant_, gait_, tick_);
   record(0.0);
 }
 
@@ -66,10 +68,13 @@ ControllerInput Simulation::controller_input() const {
   in.control_period_s = config_.control_period_s;
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
-    // True joint state for now; the sensor layer (hal host port) goes here.
-    in.legs[k].q = plant_.leg_state(i).q;
-    in.legs[k].qd = plant_.leg_state(i).qd;
-    in.legs[k].tau = plant_.applied_torque(i);
+    // What the board measured this tick (encoder counts, current), not the truth.
+    const SimBoardOutput& b = board_->last_output();
+    for (int j = 0; j < kLegJoints; ++j) {
+      in.legs[k].q(j) = static_cast<double>(b.q_rad[i][j]);
+      in.legs[k].qd(j) = static_cast<double>(b.qd_radps[i][j]);
+      in.legs[k].tau(j) = static_cast<double>(b.tau_measured_Nm[i][j]);
+    }
     in.gait[k] = gait_.phase(i, tick_);
   }
   in.body.position_m = plant_.body_position();
@@ -99,6 +104,7 @@ void Simulation::step() {
     }
   }
   ++tick_;
+  board_->tick(plant_, gait_, tick_);
   record(energy_J);
 }
 
@@ -122,6 +128,19 @@ void Simulation::record(double energy_J) {
     l.stance = last_output_.legs[k].stance;
     l.phase = gait_.phase(i, tick_ > 0 ? tick_ - 1 : 0).phase;
     l.ik = last_output_.legs[k].ik;
+    const SimBoardOutput& b = board_->last_output();
+    for (int j = 0; j < kLegJoints; ++j) {
+      l.q_measured(j) = static_cast<double>(b.q_rad[i][j]);
+      l.qd_measured(j) = static_cast<double>(b.qd_radps[i][j]);
+      l.tau_measured_Nm(j) = static_cast<double>(b.tau_measured_Nm[i][j]);
+      l.residual_Nm(j) = static_cast<double>(b.residual_Nm[i][j]);
+      l.opposing_Nm(j) = static_cast<double>(b.opposing_Nm[i][j]);
+    }
+    l.stuck = b.stuck[i];
+    l.board_faults = static_cast<uint8_t>(b.sensor_faults[i] | b.observer_faults[i]);
+    const ExternalLoadSet& loads = plant_.external_loads();
+    l.obstacle_torque_Nm = loads.leg_torque_Nm[k];
+    l.obstacle_links = loads.links_touched[k];
   }
   state_.electrical_power_W = energy_J / config_.control_period_s;
 }

@@ -15,6 +15,7 @@
 #include "sim_plant/controller.hpp"
 #include "sim_plant/gait.hpp"
 #include "sim_plant/plant.hpp"
+#include "sim_plant/sim_board.hpp"
 
 namespace untangle {
 namespace sim {
@@ -33,6 +34,7 @@ struct SimulationConfig {
   PlantConfig plant{};
   NominalControllerConfig controller{};
   double control_period_s = 1e-3;  ///< must be a whole number of plant steps
+  BoardSettings board{};           ///< sensors, observer, detector: the board the controller reads
 };
 
 struct LegTickState {
@@ -95,7 +97,9 @@ class Simulation {
   int64_t plant_steps_per_tick() const { return substeps_; }
   double control_period_s() const { return config_.control_period_s; }
   const ControllerOutput& last_output() const { return last_output_; }
+  /// What the controller sees this tick: the board's measurements.
   ControllerInput controller_input() const;
+  const SimBoard& board() const { return *board_; }
 
  private:
   void stand_up();
@@ -105,6 +109,7 @@ class Simulation {
   Plant plant_;
   GaitScheduler gait_;
   std::unique_ptr<Controller> controller_;
+  std::unique_ptr<SimBoard> board_;
   int64_t substeps_ = 10;
   int64_t tick_ = 0;
   ControllerOutput last_output_{};
