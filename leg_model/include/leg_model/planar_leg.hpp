@@ -45,6 +45,7 @@ template <typename T> class PlanarLeg {
     geo_.knee_origin = Vec2<T>(p.joints[1].origin_m.x(), p.joints[1].origin_m.z());
     for (int b = 0; b < 2; ++b) geo_.com[b] = Vec2<T>(p.links[b].com_m.x(), p.links[b].com_m.z());
     gravity_ = Vec2<T>(p.gravity_mps2.x(), p.gravity_mps2.z());
+    form_constants();
     inverse_smoothing_ = T(1) / p.friction_smoothing_radps;
     configured_ = true;
     return ParamStatus::kOk;
@@ -71,24 +72,8 @@ template <typename T> class PlanarLeg {
     out.gravity.setZero();
     out.coriolis.setZero();
     out.coriolis_transpose.setZero();
-    for (int b = 0; b < 2; ++b) {
-      const SagittalBody<T>& body = s.body[b];
-      const LinkParams<T>& link = params_.links[b];
-      const T m = link.mass_kg;
-      const T iyy = link.inertia_diag_kgm2.y();
-      const Vec2<T> v = body.dp[0] * qd(0) + body.dp[1] * qd(1);       // COM velocity
-      Vec2<T> dv[2];                                                     // d v / d q_l
-      for (int l = 0; l < 2; ++l) dv[l] = body.ddp[0][l] * qd(0) + body.ddp[1][l] * qd(1);
-      const Vec2<T> a_vel = dv[0] * qd(0) + dv[1] * qd(1);             // Jdot qd
-      for (int j = 0; j < 2; ++j) {
-        for (int k = j; k < 2; ++k) {
-          out.mass(j, k) += m * body.dp[j].dot(body.dp[k]) + iyy * body.dtheta[j] * body.dtheta[k];
-        }
-        out.gravity(j) -= m * gravity_.dot(body.dp[j]);
-        out.coriolis(j) += m * body.dp[j].dot(a_vel);
-        out.coriolis_transpose(j) += m * v.dot(dv[j]);
-      }
-    }
+    accumulate_body<0>(s.body[0], qd, out);
+    accumulate_body<1>(s.body[1], qd, out);
     out.mass(1, 0) = out.mass(0, 1);
   }
 
@@ -160,6 +145,35 @@ template <typename T> class PlanarLeg {
   T axis_sign(int joint) const { return joint == 0 ? geo_.hip_sign : geo_.knee_sign; }
 
  private:
+  /// Body B's share: M += m J^T J + Iyy dtheta dtheta^T, G -= m J^T g,
+  /// C qd += m J^T (Jdot qd), C^T qd += m (dv/dq)^T v.
+  template <int B> void accumulate_body(const SagittalBody<T>& body, const Vector& qd, Dynamics& out) const {
+    constexpr int nj = B + 1;
+    const BodyConstants& k = body_[B];
+    const BodyMotion<T, B> motion(body, qd(0), qd(1));
+    for (int j = 0; j < nj; ++j) {
+      for (int l = j; l < nj; ++l) out.mass(j, l) += k.mass * body.dp[j].dot(body.dp[l]) + k.iyy_dtheta[j][l];
+      out.gravity(j) -= k.mass * gravity_.dot(body.dp[j]);
+      out.coriolis(j) += k.mass * body.dp[j].dot(motion.a_vel);
+      out.coriolis_transpose(j) += k.mass * motion.v.dot(motion.dv[j]);
+    }
+  }
+
+  struct BodyConstants {
+    T mass;
+    T iyy_dtheta[2][2];  ///< Iyy dtheta_j dtheta_k
+  };
+
+  void form_constants() {
+    const T dtheta[2][2] = {{geo_.hip_sign, T(0)}, {geo_.hip_sign, geo_.knee_sign}};
+    for (int b = 0; b < 2; ++b) {
+      body_[b].mass = params_.links[b].mass_kg;
+      for (int j = 0; j < 2; ++j)
+        for (int l = 0; l < 2; ++l)
+          body_[b].iyy_dtheta[j][l] = params_.links[b].inertia_diag_kgm2.y() * dtheta[b][j] * dtheta[b][l];
+    }
+  }
+
   Matrix rotor_diagonal() const {
     Matrix m = Matrix::Zero();
     for (int i = 0; i < 2; ++i) m(i, i) = params_.joints[i].rotor_inertia_kgm2;
@@ -168,6 +182,7 @@ template <typename T> class PlanarLeg {
 
   Params params_{};
   SagittalGeometry<T> geo_{};
+  BodyConstants body_[2] = {};
   Vec2<T> gravity_ = Vec2<T>::Zero();
   T inverse_smoothing_ = T(10);  ///< 1 / friction_smoothing_radps
   bool configured_ = false;

@@ -25,6 +25,33 @@ template <typename T> struct SagittalState {
   SagittalBody<T> body[2];  ///< [0] upper link, [1] lower link
 };
 
+/// The velocity terms of body B (0 upper link, moved by the hip alone; 1
+/// lower link, moved by hip and knee) at joint speeds (qd_hip, qd_knee).
+/// B is a compile-time constant so the upper link's structural zeros are
+/// never multiplied (the compiler may not drop x * 0 without fast-math).
+template <typename T, int B> struct BodyMotion {
+  static constexpr int kJoints = B + 1;
+  Vec2<T> v;                ///< COM velocity J qd
+  Vec2<T> dv[kJoints];      ///< d v / d q_l
+  Vec2<T> a_vel;            ///< Jdot qd, the velocity-dependent COM acceleration
+  T theta_dot;
+
+  BodyMotion(const SagittalBody<T>& body, T qd_hip, T qd_knee) {
+    v = body.dp[0] * qd_hip;
+    theta_dot = body.dtheta[0] * qd_hip;
+    if constexpr (kJoints == 2) {
+      v += body.dp[1] * qd_knee;
+      theta_dot += body.dtheta[1] * qd_knee;
+    }
+    for (int l = 0; l < kJoints; ++l) {
+      dv[l] = body.ddp[0][l] * qd_hip;
+      if constexpr (kJoints == 2) dv[l] += body.ddp[1][l] * qd_knee;
+    }
+    a_vel = dv[0] * qd_hip;
+    if constexpr (kJoints == 2) a_vel += dv[1] * qd_knee;
+  }
+};
+
 /// Geometry of the chain, fixed at construction.
 template <typename T> struct SagittalGeometry {
   Vec2<T> hip_origin;      ///< hip joint (x, z) in the parent frame

@@ -223,19 +223,11 @@ template <typename T> class Spirit3Leg {
     const BodyConstants& k = body_[B];
     const T z = body.p.y();
     const T sc = body.sin_theta * body.cos_theta;
-    Vec2<T> v = body.dp[0] * qd(1);
-    T theta_dot = body.dtheta[0] * qd(1);
-    if constexpr (nj == 2) {
-      v += body.dp[1] * qd(2);
-      theta_dot += body.dtheta[1] * qd(2);
-    }
-    Vec2<T> dv[nj];  // d v / d q_l
-    for (int l = 0; l < nj; ++l) {
-      dv[l] = body.ddp[0][l] * qd(1);
-      if constexpr (nj == 2) dv[l] += body.ddp[1][l] * qd(2);
-    }
-    Vec2<T> a_vel = dv[0] * qd(1);  // Jdot qd
-    if constexpr (nj == 2) a_vel += dv[1] * qd(2);
+    const BodyMotion<T, B> motion(body, qd(1), qd(2));
+    const Vec2<T>& v = motion.v;
+    const Vec2<T>* dv = motion.dv;
+    const Vec2<T>& a_vel = motion.a_vel;
+    const T theta_dot = motion.theta_dot;
 
     t.m(0, 0) += k.mass_yy + k.mass * z * z + k.ixx * body.cos_theta * body.cos_theta +
                  k.izz * body.sin_theta * body.sin_theta;

@@ -70,6 +70,18 @@ void SimBoard::sample_joints(const Plant& plant, uint32_t tick) {
 }
 
 void SimBoard::send_planner_frame(const GaitScheduler& gait, int64_t tick) {
+  // The planner sends a frame when a leg changes mode (the board takes the
+  // tick a swing starts from it) and otherwise a keep-alive every
+  // kKeepAliveTicks, well inside the board's link timeout.
+  bool changed = false;
+  for (int i = 0; i < kLegCount; ++i) {
+    const bool stance = gait.phase(i, tick).stance;
+    if (tick == 0 || stance != last_sent_stance_[static_cast<size_t>(i)]) changed = true;
+    last_sent_stance_[static_cast<size_t>(i)] = stance;
+  }
+  input_.planner_byte_count = 0;
+  if (!changed && tick - last_sent_tick_ < kKeepAliveTicks) return;
+  last_sent_tick_ = tick;
   link::PlannerCommand cmd{};
   cmd.mode = link::BoardMode::kWalk;
   cmd.strategy = link::Strategy::kDefault;

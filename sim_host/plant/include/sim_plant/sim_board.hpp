@@ -11,6 +11,8 @@
 // Sensor model (stated assumptions):
 //   - encoder: absolute joint-side count, 2^encoder_bits per joint turn,
 //     rounded to the nearest count;
+//   - planner: a frame whenever a leg changes mode, else a keep-alive every
+//     20 ticks (the board's link timeout is 100);
 //   - current: the torque the motors held over the last tick divided by the
 //     torque constant, plus zero-mean Gaussian noise of current_noise_A RMS
 //     (seeded), quantised at current_lsb_A per count.
@@ -74,7 +76,10 @@ class SimBoard {
   std::array<std::array<JointSensor<float>, kLegJoints>, kLegCount> encoders_{};
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
+  static constexpr int64_t kKeepAliveTicks = 20;
   link::LinkTransmitter transmitter_{};
+  std::array<bool, kLegCount> last_sent_stance_{};
+  int64_t last_sent_tick_ = 0;
   SimBoardInput input_{};
   SimBoardOutput output_{};
 };
