@@ -29,12 +29,13 @@ add_compile_definitions(EIGEN_DONT_VECTORIZE EIGEN_MPL2_ONLY)
 
 add_subdirectory(leg_model)
 add_subdirectory(observer)
+add_subdirectory(reaction)
 add_subdirectory(hal)
 add_subdirectory(firmware)
 
 if(CMAKE_CROSSCOMPILING)
   include(CheckNoHeap)
-  untangle_check_no_heap(leg_model observer hal board_core)
+  untangle_check_no_heap(leg_model observer reaction hal board_core)
 endif()
 
 if(UNTANGLE_BUILD_HOST)

@@ -130,6 +130,47 @@ SinCos<T> sin_cos(T x) {
 template <typename T> T sin_rad(T x) { return sin_cos(x).sin; }
 template <typename T> T cos_rad(T x) { return sin_cos(x).cos; }
 
+// ----------------------------------------------------------------- sqrt, atan2
+/// Square root of x >= 0 (negative or NaN input gives 0). For float and
+/// double this is the IEEE correctly rounded square root, which both the
+/// x86-64 and the Cortex-M4F compute in one instruction (with
+/// -fno-math-errno no library is called), so host and target agree bit for
+/// bit; a fixed-point type provides its own overload.
+inline float sqrt_value(float x) { return x > 0.0f ? __builtin_sqrtf(x) : 0.0f; }
+inline double sqrt_value(double x) { return x > 0.0 ? __builtin_sqrt(x) : 0.0; }
+
+namespace detail {
+
+/// atan(t) for |t| <= tan(pi/16) ~ 0.199 by its Taylor series.
+template <typename T> T atan_small(T t) {
+  const T t2 = t * t;
+  constexpr int kTerms = sizeof(T) >= 8 ? 12 : 6;  // 0.2^(2n+1)/(2n+1) below the type's epsilon
+  T acc = T(0);
+  for (int n = kTerms - 1; n >= 1; --n) {
+    const T c = static_cast<T>(((n % 2) ? -1.0 : 1.0) / static_cast<double>(2 * n + 1));
+    acc = (acc + c) * t2;
+  }
+  return t + t * acc;
+}
+
+}  // namespace detail
+
+/// atan2(y, x) in (-pi, pi], 0 for (0, 0). Reduction: the octant, then two
+/// half-angle steps atan(t) = 2 atan(t / (1 + sqrt(1 + t^2))), then a series.
+template <typename T> T atan2_value(T y, T x) {
+  const T pi = T(3.14159265358979323846);
+  const T ax = abs_value(x);
+  const T ay = abs_value(y);
+  if (!(ax > T(0)) && !(ay > T(0))) return T(0);
+  const bool swap = ay > ax;
+  T t = swap ? ax / ay : ay / ax;  // in [0, 1]
+  for (int i = 0; i < 2; ++i) t = t / (T(1) + sqrt_value(T(1) + t * t));
+  T a = T(4) * detail::atan_small(t);  // atan of the ratio, in [0, pi/4]
+  if (swap) a = T(0.5) * pi - a;
+  if (x < T(0)) a = pi - a;
+  return y < T(0) ? -a : a;
+}
+
 // ----------------------------------------------------------------- exp
 /// e^{-a} for 0 <= a <= 1 (clamped to that range). Used at configuration time
 /// for the observer's exact discretisation, e^{-K_O T}, where K_O T < 1 is

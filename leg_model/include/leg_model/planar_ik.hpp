@@ -1,0 +1,87 @@
+// Inverse kinematics of the sagittal hip-knee chain, core-safe (no libm, no
+// heap): the swing reaction on the board needs it to place the foot.
+//
+// foot - hip = R(t_u) k0 + R(t_u + D) f0, with t_u = s_hip q_hip, D = s_knee q_knee,
+// k0 the knee in the upper link's frame, f0 the foot in the lower link's,
+// R(phi)(x, z) = (x c + z s, -x s + z c). The distance alone fixes D:
+//   |foot - hip|^2 = |k0|^2 + |f0|^2 + 2 (a cos D + b sin D),
+//   a = k0 . f0, b = k0_x f0_z - k0_z f0_x,
+// so D = alpha +- acos(c / rho) with rho = |(a, b)|, alpha = atan2(b, a).
+// Of the two, the one whose knee angle is inside the knee's limits is taken
+// (for Spirit, knee in [0, pi], the knee pointing backward). The hip angle
+// then turns the triangle onto the target: R(t_u) rotates by -t_u in atan2.
+#pragma once
+
+#include <cstdint>
+
+#include "leg_model/planar_leg.hpp"
+
+namespace untangle {
+
+enum class IkStatus : uint8_t {
+  kOk = 0,
+  kUnreachable,         ///< farther than the stretched leg or nearer than the folded one
+  kOutsideJointLimits,  ///< no solution inside the joint limits
+};
+
+template <typename T> struct PlanarIkResult {
+  IkStatus status;
+  Vec2<T> q;  ///< (hip, knee), valid when status is kOk
+};
+
+namespace detail {
+template <typename T> T wrap_to_pi(T a) {
+  const T pi = T(3.14159265358979323846);
+  const T two_pi = T(2) * pi;
+  for (int i = 0; i < 4 && a > pi; ++i) a -= two_pi;  // bounded: |a| < 5 pi for chain angles
+  for (int i = 0; i < 4 && a < -pi; ++i) a += two_pi;
+  return a;
+}
+}  // namespace detail
+
+/// Joint angles that put the toe centre at `foot_m` (base-frame x, z, as
+/// PlanarLeg::foot_position returns it).
+template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLeg<T>& leg, const Vec2<T>& foot_m) {
+  const auto& p = leg.params();
+  const Vec2<T> hip(p.joints[0].origin_m.x(), p.joints[0].origin_m.z());
+  const Vec2<T> k0(p.joints[1].origin_m.x(), p.joints[1].origin_m.z());
+  const Vec2<T> f0(p.foot_m.x(), p.foot_m.z());
+  const Vec2<T> target = foot_m - hip;
+  const T a = k0.dot(f0);
+  const T b = k0.x() * f0.y() - k0.y() * f0.x();
+  const T rho = sqrt_value(a * a + b * b);
+  const T c = T(0.5) * (target.squaredNorm() - k0.squaredNorm() - f0.squaredNorm());
+  PlanarIkResult<T> out{IkStatus::kUnreachable, Vec2<T>::Zero()};
+  if (!(rho > T(0)) || !in_range(c, -rho, rho)) return out;
+  const T u = c / rho;
+  const T spread = atan2_value(sqrt_value(T(1) - u * u), u);  // acos(u)
+  const T alpha = atan2_value(b, a);
+  const T s_hip = leg.axis_sign(0);
+  const T s_knee = leg.axis_sign(1);
+  out.status = IkStatus::kOutsideJointLimits;
+  for (int branch = 0; branch < 2; ++branch) {
+    const T d = detail::wrap_to_pi(branch == 0 ? alpha + spread : alpha - spread);
+    const T q_knee = d * s_knee;
+    if (!in_range(q_knee, p.joints[1].q_min_rad, p.joints[1].q_max_rad)) continue;
+    const SinCos<T> rd = sin_cos(d);
+    const Vec2<T> reach = k0 + Vec2<T>(f0.x() * rd.cos + f0.y() * rd.sin, -f0.x() * rd.sin + f0.y() * rd.cos);
+    const T t_u = detail::wrap_to_pi(atan2_value(reach.y(), reach.x()) - atan2_value(target.y(), target.x()));
+    const T q_hip = t_u * s_hip;
+    if (!in_range(q_hip, p.joints[0].q_min_rad, p.joints[0].q_max_rad)) continue;
+    out.status = IkStatus::kOk;
+    out.q = Vec2<T>(q_hip, q_knee);
+    return out;
+  }
+  return out;
+}
+
+/// Farthest and nearest toe distances from the hip the chain can reach.
+template <typename T> void planar_reach_limits(const PlanarLeg<T>& leg, T& nearest_m, T& farthest_m) {
+  const auto& p = leg.params();
+  const T k = sqrt_value(p.joints[1].origin_m.x() * p.joints[1].origin_m.x() + p.joints[1].origin_m.z() * p.joints[1].origin_m.z());
+  const T f = sqrt_value(p.foot_m.x() * p.foot_m.x() + p.foot_m.z() * p.foot_m.z());
+  farthest_m = k + f;
+  nearest_m = abs_value(k - f);
+}
+
+}  // namespace untangle

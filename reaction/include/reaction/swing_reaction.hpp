@@ -1,0 +1,369 @@
+// The swing-leg disentanglement reaction (DESIGN.md section 2, the paper's
+// "retract, extend-advance, extend-descend"), per leg, for the sagittal
+// hip-knee chain. Core code: no heap, no exceptions, no libm, bounded work.
+//
+//   NOMINAL --stuck--> RETRACT --free, min_switch, >= t_down left--> EXTEND_ADVANCE
+//   EXTEND_ADVANCE --over the foothold--> EXTEND_DESCEND --(touchdown)--> end of swing
+//   RETRACT --less than t_down left--> EXTEND_ADVANCE (extend anyway)
+//   EXTEND_ADVANCE --stuck again, min_switch--> RETRACT
+// A leg stuck at any time within the last t_down before touchdown is latched:
+// its next swing starts in RETRACT (the paper's late hits, Fig. 6).
+//
+// Directions come from the geometry, not from constants: for a link hanging
+// below its joint, turning the joint by +1 rad moves the foot by -a_y along x
+// (a the joint axis), so "back" (against travel d) is joint direction d a_y
+// for the hip, and "foot forward" about the knee is -d a_y. For Spirit walking
+// forward that is -15 rad/s about the hip axis (0,-1,0) and -2 N m about the
+// knee axis (0,1,0), as in the reference.
+#pragma once
+
+#include <cstdint>
+
+#include "leg_model/planar_ik.hpp"
+#include "leg_model/planar_leg.hpp"
+#include "observer/entanglement_detector.hpp"
+
+namespace untangle {
+
+enum class ReactionState : uint8_t { kNominal = 0, kRetract = 1, kExtendAdvance = 2, kExtendDescend = 3 };
+
+enum class SwingStrategy : uint8_t {
+  kOurs = 0,           ///< detector-triggered reaction
+  kDefault = 1,        ///< Quad-SDK swing, no reaction
+  kHighStep = 2,       ///< nominal swing with 0.20 m clearance (the planner's change)
+  kKneeForward = 3,    ///< nominal swing in the mirrored posture (the planner's change)
+  kAlwaysRetract = 4,  ///< the retract-extend motion on every swing
+};
+
+/// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
+/// leaves implicit, stated.
+template <typename T> struct ReactionParams {
+  T retract_vel_radps = T(15);    ///< hip speed while retracting, back and up
+  T tau_push_Nm = T(2);           ///< knee torque that swings the foot forward while retracting
+  T min_switch_s = T(0.1);        ///< minimum time in a mode before switching
+  T t_down_s = T(0.135);          ///< with less than this to touchdown, extend no matter what
+  T retract_kd_Nms = T(1);        ///< hip damping while retracting (kp = 0)
+  T extend_kp_Nm = T(10);         ///< joint law while extending (as the nominal swing)
+  T extend_kd_Nms = T(1);
+  T soft_stop_kp_Nm = T(10);      ///< holds a joint at its soft stop
+  T hip_soft_stop_rad = T(-0.5);  ///< retraction drives the hip no further than this (Spirit, forward)
+  T knee_soft_stop_rad = T(0.3);  ///< tau_push drives the knee no further than this (Spirit, forward)
+  T advance_share = T(0.6);       ///< share of the time left that the horizontal advance takes
+  T over_foothold_m = T(0.01);    ///< the advance ends this close to the foothold's x
+  T reach_margin = T(0.97);       ///< foot targets stay inside this share of the stretched leg
+  uint8_t entrapped_after = 3;    ///< consecutive stuck swings that raise ENTRAPPED
+  T period_s = T(0.001);
+};
+
+enum class ReactionConfigStatus : uint8_t { kOk = 0, kBadParam, kModelNotConfigured };
+const char* to_string(ReactionConfigStatus s);
+
+enum ReactionFault : uint8_t {
+  kReactionFaultNone = 0,
+  kReactionFaultInput = 1u << 0,        ///< q or qd non-finite or out of range: damped hold this tick
+  kReactionFaultFoothold = 1u << 1,     ///< foothold out of reach: moved to the nearest reachable point
+  kReactionFaultIk = 1u << 2,           ///< a foot target had no joint solution: last target held
+  kReactionFaultNoTimeLeft = 1u << 3,   ///< the swing had no time left: straight to descend
+};
+
+template <typename T> struct JointTarget {
+  T q_des_rad;
+  T qd_des_radps;
+  T kp_Nmprad;
+  T kd_Nmsprad;
+  T tau_ff_Nm;
+};
+
+template <typename T> struct SwingInput {
+  bool swing;                  ///< the planner has this leg in swing
+  int32_t ticks_to_touchdown;  ///< planned; <= 0 once the planned touchdown has passed
+  bool stuck;                  ///< detector's latched decision
+  bool free_condition;         ///< detector: every s_j r_j below tau_contact_end
+  Vec2<T> q_rad;               ///< hip, knee (measured)
+  Vec2<T> qd_radps;
+  Vec2<T> foothold_m;          ///< planned touchdown point of the toe centre, base frame (x, z)
+};
+
+template <typename T> struct SwingOutput {
+  ReactionState state;
+  bool overrides_nominal;      ///< false: run the planner's nominal swing (or stance) command
+  JointTarget<T> joints[2];    ///< hip, knee; valid when overrides_nominal
+  bool entrapped;              ///< ENTRAPPED for the planner (escalation)
+  uint8_t consecutive_stuck_swings;
+  uint8_t faults;              ///< ReactionFault bits of this tick
+  bool stuck_latched;          ///< the next swing will start in RETRACT
+};
+
+template <typename T> class SwingReaction {
+ public:
+  ReactionConfigStatus configure(const ReactionParams<T>& p, const PlanarLeg<T>& leg, SwingStrategy strategy,
+                                 TravelDirection travel) {
+    if (!leg.configured()) return ReactionConfigStatus::kModelNotConfigured;
+    if (!in_range(p.retract_vel_radps, T(0), T(100)) || !in_range(p.tau_push_Nm, T(0), T(100)) ||
+        !in_range(p.min_switch_s, T(0), T(2)) || !in_range(p.t_down_s, T(0), T(2)) ||
+        !in_range(p.retract_kd_Nms, T(0), T(100)) || !in_range(p.extend_kp_Nm, T(0), T(1000)) ||
+        !in_range(p.extend_kd_Nms, T(0), T(100)) || !in_range(p.soft_stop_kp_Nm, T(0), T(1000)) ||
+        !in_range(p.hip_soft_stop_rad, T(-8), T(8)) || !in_range(p.knee_soft_stop_rad, T(-8), T(8)) ||
+        !in_range(p.advance_share, T(0.05), T(0.95)) || !in_range(p.over_foothold_m, T(1e-4), T(0.2)) ||
+        !in_range(p.reach_margin, T(0.5), T(1)) || !in_range(p.period_s, T(1e-5), T(0.1)))
+      return ReactionConfigStatus::kBadParam;
+    params_ = p;
+    leg_ = &leg;
+    strategy_ = strategy;
+    const T d = travel == TravelDirection::kForward ? T(1) : T(-1);
+    hip_back_sign_ = sign_of(d * leg.params().joints[0].axis.y());
+    knee_forward_sign_ = -sign_of(d * leg.params().joints[1].axis.y());
+    min_switch_ticks_ = ticks_of(p.min_switch_s);
+    t_down_ticks_ = ticks_of(p.t_down_s);
+    planar_reach_limits(leg, reach_min_m_, reach_max_m_);
+    reset();
+    return ReactionConfigStatus::kOk;
+  }
+
+  /// Back to the start: nominal, nothing latched, no stuck swings counted.
+  void reset() {
+    state_ = ReactionState::kNominal;
+    in_swing_ = false;
+    latched_ = false;
+    stuck_this_swing_ = false;
+    consecutive_stuck_ = 0;
+    ticks_in_state_ = 0;
+  }
+
+  SwingOutput<T> update(const SwingInput<T>& in) {
+    SwingOutput<T> out{};
+    out.faults = kReactionFaultNone;
+    if (leg_ == nullptr) {
+      out.faults = kReactionFaultInput;
+      return out;
+    }
+    if (!in.swing) {
+      if (in_swing_) end_swing();
+      state_ = ReactionState::kNominal;
+      return finish(out, false);
+    }
+    if (!in_swing_) begin_swing(in, out);
+    if (!valid_input(in)) {
+      out.faults |= kReactionFaultInput;
+      damped_hold(in, out);
+      return finish(out, true);
+    }
+    const bool late = in.ticks_to_touchdown < t_down_ticks_;
+    if (strategy_ == SwingStrategy::kOurs && late && in.stuck) latched_ = true;
+    step_state(in, late);
+    ++ticks_in_state_;
+    const bool overrides = state_ != ReactionState::kNominal;
+    if (overrides) command(in, out);
+    return finish(out, overrides);
+  }
+
+  ReactionState state() const { return state_; }
+  SwingStrategy strategy() const { return strategy_; }
+  int8_t hip_back_sign() const { return static_cast<int8_t>(hip_back_sign_); }
+  int8_t knee_forward_sign() const { return static_cast<int8_t>(knee_forward_sign_); }
+  const ReactionParams<T>& params() const { return params_; }
+
+ private:
+  int32_t ticks_of(T seconds) const { return static_cast<int32_t>(seconds / params_.period_s + T(0.5)); }
+
+  bool valid_input(const SwingInput<T>& in) const {
+    const auto& j = leg_->params().joints;
+    for (int i = 0; i < 2; ++i) {
+      if (!in_range(in.q_rad(i), j[i].q_min_rad - T(1), j[i].q_max_rad + T(1))) return false;
+      if (!in_range(in.qd_radps(i), -T(3) * j[i].qd_max_radps, T(3) * j[i].qd_max_radps)) return false;
+    }
+    return in_range(in.foothold_m.x(), T(-4), T(4)) && in_range(in.foothold_m.y(), T(-4), T(4));
+  }
+
+  void begin_swing(const SwingInput<T>& in, SwingOutput<T>& out) {
+    in_swing_ = true;
+    stuck_this_swing_ = false;
+    const bool retract_first =
+        strategy_ == SwingStrategy::kAlwaysRetract || (strategy_ == SwingStrategy::kOurs && latched_);
+    if (strategy_ == SwingStrategy::kOurs && latched_) stuck_this_swing_ = true;
+    latched_ = false;
+    enter(retract_first ? ReactionState::kRetract : ReactionState::kNominal);
+    if (in.ticks_to_touchdown <= 0) {
+      // No time to swing at all: go straight down to the foothold.
+      out.faults |= kReactionFaultNoTimeLeft;
+      enter_descend(in);
+    }
+  }
+
+  void end_swing() {
+    in_swing_ = false;
+    if (stuck_this_swing_) {
+      if (consecutive_stuck_ < 255) ++consecutive_stuck_;
+    } else {
+      consecutive_stuck_ = 0;
+    }
+  }
+
+  void enter(ReactionState s) {
+    state_ = s;
+    ticks_in_state_ = 0;
+  }
+
+  void step_state(const SwingInput<T>& in, bool late) {
+    const bool ours = strategy_ == SwingStrategy::kOurs;
+    const bool dwelt = ticks_in_state_ >= min_switch_ticks_;
+    switch (state_) {
+      case ReactionState::kNominal:
+        if (ours && in.stuck && !late) {
+          stuck_this_swing_ = true;
+          enter(ReactionState::kRetract);
+        }
+        break;
+      case ReactionState::kRetract:
+        if (late) {
+          if (ours && !in.free_condition) latched_ = true;
+          enter_advance(in);
+        } else if (dwelt && (in.free_condition || strategy_ == SwingStrategy::kAlwaysRetract)) {
+          enter_advance(in);
+        }
+        break;
+      case ReactionState::kExtendAdvance:
+        if (ours && in.stuck && !late && dwelt) {
+          stuck_this_swing_ = true;
+          enter(ReactionState::kRetract);
+        } else if (abs_value(foot(in).x() - foothold(in).x()) <= params_.over_foothold_m) {
+          enter_descend(in);
+        }
+        break;
+      case ReactionState::kExtendDescend:
+        break;  // until the planner ends the swing
+    }
+  }
+
+  Vec2<T> foot(const SwingInput<T>& in) const { return leg_->foot_position(in.q_rad); }
+  Vec2<T> hip() const {
+    const auto& o = leg_->params().joints[0].origin_m;
+    return Vec2<T>(o.x(), o.z());
+  }
+
+  /// The foothold, moved into the reachable annulus if it lies outside.
+  Vec2<T> foothold(const SwingInput<T>& in) const { return reachable(in.foothold_m); }
+
+  Vec2<T> reachable(const Vec2<T>& target) const {
+    const Vec2<T> rel = target - hip();
+    const T dist = sqrt_value(rel.squaredNorm());
+    const T far = params_.reach_margin * reach_max_m_;
+    const T near = reach_min_m_ + (T(1) - params_.reach_margin) * reach_max_m_;
+    if (dist > far) return hip() + rel * (far / dist);
+    if (dist < near) {
+      if (dist > T(1e-6)) return hip() + rel * (near / dist);
+      return hip() + Vec2<T>(T(0), -near);  // at the hip itself: straight down
+    }
+    return target;
+  }
+
+  void enter_advance(const SwingInput<T>& in) {
+    enter(ReactionState::kExtendAdvance);
+    segment_start_ = foot(in);
+    const int32_t left = in.ticks_to_touchdown > 1 ? in.ticks_to_touchdown : 1;
+    segment_ticks_ = static_cast<int32_t>(params_.advance_share * static_cast<T>(left)) + 1;
+  }
+
+  void enter_descend(const SwingInput<T>& in) {
+    enter(ReactionState::kExtendDescend);
+    segment_start_ = foot(in);
+    segment_ticks_ = in.ticks_to_touchdown > 1 ? in.ticks_to_touchdown : 1;
+  }
+
+  /// Smooth 0 -> 1 over the segment (zero speed at both ends).
+  T segment_progress() const {
+    const T s = clamp_value(static_cast<T>(ticks_in_state_) / static_cast<T>(segment_ticks_), T(0), T(1));
+    return s * s * (T(3) - T(2) * s);
+  }
+
+  void command(const SwingInput<T>& in, SwingOutput<T>& out) {
+    switch (state_) {
+      case ReactionState::kRetract: retract(in, out); break;
+      case ReactionState::kExtendAdvance: {
+        // Horizontal at the height the foot had when the advance began (as
+        // high as retraction left it), lowered only where the leg cannot
+        // reach that far at that height.
+        const Vec2<T> goal = foothold(in);
+        const T s = segment_progress();
+        const Vec2<T> target(segment_start_.x() + (goal.x() - segment_start_.x()) * s, segment_start_.y());
+        track(reachable(target), in, out);
+        break;
+      }
+      case ReactionState::kExtendDescend: {
+        const Vec2<T> goal = foothold(in);
+        const T s = segment_progress();
+        track(reachable(segment_start_ + (goal - segment_start_) * s), in, out);
+        break;
+      }
+      case ReactionState::kNominal: break;
+    }
+    if (!(reachable(in.foothold_m) == in.foothold_m)) out.faults |= kReactionFaultFoothold;
+  }
+
+  void retract(const SwingInput<T>& in, SwingOutput<T>& out) const {
+    JointTarget<T>& hip_cmd = out.joints[0];
+    JointTarget<T>& knee_cmd = out.joints[1];
+    // Hip: a velocity command back and up (kp = 0, kd only), until its soft stop.
+    if (hip_back_sign_ * (in.q_rad(0) - params_.hip_soft_stop_rad) >= T(0)) {
+      hip_cmd = {params_.hip_soft_stop_rad, T(0), params_.soft_stop_kp_Nm, params_.retract_kd_Nms, T(0)};
+    } else {
+      hip_cmd = {in.q_rad(0), hip_back_sign_ * params_.retract_vel_radps, T(0), params_.retract_kd_Nms, T(0)};
+    }
+    // Knee: a pure feed-forward torque swinging the foot forward (keeps the
+    // obstacle on the shin so it slides off the foot), until its soft stop.
+    if (knee_forward_sign_ * (in.q_rad(1) - params_.knee_soft_stop_rad) >= T(0)) {
+      knee_cmd = {params_.knee_soft_stop_rad, T(0), params_.soft_stop_kp_Nm, params_.extend_kd_Nms, T(0)};
+    } else {
+      knee_cmd = {in.q_rad(1), T(0), T(0), T(0), knee_forward_sign_ * params_.tau_push_Nm};
+    }
+  }
+
+  void track(const Vec2<T>& target, const SwingInput<T>& in, SwingOutput<T>& out) {
+    const PlanarIkResult<T> ik = planar_inverse_kinematics(*leg_, target);
+    if (ik.status == IkStatus::kOk) {
+      last_q_des_ = ik.q;
+      have_q_des_ = true;
+    } else {
+      out.faults |= kReactionFaultIk;
+      if (!have_q_des_) last_q_des_ = in.q_rad;
+    }
+    for (int j = 0; j < 2; ++j)
+      out.joints[j] = {last_q_des_(j), T(0), params_.extend_kp_Nm, params_.extend_kd_Nms, T(0)};
+  }
+
+  void damped_hold(const SwingInput<T>& in, SwingOutput<T>& out) const {
+    (void)in;
+    for (int j = 0; j < 2; ++j) out.joints[j] = {T(0), T(0), T(0), params_.extend_kd_Nms, T(0)};
+  }
+
+  SwingOutput<T>& finish(SwingOutput<T>& out, bool overrides) const {
+    out.state = state_;
+    out.overrides_nominal = overrides;
+    out.consecutive_stuck_swings = consecutive_stuck_;
+    out.entrapped = params_.entrapped_after > 0 && consecutive_stuck_ >= params_.entrapped_after;
+    out.stuck_latched = latched_;
+    return out;
+  }
+
+  ReactionParams<T> params_{};
+  const PlanarLeg<T>* leg_ = nullptr;
+  SwingStrategy strategy_ = SwingStrategy::kDefault;
+  T hip_back_sign_ = T(-1);
+  T knee_forward_sign_ = T(-1);
+  int32_t min_switch_ticks_ = 100;
+  int32_t t_down_ticks_ = 135;
+  T reach_min_m_ = T(0);
+  T reach_max_m_ = T(0);
+  ReactionState state_ = ReactionState::kNominal;
+  bool in_swing_ = false;
+  bool latched_ = false;
+  bool stuck_this_swing_ = false;
+  uint8_t consecutive_stuck_ = 0;
+  int32_t ticks_in_state_ = 0;
+  Vec2<T> segment_start_ = Vec2<T>::Zero();
+  int32_t segment_ticks_ = 1;
+  Vec2<T> last_q_des_ = Vec2<T>::Zero();
+  bool have_q_des_ = false;
+};
+
+}  // namespace untangle

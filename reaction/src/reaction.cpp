@@ -1,0 +1,21 @@
+// Explicit instantiations (float for the board, double for reference), so
+// the cross build compiles the reaction and the no-heap check sees it.
+#include "reaction/swing_reaction.hpp"
+
+namespace untangle {
+
+const char* to_string(ReactionConfigStatus s) {
+  switch (s) {
+    case ReactionConfigStatus::kOk: return "ok";
+    case ReactionConfigStatus::kBadParam: return "a reaction parameter is out of range";
+    case ReactionConfigStatus::kModelNotConfigured: return "the leg model has no parameters";
+  }
+  return "unknown";
+}
+
+template class SwingReaction<float>;
+template class SwingReaction<double>;
+template PlanarIkResult<float> planar_inverse_kinematics<float>(const PlanarLeg<float>&, const Vec2<float>&);
+template PlanarIkResult<double> planar_inverse_kinematics<double>(const PlanarLeg<double>&, const Vec2<double>&);
+
+}  // namespace untangle

@@ -1,0 +1,1 @@
+untangle_add_suite(reaction_tests SOURCES test_swing_reaction.cpp LIBS reaction observer leg_model)

@@ -1,0 +1,351 @@
+// One test per rule of the swing reaction's state machine, each of which
+// fails if its rule is broken, plus the directions checked against the leg's
+// Jacobian and the inverse kinematics against forward kinematics.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include "leg_model/planar_ik.hpp"
+#include "leg_model/spirit40_params.hpp"
+#include "no_heap.hpp"
+#include "reaction/swing_reaction.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace untangle;
+
+namespace {
+
+using Leg = PlanarLeg<double>;
+using Reaction = SwingReaction<double>;
+
+const Eigen::Vector2d kStand(0.76, 1.52);
+
+Leg spirit_leg(Corner c = Corner::kFrontLeft) {
+  Leg leg;
+  leg.set_params(spirit40_planar_params<double>(c));
+  return leg;
+}
+
+/// Drives one reaction through swings of 270 ticks with scripted detector
+/// signals; the leg follows the commanded targets perfectly when `follow`.
+struct Driver {
+  Leg leg = spirit_leg();
+  Reaction reaction;
+  Eigen::Vector2d q = kStand;
+  Eigen::Vector2d foothold;
+  int swing_ticks = 270;
+  bool follow = false;
+
+  explicit Driver(SwingStrategy s = SwingStrategy::kOurs, TravelDirection d = TravelDirection::kForward) {
+    CHECK(reaction.configure(ReactionParams<double>{}, leg, s, d) == ReactionConfigStatus::kOk);
+    foothold = leg.foot_position(kStand) + Eigen::Vector2d(0.07, 0.0);
+  }
+
+  SwingOutput<double> tick(int k, bool stuck, bool free_now, bool swing = true) {
+    SwingInput<double> in{};
+    in.swing = swing;
+    in.ticks_to_touchdown = swing_ticks - k;
+    in.stuck = stuck;
+    in.free_condition = free_now;
+    in.q_rad = q;
+    in.qd_radps = Eigen::Vector2d::Zero();
+    in.foothold_m = foothold;
+    const SwingOutput<double> out = reaction.update(in);
+    if (follow && out.overrides_nominal && out.state != ReactionState::kRetract)
+      q = Eigen::Vector2d(out.joints[0].q_des_rad, out.joints[1].q_des_rad);
+    return out;
+  }
+
+  /// A whole swing; stuck from tick `stuck_from` to `stuck_to` (exclusive). Returns the state at tick `probe`.
+  ReactionState swing(int stuck_from = -1, int stuck_to = -1, int probe = -1) {
+    ReactionState at_probe = ReactionState::kNominal;
+    for (int k = 0; k < swing_ticks; ++k) {
+      const bool stuck = k >= stuck_from && k < stuck_to;
+      const SwingOutput<double> out = tick(k, stuck, !stuck);
+      if (k == probe) at_probe = out.state;
+    }
+    tick(swing_ticks, false, true, false);  // stance
+    return at_probe;
+  }
+};
+
+}  // namespace
+
+TEST_GROUP(ReactionDirections){};
+
+// Spirit forward: -15 rad/s about the hip axis (0,-1,0), -2 N m about the knee
+// axis (0,1,0); walking backward flips both.
+TEST(ReactionDirections, SpiritSignsFromGeometry) {
+  Driver fwd(SwingStrategy::kOurs, TravelDirection::kForward);
+  LONGS_EQUAL(-1, fwd.reaction.hip_back_sign());
+  LONGS_EQUAL(-1, fwd.reaction.knee_forward_sign());
+  Driver back(SwingStrategy::kOurs, TravelDirection::kBackward);
+  LONGS_EQUAL(1, back.reaction.hip_back_sign());
+  LONGS_EQUAL(1, back.reaction.knee_forward_sign());
+}
+
+// Independent of the sign rule: through the Jacobian at standing and swing
+// poses, the retract hip speed moves the foot back (against travel) and up,
+// and turning the knee the push way moves the foot forward.
+TEST(ReactionDirections, RetractMovesFootBackAndKneePushMovesItForward) {
+  const Leg leg = spirit_leg();
+  for (TravelDirection d : {TravelDirection::kForward, TravelDirection::kBackward}) {
+    Reaction r;
+    CHECK(r.configure(ReactionParams<double>{}, leg, SwingStrategy::kOurs, d) == ReactionConfigStatus::kOk);
+    const double travel = d == TravelDirection::kForward ? 1.0 : -1.0;
+    for (const Eigen::Vector2d& q : {kStand, Eigen::Vector2d(0.4, 1.9), Eigen::Vector2d(1.1, 1.6)}) {
+      const Eigen::Matrix2d jac = leg.foot_jacobian(q);
+      CHECK_TRUE(travel * jac(0, 0) * r.hip_back_sign() < 0.0);  // foot x moves against travel
+      CHECK_TRUE(travel * jac(0, 1) * r.knee_forward_sign() > 0.0);  // foot x moves with travel
+    }
+  }
+}
+
+TEST_GROUP(ReactionRules){};
+
+// A free swing never retracts: the nominal command runs throughout.
+TEST(ReactionRules, FreeSwingStaysNominal) {
+  Driver drv;
+  for (int k = 0; k < drv.swing_ticks; ++k) {
+    const SwingOutput<double> out = drv.tick(k, false, true);
+    CHECK_FALSE(out.overrides_nominal);
+    CHECK(out.state == ReactionState::kNominal);
+  }
+}
+
+// Stuck -> RETRACT with the reference's commands: hip kp 0, kd 1, -15 rad/s;
+// knee kp = kd = 0 and -2 N m feed-forward.
+TEST(ReactionRules, StuckStartsRetractWithReferenceCommands) {
+  Driver drv;
+  drv.tick(0, false, true);
+  const SwingOutput<double> out = drv.tick(1, true, false);
+  CHECK(out.state == ReactionState::kRetract);
+  CHECK_TRUE(out.overrides_nominal);
+  DOUBLES_EQUAL(0.0, out.joints[0].kp_Nmprad, 0.0);
+  DOUBLES_EQUAL(1.0, out.joints[0].kd_Nmsprad, 0.0);
+  DOUBLES_EQUAL(-15.0, out.joints[0].qd_des_radps, 0.0);
+  DOUBLES_EQUAL(0.0, out.joints[1].kp_Nmprad, 0.0);
+  DOUBLES_EQUAL(0.0, out.joints[1].kd_Nmsprad, 0.0);
+  DOUBLES_EQUAL(-2.0, out.joints[1].tau_ff_Nm, 0.0);
+}
+
+// Free right after the hit: RETRACT lasts min_switch (100 ticks), then extends.
+TEST(ReactionRules, MinSwitchHoldsRetract) {
+  Driver drv;
+  drv.tick(0, true, false);  // stuck at once: RETRACT from tick 0
+  for (int k = 1; k < 100; ++k) CHECK(drv.tick(k, false, true).state == ReactionState::kRetract);
+  CHECK(drv.tick(100, false, true).state == ReactionState::kExtendAdvance);
+}
+
+// Still stuck but less than t_down left: extend anyway, and latch.
+TEST(ReactionRules, TDownForcesExtensionAndLatches) {
+  Driver drv;
+  // Stuck from tick 10 on: RETRACT while at least t_down = 135 ticks are left.
+  for (int k = 0; k <= 135; ++k) CHECK(drv.tick(k, k >= 10, k < 10).state != ReactionState::kExtendAdvance);
+  const SwingOutput<double> out = drv.tick(136, true, false);  // 134 ticks left
+  CHECK(out.state == ReactionState::kExtendAdvance);
+  CHECK_TRUE(out.stuck_latched);
+  for (int k = 137; k < drv.swing_ticks; ++k) drv.tick(k, true, false);
+  drv.tick(drv.swing_ticks, false, true, false);
+  // The next swing starts retracting.
+  CHECK(drv.tick(0, false, true).state == ReactionState::kRetract);
+}
+
+// A late hit (within the last t_down) while NOMINAL does not retract now but
+// latches, and the next swing starts in RETRACT (the paper's Fig. 6).
+TEST(ReactionRules, LateHitLatchesIntoNextSwing) {
+  Driver drv;
+  CHECK(drv.swing(200, 270, 230) == ReactionState::kNominal);
+  CHECK(drv.tick(0, false, true).state == ReactionState::kRetract);
+}
+
+// Without the latch the next swing is nominal again.
+TEST(ReactionRules, EarlyFreedSwingDoesNotLatch) {
+  Driver drv;
+  drv.swing(10, 30);
+  CHECK(drv.tick(0, false, true).state == ReactionState::kNominal);
+}
+
+// EXTEND_ADVANCE keeps the foot at the height it had and moves it over the
+// foothold; then EXTEND_DESCEND brings it down onto the foothold by touchdown.
+TEST(ReactionRules, AdvanceIsHorizontalThenDescendReachesFoothold) {
+  Driver drv;
+  drv.follow = true;
+  drv.q = Eigen::Vector2d(0.2, 1.9);  // as a retraction leaves it: foot up and back
+  drv.tick(0, true, false);
+  int k = 1;
+  for (; k < 100; ++k) drv.tick(k, false, true);  // min_switch
+  const double start_height = drv.leg.foot_position(drv.q).y();
+  SwingOutput<double> out = drv.tick(k++, false, true);
+  CHECK(out.state == ReactionState::kExtendAdvance);
+  bool descended = false;
+  for (; k < drv.swing_ticks; ++k) {
+    out = drv.tick(k, false, true);
+    if (out.state == ReactionState::kExtendAdvance) DOUBLES_EQUAL(start_height, drv.leg.foot_position(drv.q).y(), 1e-9);
+    if (out.state == ReactionState::kExtendDescend && !descended) {
+      descended = true;
+      DOUBLES_EQUAL(drv.foothold.x(), drv.leg.foot_position(drv.q).x(), 0.011);
+    }
+  }
+  CHECK_TRUE(descended);
+  const Eigen::Vector2d final_foot = drv.leg.foot_position(drv.q);
+  DOUBLES_EQUAL(drv.foothold.x(), final_foot.x(), 0.011);
+  DOUBLES_EQUAL(drv.foothold.y(), final_foot.y(), 0.005);
+  LONGS_EQUAL(0, out.faults);
+}
+
+// Stuck again during the advance (after min_switch): back to RETRACT.
+TEST(ReactionRules, StuckAgainDuringAdvanceRetracts) {
+  int k = 0;
+  // A long swing, so that min_switch in EXTEND_ADVANCE passes before t_down.
+  Driver longer;
+  longer.swing_ticks = 600;
+  longer.tick(0, true, false);
+  for (k = 1; k <= 100; ++k) longer.tick(k, false, true);
+  for (; k < 201; ++k) CHECK(longer.tick(k, false, true).state == ReactionState::kExtendAdvance);
+  CHECK(longer.tick(201, true, false).state == ReactionState::kRetract);
+}
+
+// Soft stops: the hip stops retracting at -0.5 rad, the knee stops pushing at 0.3 rad.
+TEST(ReactionRules, SoftStopsHoldTheJoints) {
+  Driver drv;
+  drv.q = Eigen::Vector2d(-0.6, 0.2);
+  const SwingOutput<double> out = drv.tick(0, true, false);
+  CHECK(out.state == ReactionState::kRetract);
+  DOUBLES_EQUAL(0.0, out.joints[0].qd_des_radps, 0.0);
+  DOUBLES_EQUAL(-0.5, out.joints[0].q_des_rad, 0.0);
+  CHECK_TRUE(out.joints[0].kp_Nmprad > 0.0);
+  DOUBLES_EQUAL(0.0, out.joints[1].tau_ff_Nm, 0.0);
+  DOUBLES_EQUAL(0.3, out.joints[1].q_des_rad, 0.0);
+}
+
+// always_retract: every swing starts in RETRACT and extends after min_switch
+// whatever the detector says.
+TEST(ReactionRules, AlwaysRetractRunsEverySwing) {
+  Driver drv(SwingStrategy::kAlwaysRetract);
+  for (int swing = 0; swing < 3; ++swing) {
+    CHECK(drv.tick(0, false, false).state == ReactionState::kRetract);
+    for (int k = 1; k < 100; ++k) CHECK(drv.tick(k, false, false).state == ReactionState::kRetract);
+    CHECK(drv.tick(100, false, false).state == ReactionState::kExtendAdvance);
+    for (int k = 101; k < drv.swing_ticks; ++k) drv.tick(k, false, false);
+    drv.tick(drv.swing_ticks, false, true, false);
+  }
+}
+
+// default, high_step and knee_forward never override the nominal swing.
+TEST(ReactionRules, BaselinesNeverReact) {
+  for (SwingStrategy s : {SwingStrategy::kDefault, SwingStrategy::kHighStep, SwingStrategy::kKneeForward}) {
+    Driver drv(s);
+    for (int k = 0; k < drv.swing_ticks; ++k) CHECK_FALSE(drv.tick(k, true, false).overrides_nominal);
+  }
+}
+
+// ENTRAPPED after entrapped_after (3) consecutive stuck swings; a free swing resets the count.
+TEST(ReactionRules, EscalationAfterConsecutiveStuckSwings) {
+  Driver drv;
+  drv.swing(5, 20);
+  drv.swing(5, 20);
+  SwingOutput<double> out = drv.tick(0, false, true, false);
+  CHECK_FALSE(out.entrapped);
+  LONGS_EQUAL(2, out.consecutive_stuck_swings);
+  drv.swing(5, 20);
+  out = drv.tick(0, false, true, false);
+  CHECK_TRUE(out.entrapped);
+  drv.swing();
+  out = drv.tick(0, false, true, false);
+  CHECK_FALSE(out.entrapped);
+  LONGS_EQUAL(0, out.consecutive_stuck_swings);
+}
+
+TEST_GROUP(ReactionBadInput){};
+
+TEST(ReactionBadInput, NonFiniteStateGivesDampedHold) {
+  Driver drv;
+  drv.q = Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(), 1.5);
+  const SwingOutput<double> out = drv.tick(0, true, false);
+  CHECK_TRUE((out.faults & kReactionFaultInput) != 0);
+  for (const JointTarget<double>& j : out.joints) {
+    DOUBLES_EQUAL(0.0, j.kp_Nmprad, 0.0);
+    DOUBLES_EQUAL(0.0, j.tau_ff_Nm, 0.0);
+    CHECK_TRUE(std::isfinite(j.q_des_rad) && std::isfinite(j.kd_Nmsprad));
+  }
+}
+
+// A foothold beyond the stretched leg: the target is moved inside the reach
+// and flagged, and the leg still gets a touchdown plan.
+TEST(ReactionBadInput, UnreachableFootholdIsClampedAndFlagged) {
+  Driver drv;
+  drv.follow = true;
+  drv.foothold = Eigen::Vector2d(2.0, -1.0);
+  drv.tick(0, true, false);
+  SwingOutput<double> out{};
+  for (int k = 1; k < drv.swing_ticks; ++k) out = drv.tick(k, false, true);
+  CHECK_TRUE((out.faults & kReactionFaultFoothold) != 0);
+  CHECK(out.state == ReactionState::kExtendDescend || out.state == ReactionState::kExtendAdvance);
+  CHECK_TRUE(std::isfinite(out.joints[0].q_des_rad) && std::isfinite(out.joints[1].q_des_rad));
+}
+
+// A latched leg whose swing has no time left goes straight to descend.
+TEST(ReactionBadInput, NoTimeLeftDescends) {
+  Driver drv;
+  drv.swing(200, 270);  // latch
+  drv.swing_ticks = 0;
+  const SwingOutput<double> out = drv.tick(0, false, true);
+  CHECK(out.state == ReactionState::kExtendDescend);
+  CHECK_TRUE((out.faults & kReactionFaultNoTimeLeft) != 0);
+}
+
+TEST(ReactionBadInput, RejectsBadParams) {
+  const Leg leg = spirit_leg();
+  Reaction r;
+  ReactionParams<double> p;
+  p.min_switch_s = -0.1;
+  CHECK(r.configure(p, leg, SwingStrategy::kOurs, TravelDirection::kForward) == ReactionConfigStatus::kBadParam);
+  p = ReactionParams<double>{};
+  p.retract_vel_radps = std::numeric_limits<double>::quiet_NaN();
+  CHECK(r.configure(p, leg, SwingStrategy::kOurs, TravelDirection::kForward) == ReactionConfigStatus::kBadParam);
+  Leg empty;
+  CHECK(r.configure(ReactionParams<double>{}, empty, SwingStrategy::kOurs, TravelDirection::kForward) ==
+        ReactionConfigStatus::kModelNotConfigured);
+}
+
+TEST(ReactionBadInput, RunsWithoutAllocating) {
+  Driver drv;
+  drv.follow = true;
+  untangle_test::NoHeapScope guard;
+  drv.swing(10, 40);
+  drv.swing(200, 270);
+  CHECK_TRUE(std::isfinite(drv.q(0)));
+}
+
+TEST_GROUP(PlanarIk){};
+
+// IK against FK: random reachable poses inside the limits come back exactly.
+TEST(PlanarIk, RoundTripsForwardKinematics) {
+  for (Corner c : {Corner::kFrontLeft, Corner::kBackRight}) {
+    const Leg leg = spirit_leg(c);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> hip(-1.0, 1.5), knee(0.3, 2.8);
+    double worst = 0.0;
+    for (int i = 0; i < 2000; ++i) {
+      const Eigen::Vector2d q(hip(rng), knee(rng));
+      const PlanarIkResult<double> ik = planar_inverse_kinematics(leg, leg.foot_position(q));
+      CHECK(ik.status == IkStatus::kOk);
+      worst = std::fmax(worst, (leg.foot_position(ik.q) - leg.foot_position(q)).norm());
+      DOUBLES_EQUAL(q(1), ik.q(1), 1e-7);  // knee-backward branch: the same solution
+    }
+    CHECK_TRUE(worst < 1e-12);
+  }
+  const Leg leg = spirit_leg();
+  CHECK(planar_inverse_kinematics(leg, Eigen::Vector2d(0.2263, -1.0)).status == IkStatus::kUnreachable);
+  // Float agrees with double within float rounding.
+  PlanarLeg<float> legf;
+  legf.set_params(spirit40_planar_params<float>(Corner::kFrontLeft));
+  const PlanarIkResult<float> f = planar_inverse_kinematics(legf, Eigen::Vector2f(0.25f, -0.26f));
+  const PlanarIkResult<double> d = planar_inverse_kinematics(leg, Eigen::Vector2d(0.25, -0.26));
+  CHECK(f.status == IkStatus::kOk && d.status == IkStatus::kOk);
+  DOUBLES_EQUAL(d.q(0), f.q(0), 1e-5);
+  DOUBLES_EQUAL(d.q(1), f.q(1), 1e-5);
+}
