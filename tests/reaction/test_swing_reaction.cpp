@@ -332,20 +332,20 @@ TEST(PlanarIk, RoundTripsForwardKinematics) {
     for (int i = 0; i < 2000; ++i) {
       const Eigen::Vector2d q(hip(rng), knee(rng));
       const PlanarIkResult<double> ik = planar_inverse_kinematics(leg, leg.foot_position(q));
-      CHECK(ik.status == IkStatus::kOk);
+      CHECK(ik.status == PlanarIkStatus::kOk);
       worst = std::fmax(worst, (leg.foot_position(ik.q) - leg.foot_position(q)).norm());
       DOUBLES_EQUAL(q(1), ik.q(1), 1e-7);  // knee-backward branch: the same solution
     }
     CHECK_TRUE(worst < 1e-12);
   }
   const Leg leg = spirit_leg();
-  CHECK(planar_inverse_kinematics(leg, Eigen::Vector2d(0.2263, -1.0)).status == IkStatus::kUnreachable);
+  CHECK(planar_inverse_kinematics(leg, Eigen::Vector2d(0.2263, -1.0)).status == PlanarIkStatus::kUnreachable);
   // Float agrees with double within float rounding.
   PlanarLeg<float> legf;
   legf.set_params(spirit40_planar_params<float>(Corner::kFrontLeft));
   const PlanarIkResult<float> f = planar_inverse_kinematics(legf, Eigen::Vector2f(0.25f, -0.26f));
   const PlanarIkResult<double> d = planar_inverse_kinematics(leg, Eigen::Vector2d(0.25, -0.26));
-  CHECK(f.status == IkStatus::kOk && d.status == IkStatus::kOk);
+  CHECK(f.status == PlanarIkStatus::kOk && d.status == PlanarIkStatus::kOk);
   DOUBLES_EQUAL(d.q(0), f.q(0), 1e-5);
   DOUBLES_EQUAL(d.q(1), f.q(1), 1e-5);
 }

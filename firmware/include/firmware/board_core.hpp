@@ -8,7 +8,10 @@
 //      (planned) lift-off: the observer's re-initialisation window opens and
 //      the detector's swing clock starts;
 //   4. per leg: observer step, and in swing the detector;
-//   5. telemetry out (estimates, decisions, faults).
+//   5. per leg: the swing reaction (on the sagittal hip-knee chain; ab/ad, if
+//      any, holds), which either leaves the planner's nominal swing alone or
+//      supplies the leg's joint targets;
+//   6. telemetry out (estimates, decisions, commands, faults).
 // Everything is fixed-size; the loop count is the same every tick.
 #pragma once
 
@@ -19,6 +22,8 @@
 #include "hal/link/link_receiver.hpp"
 #include "observer/entanglement_detector.hpp"
 #include "observer/momentum_observer.hpp"
+#include "leg_model/spirit40_params.hpp"
+#include "reaction/swing_reaction.hpp"
 
 namespace untangle {
 
@@ -43,6 +48,12 @@ template <typename T, int NLegs, int Dof> struct BoardTickOutput {
   uint8_t sensor_faults[NLegs];  ///< OR of the leg's JointSensorFault bits
   uint8_t observer_faults[NLegs];
   bool link_timed_out;
+  // The reaction (appended: replay format version 1 does not record these).
+  ReactionState reaction_state[NLegs];
+  bool overrides_nominal[NLegs];     ///< true: `command` replaces the planner's swing for this leg
+  JointTarget<T> command[NLegs][Dof];  ///< joint targets while overriding (ab/ad holds)
+  bool entrapped[NLegs];
+  uint8_t reaction_faults[NLegs];
 };
 
 enum class BoardConfigStatus : uint8_t {
@@ -51,6 +62,7 @@ enum class BoardConfigStatus : uint8_t {
   kBadObserverConfig,
   kBadDetectorConfig,
   kBadSensorConfig,
+  kBadReactionConfig,
 };
 
 template <typename Model, int NLegs> struct BoardConfig {
@@ -60,6 +72,8 @@ template <typename Model, int NLegs> struct BoardConfig {
   ObserverConfig<T, kDof> observer;
   DetectorConfig<T> detector;
   JointSensorConfig<T> sensors[NLegs][kDof];
+  ReactionParams<T> reaction;
+  SwingStrategy strategy = SwingStrategy::kOurs;
   TravelDirection travel = TravelDirection::kForward;
   uint32_t link_timeout_ticks = 100;
 };
@@ -89,7 +103,15 @@ template <typename Model, int NLegs> class BoardCore {
         return BoardConfigStatus::kBadDetectorConfig;
       for (int j = 0; j < kDof; ++j)
         if (!sensors_[i][j].configure(cfg.sensors[i][j])) return BoardConfigStatus::kBadSensorConfig;
+      if (sagittal_[i].set_params(sagittal_params(cfg.legs[i])) != ParamStatus::kOk)
+        return BoardConfigStatus::kBadLegParams;
+      ReactionParams<T> rp = cfg.reaction;
+      rp.period_s = cfg.observer.period_s;
+      if (reactions_[i].configure(rp, sagittal_[i], cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk)
+        return BoardConfigStatus::kBadReactionConfig;
       was_swing_[i] = false;
+      ticks_since_liftoff_[i] = 0;
+      swing_ticks_[i] = 0;
     }
     receiver_ = link::LinkReceiver<link::PlannerCommand>(cfg.link_timeout_ticks);
     period_s_ = cfg.observer.period_s;
@@ -115,6 +137,14 @@ template <typename Model, int NLegs> class BoardCore {
     receiver_.feed(in.planner_bytes, static_cast<std::size_t>(n));
     receiver_.tick();
   }
+
+  static constexpr int kHip = kDof - 2;
+  static constexpr int kKnee = kDof - 1;
+
+  /// The hip-knee chain the reaction works on: the leg itself when planar,
+  /// its sagittal part (ab/ad at zero) when spirit3.
+  static LegParams<T, 2> sagittal_params(const LegParams<T, 2>& p) { return p; }
+  static LegParams<T, 2> sagittal_params(const LegParams<T, 3>& p) { return sagittal_leg_params(p); }
 
   /// A leg swings when a live planner says so; on a timed-out link every leg
   /// is held (damped hold), never in swing.
@@ -142,6 +172,10 @@ template <typename Model, int NLegs> class BoardCore {
     if (swing && !was_swing_[i]) {
       observers_[i].start_swing();
       detectors_[i].start_swing();
+      ticks_since_liftoff_[i] = 0;
+      // Planned swing length in ticks, from the planner's milliseconds.
+      const T ms = static_cast<T>(cmd.legs[i].swing_duration_ms);
+      swing_ticks_[i] = static_cast<int32_t>(ms * T(0.001) / period_s_ + T(0.5));
     }
     was_swing_[i] = swing;
     MomentumObserver<Model>& obs = observers_[i];
@@ -151,19 +185,58 @@ template <typename Model, int NLegs> class BoardCore {
     out.observer_faults[i] = obs.step(q, qd, tau, elapsed);
     const Vector& r = obs.residual();
     bool stuck = false;
+    bool free_now = true;
     for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = T(0);
     if (swing) {
       const DetectorOutput<T, kDof> d = detectors_[i].update(r);
       stuck = d.stuck;
+      free_now = d.free_condition && !d.input_fault;
       for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = d.opposing_Nm[j];
     }
+    react(i, swing, stuck, free_now, q, qd, cmd, out);
+    if (swing && ticks_since_liftoff_[i] < (1 << 30)) ++ticks_since_liftoff_[i];
     for (int j = 0; j < kDof; ++j) out.residual_Nm[i][j] = r(j);
     out.in_swing[i] = swing;
     out.stuck[i] = stuck;
     out.sensor_faults[i] = sensor_faults;
   }
 
+  void react(int i, bool swing, bool stuck, bool free_now, const Vector& q, const Vector& qd,
+             const link::PlannerCommand& cmd, Output& out) {
+    SwingInput<T> in{};
+    in.swing = swing;
+    in.ticks_to_touchdown = swing_ticks_[i] - ticks_since_liftoff_[i];
+    in.stuck = stuck;
+    in.free_condition = free_now;
+    in.q_rad = Vec2<T>(q(kHip), q(kKnee));
+    in.qd_radps = Vec2<T>(qd(kHip), qd(kKnee));
+    // The planner gives the foothold relative to the hip; the reaction works
+    // in the chain's base frame.
+    const auto& hip = sagittal_[i].params().joints[0].origin_m;
+    const link::LegCommand& leg = cmd.legs[i < link::kNumLegs ? i : 0];
+    in.foothold_m = Vec2<T>(hip.x() + static_cast<T>(leg.foothold_x_m), hip.z() + static_cast<T>(leg.foothold_z_m));
+    const SwingOutput<T> r = reactions_[i].update(in);
+    out.reaction_state[i] = r.state;
+    out.overrides_nominal[i] = r.overrides_nominal;
+    out.entrapped[i] = r.entrapped;
+    out.reaction_faults[i] = r.faults;
+    for (int j = 0; j < kDof; ++j) out.command[i][j] = JointTarget<T>{q(j), T(0), T(0), T(0), T(0)};
+    if (r.overrides_nominal) {
+      out.command[i][kHip] = r.joints[0];
+      out.command[i][kKnee] = r.joints[1];
+      // ab/ad (spirit3) holds where it is while the sagittal chain reacts.
+      for (int j = 0; j < kHip; ++j)
+        out.command[i][j] = JointTarget<T>{q(j), T(0), cfg_hold_kp_, cfg_hold_kd_, T(0)};
+    }
+  }
+
   Model models_[NLegs];
+  PlanarLeg<T> sagittal_[NLegs];
+  SwingReaction<T> reactions_[NLegs];
+  int32_t ticks_since_liftoff_[NLegs] = {};
+  int32_t swing_ticks_[NLegs] = {};
+  T cfg_hold_kp_ = T(10);
+  T cfg_hold_kd_ = T(1);
   MomentumObserver<Model> observers_[NLegs];
   EntanglementDetector<T, kDof> detectors_[NLegs];
   JointSensor<T> sensors_[NLegs][kDof];

@@ -18,14 +18,14 @@
 
 namespace untangle {
 
-enum class IkStatus : uint8_t {
+enum class PlanarIkStatus : uint8_t {
   kOk = 0,
   kUnreachable,         ///< farther than the stretched leg or nearer than the folded one
   kOutsideJointLimits,  ///< no solution inside the joint limits
 };
 
 template <typename T> struct PlanarIkResult {
-  IkStatus status;
+  PlanarIkStatus status;
   Vec2<T> q;  ///< (hip, knee), valid when status is kOk
 };
 
@@ -51,14 +51,14 @@ template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLe
   const T b = k0.x() * f0.y() - k0.y() * f0.x();
   const T rho = sqrt_value(a * a + b * b);
   const T c = T(0.5) * (target.squaredNorm() - k0.squaredNorm() - f0.squaredNorm());
-  PlanarIkResult<T> out{IkStatus::kUnreachable, Vec2<T>::Zero()};
+  PlanarIkResult<T> out{PlanarIkStatus::kUnreachable, Vec2<T>::Zero()};
   if (!(rho > T(0)) || !in_range(c, -rho, rho)) return out;
   const T u = c / rho;
   const T spread = atan2_value(sqrt_value(T(1) - u * u), u);  // acos(u)
   const T alpha = atan2_value(b, a);
   const T s_hip = leg.axis_sign(0);
   const T s_knee = leg.axis_sign(1);
-  out.status = IkStatus::kOutsideJointLimits;
+  out.status = PlanarIkStatus::kOutsideJointLimits;
   for (int branch = 0; branch < 2; ++branch) {
     const T d = detail::wrap_to_pi(branch == 0 ? alpha + spread : alpha - spread);
     const T q_knee = d * s_knee;
@@ -68,7 +68,7 @@ template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLe
     const T t_u = detail::wrap_to_pi(atan2_value(reach.y(), reach.x()) - atan2_value(target.y(), target.x()));
     const T q_hip = t_u * s_hip;
     if (!in_range(q_hip, p.joints[0].q_min_rad, p.joints[0].q_max_rad)) continue;
-    out.status = IkStatus::kOk;
+    out.status = PlanarIkStatus::kOk;
     out.q = Vec2<T>(q_hip, q_knee);
     return out;
   }

@@ -320,7 +320,7 @@ template <typename T> class SwingReaction {
 
   void track(const Vec2<T>& target, const SwingInput<T>& in, SwingOutput<T>& out) {
     const PlanarIkResult<T> ik = planar_inverse_kinematics(*leg_, target);
-    if (ik.status == IkStatus::kOk) {
+    if (ik.status == PlanarIkStatus::kOk) {
       last_q_des_ = ik.q;
       have_q_des_ = true;
     } else {

@@ -114,6 +114,7 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   const Vec2d target_world(foot_world.x(), toe_z);
   const Vec2d body_ref(b.position_m.x(), model_.ground_height_m + config_.gait.body_height_m);
   out.foot_target_m = target_world;
+  out.foothold_m = target_world;
   const IkResult ik = leg_inverse_kinematics(leg, target_world - body_ref);
   out.ik = ik.status;
   if (ik.status == IkStatus::kOk) mem.q_des = ik.q;
@@ -165,6 +166,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
                                    toe_z, g.progress, swing_s);
   const Vec2d p_world(s.x.p, s.z.p);
   out.foot_target_m = p_world;
+  out.foothold_m = Vec2d(foothold_x, toe_z);
   // Relative to the torso (its acceleration is not known to the planner; taken as zero).
   const Vec2d p_rel = p_world - b.position_m;
   const Vec2d v_rel = Vec2d(s.x.v, s.z.v) - b.velocity_mps;

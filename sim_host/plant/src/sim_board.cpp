@@ -18,6 +18,7 @@ const char* to_string(BoardConfigStatus s) {
     case BoardConfigStatus::kBadObserverConfig: return "observer configuration refused";
     case BoardConfigStatus::kBadDetectorConfig: return "detector configuration refused";
     case BoardConfigStatus::kBadSensorConfig: return "sensor configuration refused";
+    case BoardConfigStatus::kBadReactionConfig: return "reaction configuration refused";
   }
   return "unknown";
 }
@@ -35,6 +36,8 @@ SimBoard::SimBoard(const BoardSettings& settings, const Plant& plant, double con
   core_config_.detector = settings.detector;
   core_config_.detector.period_s = static_cast<float>(control_period_s);
   core_config_.travel = settings.travel;
+  core_config_.reaction = settings.reaction;
+  core_config_.strategy = settings.strategy;
   core_config_.link_timeout_ticks = settings.link_timeout_ticks;
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
@@ -69,7 +72,8 @@ void SimBoard::sample_joints(const Plant& plant, uint32_t tick) {
   }
 }
 
-void SimBoard::send_planner_frame(const GaitScheduler& gait, int64_t tick) {
+void SimBoard::send_planner_frame(const GaitScheduler& gait, int64_t tick,
+                                  const std::array<Vec2d, kLegCount>& foothold_from_hip_m) {
   // The planner sends a frame when a leg changes mode (the board takes the
   // tick a swing starts from it) and otherwise a keep-alive every
   // kKeepAliveTicks, well inside the board's link timeout.
@@ -96,17 +100,20 @@ void SimBoard::send_planner_frame(const GaitScheduler& gait, int64_t tick) {
     leg.time_to_liftoff_ms = static_cast<uint16_t>(p.stance ? std::lround(left * period_ms) : 0);
     leg.time_to_touchdown_ms = static_cast<uint16_t>(p.stance ? 0 : std::lround(left * period_ms));
     leg.swing_duration_ms = static_cast<uint16_t>(std::lround(gait.swing_ticks() * period_ms));
+    leg.foothold_x_m = static_cast<float>(foothold_from_hip_m[static_cast<size_t>(i)].x());
+    leg.foothold_z_m = static_cast<float>(foothold_from_hip_m[static_cast<size_t>(i)].y());
   }
   const link::EncodeResult r = transmitter_.send(cmd, input_.planner_bytes, kMaxPlannerBytesPerTick);
   if (r.length == 0) throw std::logic_error("planner frame does not fit the tick buffer");
   input_.planner_byte_count = static_cast<uint16_t>(r.length);
 }
 
-void SimBoard::tick(const Plant& plant, const GaitScheduler& gait, int64_t tick) {
+void SimBoard::tick(const Plant& plant, const GaitScheduler& gait, int64_t tick,
+                    const std::array<Vec2d, kLegCount>& foothold_from_hip_m) {
   const uint32_t board_tick = static_cast<uint32_t>(tick);
   input_.tick = board_tick;
   sample_joints(plant, board_tick);
-  send_planner_frame(gait, tick);
+  send_planner_frame(gait, tick, foothold_from_hip_m);
   core_.tick(input_, output_);
 }
 

@@ -40,7 +40,7 @@ Simulation::Simulation(const SimulationConfig& config, std::unique_ptr<Controlle
   if (!controller_) controller_ = std::make_unique<NominalController>(config_.controller, robot_model_of(plant_));
   stand_up();
   board_ = std::make_unique<SimBoard>(config_.board, plant_, config_.control_period_s);
-  board_->tick(plant_, gait_, tick_);
+  board_->tick(plant_, gait_, tick_, footholds_from_hip());
   record(0.0);
 }
 
@@ -60,6 +60,17 @@ void Simulation::stand_up() {
       throw ConfigError(GaitStatus::kBadHeight, std::string("cannot stand at this height: ") + to_string(ik.status));
     plant_.set_leg(i, ik.q, Vec2d::Zero());
   }
+}
+
+std::array<Vec2d, kLegCount> Simulation::footholds_from_hip() const {
+  std::array<Vec2d, kLegCount> out{};
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const Vec2d hip_world = plant_.body_position() + plant_.hip_offset_m(i);
+    // Before the first controller output the toe is under the hip.
+    out[k] = tick_ == 0 ? plant_.foot_world(i) - hip_world : last_output_.legs[k].foothold_m - hip_world;
+  }
+  return out;
 }
 
 ControllerInput Simulation::controller_input() const {
@@ -85,6 +96,19 @@ ControllerInput Simulation::controller_input() const {
 void Simulation::step() {
   const ControllerInput in = controller_input();
   last_output_ = controller_->compute(in);
+  // Where the board's reaction overrides a swing, its joint targets replace
+  // the nominal ones, through the same joint law and saturation.
+  const SimBoardOutput& b = board_->last_output();
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    if (!b.overrides_nominal[i]) continue;
+    LegCommand& leg = last_output_.legs[k];
+    for (int j = 0; j < kLegJoints; ++j) {
+      const JointTarget<float>& t = b.command[i][j];
+      leg.joints[static_cast<size_t>(j)] = JointCommand{t.q_des_rad, t.qd_des_radps, t.kp_Nmprad, t.kd_Nmsprad, t.tau_ff_Nm};
+    }
+    leg.tau_Nm = joint_law(leg.joints, in.legs[k], plant_.leg(i));
+  }
   std::array<Vec2d, kLegCount> tau;
   for (int i = 0; i < kLegCount; ++i) tau[static_cast<size_t>(i)] = last_output_.legs[static_cast<size_t>(i)].tau_Nm;
   double energy_J = 0.0;
@@ -104,7 +128,7 @@ void Simulation::step() {
     }
   }
   ++tick_;
-  board_->tick(plant_, gait_, tick_);
+  board_->tick(plant_, gait_, tick_, footholds_from_hip());
   record(energy_J);
 }
 
@@ -137,6 +161,9 @@ void Simulation::record(double energy_J) {
       l.opposing_Nm(j) = static_cast<double>(b.opposing_Nm[i][j]);
     }
     l.stuck = b.stuck[i];
+    l.reaction = b.reaction_state[i];
+    l.reaction_overrides = b.overrides_nominal[i];
+    l.entrapped = b.entrapped[i];
     l.board_faults = static_cast<uint8_t>(b.sensor_faults[i] | b.observer_faults[i]);
     const ExternalLoadSet& loads = plant_.external_loads();
     l.obstacle_torque_Nm = loads.leg_torque_Nm[k];

@@ -76,6 +76,7 @@ struct LegCommand {
   bool stance = true;
   IkStatus ik = IkStatus::kOk;   ///< kOk, or why the last IK failed (the previous target is held)
   Vec2d foot_target_m = Vec2d::Zero();  ///< world (x, z) of the toe-centre target
+  Vec2d foothold_m = Vec2d::Zero();     ///< world (x, z) of the planned touchdown point (the toe now, in stance)
 };
 
 struct ControllerOutput {

@@ -12,7 +12,7 @@
 //   - encoder: absolute joint-side count, 2^encoder_bits per joint turn,
 //     rounded to the nearest count;
 //   - planner: a frame whenever a leg changes mode, else a keep-alive every
-//     20 ticks (the board's link timeout is 100);
+//     10 ticks (the board's link timeout is 100), carrying the footholds;
 //   - current: the torque the motors held over the last tick divided by the
 //     torque constant, plus zero-mean Gaussian noise of current_noise_A RMS
 //     (seeded), quantised at current_lsb_A per count.
@@ -45,6 +45,8 @@ struct SensorSettings {
 struct BoardSettings {
   ObserverConfig<float, kLegJoints> observer{};
   DetectorConfig<float> detector{};
+  ReactionParams<float> reaction{};
+  SwingStrategy strategy = SwingStrategy::kDefault;  ///< the runner sets it from the scenario
   TravelDirection travel = TravelDirection::kForward;
   SensorSettings sensors{};
   uint32_t link_timeout_ticks = 100;
@@ -58,8 +60,10 @@ class SimBoard {
   SimBoard& operator=(const SimBoard&) = delete;
 
   /// One tick: sample the plant (state now, torque held over the last tick),
-  /// send the planner frame for `tick`, run the board core.
-  void tick(const Plant& plant, const GaitScheduler& gait, int64_t tick);
+  /// send the planner frame for `tick` (with each leg's planned foothold
+  /// relative to its hip), run the board core.
+  void tick(const Plant& plant, const GaitScheduler& gait, int64_t tick,
+            const std::array<Vec2d, kLegCount>& foothold_from_hip_m);
 
   const SimBoardInput& last_input() const { return input_; }
   const SimBoardOutput& last_output() const { return output_; }
@@ -68,7 +72,8 @@ class SimBoard {
 
  private:
   void sample_joints(const Plant& plant, uint32_t tick);
-  void send_planner_frame(const GaitScheduler& gait, int64_t tick);
+  void send_planner_frame(const GaitScheduler& gait, int64_t tick,
+                          const std::array<Vec2d, kLegCount>& foothold_from_hip_m);
 
   BoardSettings settings_;
   SimBoardCore::Config core_config_{};
@@ -76,7 +81,7 @@ class SimBoard {
   std::array<std::array<JointSensor<float>, kLegJoints>, kLegCount> encoders_{};
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
-  static constexpr int64_t kKeepAliveTicks = 20;
+  static constexpr int64_t kKeepAliveTicks = 10;
   link::LinkTransmitter transmitter_{};
   std::array<bool, kLegCount> last_sent_stance_{};
   int64_t last_sent_tick_ = 0;

@@ -56,6 +56,9 @@ struct LegTickState {
   Vec2d residual_Nm = Vec2d::Zero();     ///< observer estimate r of tau_ext
   Vec2d opposing_Nm = Vec2d::Zero();     ///< s_j r_j: the part that opposes travel
   bool stuck = false;                    ///< detector's latched decision
+  ReactionState reaction = ReactionState::kNominal;  ///< the board's swing reaction
+  bool reaction_overrides = false;       ///< the board's targets replaced the nominal swing this tick
+  bool entrapped = false;
   uint8_t board_faults = 0;              ///< observer / sensor fault bits this tick
   // Ground truth the hardware cannot see.
   Vec2d obstacle_torque_Nm = Vec2d::Zero();  ///< true J^T F of obstacle and scripted forces (not the ground)
@@ -103,6 +106,8 @@ class Simulation {
 
  private:
   void stand_up();
+  /// Each leg's planned foothold relative to its hip, from the last controller output.
+  std::array<Vec2d, kLegCount> footholds_from_hip() const;
   void record(double energy_J);
 
   SimulationConfig config_;
