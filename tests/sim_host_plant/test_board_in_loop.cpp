@@ -112,3 +112,31 @@ TEST(BoardInLoop, ShinForceIsEstimatedAsJacobianTransposeForce) {
   CHECK_TRUE(worst_error < 0.15 * peak_true);
   CHECK_TRUE(detected);
 }
+
+// The knee-forward baseline: the mirrored legs stand with the knees ahead of
+// the hips, walk at the commanded speed, and the board's sign convention,
+// computed from the mirrored axes, still says "no contact" while free.
+TEST(BoardInLoop, KneeForwardPostureWalks) {
+  SimulationConfig cfg;
+  cfg.plant.posture = LegPosture::kKneeForward;
+  Simulation sim(cfg);
+  for (int i = 0; i < kLegCount; ++i) {
+    const Leg& leg = sim.plant().leg(i);
+    const Vec2d knee = leg.knee_position(sim.plant().leg_state(i).q);
+    CHECK_TRUE(knee.x() > sim.plant().hip_offset_m(i).x() + 0.05);
+  }
+  const double x0 = sim.state().body_position_m.x();
+  double worst = 0.0;
+  for (int64_t k = 0; k < 4000; ++k) {
+    sim.step();
+    for (const LegTickState& l : sim.state().legs) {
+      CHECK_FALSE(l.stuck);
+      if (!l.stance && k > 1000) worst = std::max(worst, l.opposing_Nm.maxCoeff());
+    }
+  }
+  const double speed = (sim.state().body_position_m.x() - x0) / 4.0;
+  std::printf("\n  knee forward: mean speed %.3f m/s over 4 s (with start-up), worst s_j r_j in swing %.3f N m\n", speed,
+              worst);
+  CHECK_TRUE(speed > 0.4);
+  CHECK_TRUE(worst < 1.0);
+}

@@ -71,6 +71,27 @@ enum class ParamStatus : uint8_t {
 
 const char* to_string(ParamStatus s);
 
+/// The same parameter set in another scalar type (double -> float for the board).
+template <typename U, typename T, int N> LegParams<U, N> cast_leg_params(const LegParams<T, N>& p) {
+  LegParams<U, N> out{};
+  for (int i = 0; i < N; ++i) {
+    const JointParams<T>& j = p.joints[i];
+    out.joints[i] = {j.axis.template cast<U>(), j.origin_m.template cast<U>(), static_cast<U>(j.rotor_inertia_kgm2),
+                     static_cast<U>(j.coulomb_friction_Nm), static_cast<U>(j.viscous_friction_Nms),
+                     static_cast<U>(j.q_min_rad), static_cast<U>(j.q_max_rad), static_cast<U>(j.qd_max_radps),
+                     static_cast<U>(j.tau_max_Nm), static_cast<U>(j.gear_ratio), static_cast<U>(j.torque_constant_NmpA),
+                     static_cast<U>(j.winding_resistance_ohm)};
+    out.links[i] = {static_cast<U>(p.links[i].mass_kg), p.links[i].com_m.template cast<U>(),
+                    p.links[i].inertia_diag_kgm2.template cast<U>()};
+  }
+  out.foot_m = p.foot_m.template cast<U>();
+  out.foot_radius_m = static_cast<U>(p.foot_radius_m);
+  out.shin_radius_m = static_cast<U>(p.shin_radius_m);
+  out.gravity_mps2 = p.gravity_mps2.template cast<U>();
+  out.friction_smoothing_radps = static_cast<U>(p.friction_smoothing_radps);
+  return out;
+}
+
 namespace detail {
 
 /// +1 or -1 when `axis` is +-e_k exactly, 0 otherwise.

@@ -101,4 +101,33 @@ template <typename T> LegParams<T, 2> spirit40_planar_params(Corner corner) {
   return sagittal_leg_params(spirit40_leg_params<T>(corner));
 }
 
+/// A planar leg reflected front to back (x -> -x) about its own hip, which
+/// stays where it is. Under a reflection an axis (a pseudo-vector) turns into
+/// (a_x, -a_y, -a_z), positions into (-x, y, z); the same joint angles then
+/// give the mirror image of the pose, so the joint limits carry over.
+template <typename T> LegParams<T, 2> mirrored_front_to_back(const LegParams<T, 2>& p) {
+  LegParams<T, 2> m = p;
+  for (int i = 0; i < 2; ++i) {
+    m.joints[i].axis = Vec3<T>(p.joints[i].axis.x(), -p.joints[i].axis.y(), -p.joints[i].axis.z());
+    if (i > 0) m.joints[i].origin_m.x() = -p.joints[i].origin_m.x();
+    m.links[i].com_m.x() = -p.links[i].com_m.x();
+  }
+  m.foot_m.x() = -p.foot_m.x();
+  return m;
+}
+
+/// Spirit-40 in the mirrored posture, knees pointing forward (the paper's
+/// "knee forward" baseline; for Spirit's symmetric legs it is the robot
+/// walking backward): at `corner` the mirror image of the leg at the other
+/// end, whose joint limits are the ones a turned-around robot has there.
+template <typename T> LegParams<T, 2> spirit40_knee_forward_params(Corner corner) {
+  const Corner other_end = corner == Corner::kFrontLeft    ? Corner::kBackLeft
+                           : corner == Corner::kBackLeft   ? Corner::kFrontLeft
+                           : corner == Corner::kFrontRight ? Corner::kBackRight
+                                                           : Corner::kFrontRight;
+  LegParams<T, 2> p = mirrored_front_to_back(spirit40_planar_params<T>(other_end));
+  p.joints[0].origin_m = spirit40_planar_params<T>(corner).joints[0].origin_m;
+  return p;
+}
+
 }  // namespace untangle

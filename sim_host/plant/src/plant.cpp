@@ -87,7 +87,9 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
   gravity_ = Vec2d(0.0, -config.gravity_mps2);
   body_mass_kg_ = kSpiritTorsoMass_kg;
   for (int i = 0; i < kLegCount; ++i) {
-    LegParams<double, 2> p = spirit40_planar_params<double>(kCorners[i]);
+    LegParams<double, 2> p = config.posture == LegPosture::kKneeForward
+                                 ? spirit40_knee_forward_params<double>(kCorners[i])
+                                 : spirit40_planar_params<double>(kCorners[i]);
     p.gravity_mps2 = Vec3<double>(0.0, 0.0, -config.gravity_mps2);
     const ParamStatus s = legs_[static_cast<size_t>(i)].set_params(p);
     if (s != ParamStatus::kOk) throw std::invalid_argument(std::string("leg params refused: ") + to_string(s));

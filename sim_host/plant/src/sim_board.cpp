@@ -41,7 +41,8 @@ SimBoard::SimBoard(const BoardSettings& settings, const Plant& plant, double con
   core_config_.link_timeout_ticks = settings.link_timeout_ticks;
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
-    core_config_.legs[i] = spirit40_planar_params<float>(kCorners[k]);
+    // The board knows the robot's legs as the plant has them (in float).
+    core_config_.legs[i] = cast_leg_params<float>(plant.leg(i).params());
     for (int j = 0; j < kLegJoints; ++j) {
       JointSensorConfig<float>& s = core_config_.sensors[i][j];
       s.counts_per_rev = 1 << settings.sensors.encoder_bits;

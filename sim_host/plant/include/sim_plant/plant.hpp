@@ -109,8 +109,12 @@ struct EndStopParams {
   double damping_Nmsprad = 3.0;
 };
 
+/// Knees pointing backward (Spirit's normal stance) or forward (mirrored).
+enum class LegPosture : uint8_t { kKneeBackward = 0, kKneeForward = 1 };
+
 struct PlantConfig {
   double step_s = 1.0e-4;         ///< fixed integration step
+  LegPosture posture = LegPosture::kKneeBackward;
   double gravity_mps2 = 9.81;     ///< magnitude, along -z
   bool body_fixed = false;        ///< torso held in place (legs-in-the-air rigs)
   bool ground_contact = true;
