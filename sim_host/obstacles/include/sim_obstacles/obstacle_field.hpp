@@ -1,0 +1,115 @@
+// The obstacles of a scenario, as the plant's external-load source.
+//
+// Every obstacle is made of strands: a cord, bar or wire is one; a net is one
+// per mesh opening along its length; vines are a seeded random tangle. A
+// strand is a point (x, height) in the sagittal plane that spans the aisle:
+// each leg meets its own copy of it (left and right legs alike), and the
+// torso's box meets the middle part. Each copy deflects with its contact
+// point and pushes back with the strand's force law (cord_contact.hpp).
+//
+// Coordinates: scenario x is along the aisle from the body centre's start;
+// the Simulation stands the robot with its body centre at world x = 0
+// (Simulation::stand_up), so world x = aisle_origin_x_m + spec x, with
+// aisle_origin_x_m = 0 for a Simulation.
+//
+// Ground truth is kept per control tick (plant_step / plant_steps_per_tick):
+// read tick_truth() after Simulation::step() returns and it describes the
+// tick just run (contacts over all of its plant steps; torques at its last).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "sim_obstacles/cord_contact.hpp"
+#include "sim_obstacles/force_law.hpp"
+#include "sim_obstacles/obstacle_spec.hpp"
+#include "sim_plant/plant.hpp"
+
+namespace untangle {
+namespace sim {
+
+struct ObstacleFieldConfig {
+  double aisle_origin_x_m = 0.0;    ///< world x of the body centre at the start
+  double travel_sign = 1.0;         ///< +1 walking toward +x, -1 backward ("behind" is then +x)
+  int64_t plant_steps_per_tick = 10;
+  uint64_t seed = 1;                ///< vines tangle (sim.seed)
+  /// Spirit-40 torso box (URDF `body` collision box 0.335 x 0.24 x 0.104 m,
+  /// centred on the body frame).
+  double torso_length_m = 0.335;
+  double torso_height_m = 0.104;
+  bool torso_contact = true;
+  /// Link capsule radius; <= 0: the leg's shin radius (0.013 m) for both links.
+  double link_radius_m = 0.0;
+};
+
+/// One strand of an obstacle, in the world.
+struct Strand {
+  Vec2d rest_m = Vec2d::Zero();  ///< world (x, z)
+  ForceLaw law{};
+  int obstacle = 0;
+};
+
+/// Builds an obstacle's strands (world coordinates). Vines are drawn from
+/// `seed` (splitmix64, so the tangle is the same on every platform).
+std::vector<Strand> build_strands(const ObstacleSpec& spec, int obstacle_index, double aisle_origin_x_m,
+                                  uint64_t seed);
+
+struct ObstacleStatus {
+  bool broken = false;
+  int64_t broken_at_step = -1;
+  bool in_contact = false;        ///< during the current tick
+  double force_N = 0.0;           ///< largest copy force at the last plant step
+  double max_force_N = 0.0;       ///< largest copy force ever
+};
+
+struct LegObstacleTruth {
+  uint8_t links = 0;                        ///< bit 0 upper, bit 1 lower, touched during the tick
+  std::array<std::vector<int>, 2> obstacles{};  ///< ids touching the upper / lower link during the tick (sorted)
+  Vec2d torque_Nm = Vec2d::Zero();          ///< J^T F of this field's forces at the tick's last plant step
+  Vec2d force_N = Vec2d::Zero();            ///< their sum (world x, z), same step
+};
+
+struct TickTruth {
+  int64_t tick = -1;
+  std::array<LegObstacleTruth, kLegCount> legs{};
+  std::vector<int> torso_obstacles;         ///< ids touching the torso during the tick
+  Vec2d torso_force_N = Vec2d::Zero();      ///< at the last plant step
+};
+
+class ObstacleField : public ExternalLoads {
+ public:
+  /// Fills every spec's defaults (obstacle_defaults) and builds the strands.
+  ObstacleField(const std::vector<ObstacleSpec>& specs, const ObstacleFieldConfig& config);
+
+  void apply(const Plant& plant, int64_t plant_step, ExternalLoadSet& out) override;
+
+  int obstacle_count() const { return static_cast<int>(specs_.size()); }
+  const ObstacleSpec& spec(int i) const { return specs_[static_cast<size_t>(i)]; }  ///< defaults filled
+  const std::vector<Strand>& strands() const { return strands_; }
+  const ObstacleStatus& status(int i) const { return status_[static_cast<size_t>(i)]; }
+  const TickTruth& tick_truth() const { return truth_; }
+  /// Obstacle i is behind every leg's rearmost point and the torso's rear and
+  /// touches nothing (state at the start of the last plant step).
+  bool cleared(int i) const { return cleared_[static_cast<size_t>(i)] != 0; }
+  int cleared_count() const;
+  bool all_cleared() const { return cleared_count() == obstacle_count(); }
+
+ private:
+  void start_tick(int64_t tick);
+  void update_cleared(const std::array<LegSurfaces, kLegCount>& legs, const TorsoBox& torso);
+
+  ObstacleFieldConfig config_;
+  std::vector<ObstacleSpec> specs_;
+  std::vector<Strand> strands_;
+  std::vector<std::array<CordLegMemory, kLegCount>> leg_memory_;  ///< per strand
+  std::vector<CordTorsoMemory> torso_memory_;                     ///< per strand
+  std::vector<ObstacleStatus> status_;
+  std::vector<double> front_extent_;   ///< per obstacle: its strands' largest travel coordinate
+  std::vector<uint8_t> cleared_;
+  std::vector<uint8_t> touching_;      ///< per obstacle, this plant step
+  TickTruth truth_;
+};
+
+}  // namespace sim
+}  // namespace untangle

@@ -1,0 +1,225 @@
+#include "sim_obstacles/obstacle_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace untangle {
+namespace sim {
+
+namespace {
+
+/// splitmix64 (Steele, Lea, Flood 2014): a fixed, portable generator, so a
+/// seed gives the same tangle with every standard library.
+struct SplitMix64 {
+  uint64_t state;
+  uint64_t next() {
+    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  /// Uniform in [0, 1), 53 bits.
+  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
+};
+
+ForceLaw linear_law(double stiffness_Npm) {
+  ForceLaw law;
+  law.stiffness_Npm = stiffness_Npm;
+  return law;
+}
+
+void insert_sorted_unique(std::vector<int>& ids, int id) {
+  const auto it = std::lower_bound(ids.begin(), ids.end(), id);
+  if (it == ids.end() || *it != id) ids.insert(it, id);
+}
+
+}  // namespace
+
+std::vector<Strand> build_strands(const ObstacleSpec& given, int obstacle_index, double aisle_origin_x_m,
+                                  uint64_t seed) {
+  const ObstacleSpec s = obstacle_defaults(given);
+  std::vector<Strand> out;
+  const double x0 = aisle_origin_x_m + s.x_m;
+  if (s.type == ObstacleType::kNet) {
+    const double mesh = *s.mesh_m;
+    const double length = *s.length_m;
+    if (!(mesh > 0.0) || !(length >= 0.0)) throw std::invalid_argument("net: mesh must be > 0 and length >= 0");
+    // A strand at the start and one every opening to the end (both ends included).
+    const int count = static_cast<int>(std::floor(length / mesh + 1e-9)) + 1;
+    for (int k = 0; k < count; ++k)
+      out.push_back({Vec2d(x0 + k * mesh, *s.height_m), linear_law(*s.stiffness_Npm), obstacle_index});
+  } else if (s.type == ObstacleType::kVines) {
+    const double length = *s.length_m;
+    const double depth = *s.depth_m;
+    const double density = *s.density_per_m;
+    if (!(length >= 0.0) || !(depth > 0.0) || !(density >= 0.0))
+      throw std::invalid_argument("vines: length >= 0, depth > 0 and density >= 0 required");
+    const int count = static_cast<int>(std::lround(density * length));
+    // Each vines obstacle draws from its own stream: seed and index mixed.
+    SplitMix64 rng{seed ^ (0xD1B54A32D192ED03ull * static_cast<uint64_t>(obstacle_index + 1))};
+    const double log_k_min = std::log(kVineStiffnessMin_Npm);
+    const double log_k_max = std::log(kVineStiffnessMax_Npm);
+    for (int k = 0; k < count; ++k) {
+      const double x = x0 + length * rng.uniform();
+      const double z = depth * (kVinesLowestFraction + (1.0 - kVinesLowestFraction) * rng.uniform());
+      const double stiffness = std::exp(log_k_min + (log_k_max - log_k_min) * rng.uniform());
+      out.push_back({Vec2d(x, z), linear_law(stiffness), obstacle_index});
+    }
+  } else {
+    out.push_back({Vec2d(x0, *s.height_m), cord_force_law(s), obstacle_index});
+  }
+  return out;
+}
+
+ObstacleField::ObstacleField(const std::vector<ObstacleSpec>& specs, const ObstacleFieldConfig& config)
+    : config_(config) {
+  if (config_.plant_steps_per_tick < 1) throw std::invalid_argument("ObstacleField: plant_steps_per_tick < 1");
+  if (config_.travel_sign != 1.0 && config_.travel_sign != -1.0)
+    throw std::invalid_argument("ObstacleField: travel_sign must be +1 or -1");
+  for (size_t i = 0; i < specs.size(); ++i) {
+    specs_.push_back(obstacle_defaults(specs[i]));
+    const std::vector<Strand> s = build_strands(specs[i], static_cast<int>(i), config_.aisle_origin_x_m, config_.seed);
+    strands_.insert(strands_.end(), s.begin(), s.end());
+  }
+  leg_memory_.resize(strands_.size());
+  torso_memory_.resize(strands_.size());
+  status_.resize(specs_.size());
+  cleared_.assign(specs_.size(), 0);
+  touching_.assign(specs_.size(), 0);
+  front_extent_.assign(specs_.size(), -1e300);
+  for (const Strand& s : strands_) {
+    double& f = front_extent_[static_cast<size_t>(s.obstacle)];
+    f = std::max(f, config_.travel_sign * s.rest_m.x());
+  }
+}
+
+int ObstacleField::cleared_count() const {
+  int n = 0;
+  for (uint8_t c : cleared_) n += c != 0 ? 1 : 0;
+  return n;
+}
+
+void ObstacleField::start_tick(int64_t tick) {
+  truth_.tick = tick;
+  for (LegObstacleTruth& l : truth_.legs) {
+    l.links = 0;
+    l.obstacles[0].clear();
+    l.obstacles[1].clear();
+  }
+  truth_.torso_obstacles.clear();
+  for (ObstacleStatus& s : status_) s.in_contact = false;
+}
+
+void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSet& out) {
+  const int64_t tick = plant_step / config_.plant_steps_per_tick;
+  if (tick != truth_.tick) start_tick(tick);
+  const double dt = plant.config().step_s;
+  const Vec2d body = plant.body_position();
+
+  std::array<LegSurfaces, kLegCount> legs;
+  std::array<double, kLegCount> reach_sq{};
+  std::array<Vec3<double>, kLegCount> knee_offset{};  // the knee in the upper link's frame: the upper link's end
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const Leg& leg = plant.leg(i);
+    const LegKinematics kin(leg, plant.leg_state(i).q);
+    knee_offset[k] = leg.params().joints[1].origin_m;
+    LegSurfaces& s = legs[k];
+    s.hip = body + kin.point(0, Vec3<double>::Zero());
+    s.knee = body + kin.point(1, Vec3<double>::Zero());
+    s.foot = body + kin.point(1, leg.params().foot_m);
+    s.link_radius_m = config_.link_radius_m > 0.0 ? config_.link_radius_m : leg.params().shin_radius_m;
+    s.toe_radius_m = leg.params().foot_radius_m;
+    // Farther than this from the hip, no surface of the leg can reach a strand
+    // within a step; 5 cm margin for the side tracking to see it coming.
+    const double reach = (s.knee - s.hip).norm() + (s.foot - s.knee).norm() + s.toe_radius_m + 0.05;
+    reach_sq[k] = reach * reach;
+  }
+  TorsoBox torso;
+  torso.centre = body;
+  torso.half_length_m = 0.5 * config_.torso_length_m;
+  torso.half_height_m = 0.5 * config_.torso_height_m;
+
+  for (LegObstacleTruth& l : truth_.legs) {
+    l.torque_Nm.setZero();
+    l.force_N.setZero();
+  }
+  truth_.torso_force_N.setZero();
+  for (ObstacleStatus& s : status_) s.force_N = 0.0;
+  std::vector<uint8_t>& touching = touching_;  // member buffer: no allocation per plant step
+  std::fill(touching.begin(), touching.end(), 0);
+
+  for (size_t j = 0; j < strands_.size(); ++j) {
+    const Strand& strand = strands_[j];
+    const size_t o = static_cast<size_t>(strand.obstacle);
+    ObstacleStatus& st = status_[o];
+    if (st.broken) continue;
+    std::array<CordContact, kLegCount> leg_contact{};
+    double peak_N = 0.0;
+    bool any = false;
+    for (int i = 0; i < kLegCount; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      CordLegMemory& mem = leg_memory_[j][k];
+      if (!mem.any_engaged() && (strand.rest_m - legs[k].hip).squaredNorm() > reach_sq[k]) continue;
+      leg_contact[k] = cord_leg_contact(strand.rest_m, legs[k], strand.law, dt, mem);
+      any = any || leg_contact[k].touching;
+      peak_N = std::max(peak_N, leg_contact[k].force_N);
+    }
+    TorsoContact torso_contact;
+    if (config_.torso_contact) {
+      torso_contact = cord_torso_contact(strand.rest_m, torso, strand.law, dt, torso_memory_[j]);
+      any = any || torso_contact.touching;
+      peak_N = std::max(peak_N, torso_contact.force_N);
+    }
+    st.max_force_N = std::max(st.max_force_N, peak_N);
+    if (strand.law.break_force_N > 0.0 && peak_N > strand.law.break_force_N) {
+      // Broken: gone from this step on, everywhere along the aisle.
+      st.broken = true;
+      st.broken_at_step = plant_step;
+      leg_memory_[j] = {};
+      torso_memory_[j] = {};
+      continue;
+    }
+    if (!any) continue;
+    touching[o] = 1;
+    st.in_contact = true;
+    st.force_N = std::max(st.force_N, peak_N);
+    for (int i = 0; i < kLegCount; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      const CordContact& c = leg_contact[k];
+      if (!c.touching) continue;
+      LegObstacleTruth& truth = truth_.legs[k];
+      for (const FeatureForce& f : c.features) {
+        if (!f.active) continue;
+        const Vec3<double> end = f.link == 0 ? knee_offset[k] : plant.leg(i).params().foot_m;
+        const Vec3<double> offset = f.along * end;  // the centreline point: same torque as the surface point
+        const Vec2d before = out.leg_torque_Nm[k];
+        out.add_link_force(plant, i, f.link, offset, f.force_N);
+        truth.torque_Nm += out.leg_torque_Nm[k] - before;
+        truth.force_N += f.force_N;
+        truth.links = static_cast<uint8_t>(truth.links | (1u << f.link));
+        insert_sorted_unique(truth.obstacles[static_cast<size_t>(f.link)], strand.obstacle);
+      }
+    }
+    if (torso_contact.touching) {
+      out.add_torso_force(torso_contact.force_on_torso_N);
+      truth_.torso_force_N += torso_contact.force_on_torso_N;
+      insert_sorted_unique(truth_.torso_obstacles, strand.obstacle);
+    }
+  }
+
+  // Cleared: the obstacle's foremost strand behind every leg's rearmost
+  // surface point and the torso's rear, and nothing touching it.
+  const double t = config_.travel_sign;
+  double rearmost = t * body.x() - torso.half_length_m;
+  for (const LegSurfaces& s : legs) {
+    rearmost = std::min(rearmost, t * s.hip.x() - s.link_radius_m);
+    rearmost = std::min(rearmost, t * s.knee.x() - s.link_radius_m);
+    rearmost = std::min(rearmost, t * s.foot.x() - s.toe_radius_m);
+  }
+  for (size_t o = 0; o < specs_.size(); ++o) cleared_[o] = front_extent_[o] < rearmost && touching[o] == 0 ? 1 : 0;
+}
+
+}  // namespace sim
+}  // namespace untangle
