@@ -5,9 +5,10 @@ add_library(sim_cli STATIC
   src/args.cpp
   src/cli.cpp
   src/dynamics_command.cpp
-  src/json_writer.cpp)
+  src/json_writer.cpp
+  src/run_command.cpp)
 target_include_directories(sim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sim_cli PUBLIC leg_model)
+target_link_libraries(sim_cli PUBLIC leg_model sim_runner)
 untangle_host_flags(sim_cli)
 
 add_executable(sim_host main.cpp)

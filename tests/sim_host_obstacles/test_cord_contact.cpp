@@ -269,7 +269,7 @@ TEST(ScriptedForces, TimeTableIsPiecewiseLinearAndGivesJTransposeF) {
   Rig r;
   const Vec3<double> mid(0.103, 0.0, 0.0);
   ScriptedForce force(0, 1, mid, {{0.0, Vec2d(0.0, 0.0)}, {0.01, Vec2d(-10.0, 4.0)}, {0.02, Vec2d(-10.0, 4.0)}});
-  r.step = 50;  // 5 ms: half way up the ramp
+  r.step = static_cast<int64_t>(std::llround(0.005 / r.plant.config().step_s));  // 5 ms: half way up the ramp
   ExternalLoadSet out = r.ask(force);
   CHECK((out.leg_force_N[0] - Vec2d(-5.0, 2.0)).norm() < 1e-12);
   const Mat2d jac = r.plant.leg(0).point_jacobian(r.plant.leg_state(0).q, 1, mid);

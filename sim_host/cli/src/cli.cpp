@@ -5,6 +5,7 @@
 
 #include "sim_cli/args.hpp"
 #include "sim_cli/dynamics_command.hpp"
+#include "sim_cli/run_command.hpp"
 
 namespace sim_cli {
 
@@ -13,6 +14,7 @@ namespace {
 // One row per subcommand. A new subcommand is one function and one row here.
 const Subcommand kSubcommands[] = {
     {"dynamics", "print M, G, C qd and beta of one Spirit-40 leg at (q, qd) as JSON", &run_dynamics},
+    {"run", "run the trials of a scenario file: summary.json, CSV logs, a summary table", &run_run},
 };
 
 }  // namespace

@@ -1,0 +1,46 @@
+// `sim_host run SCENARIO.yaml [--trials N] [--seed S] [--out DIR] [--record] [--log csv|none]`
+// (DESIGN.md section 5): runs the trials of one scenario, writes
+// DIR/summary.json and (unless --log none) DIR/trial_<k>.csv, and prints a
+// summary table. A bad command line or scenario is one error line and exit
+// status 2, and then nothing is written: the scenario is read and checked
+// completely, and the run refused or accepted, before DIR is created.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim_runner/metrics.hpp"
+#include "sim_runner/scenario.hpp"
+
+namespace sim_cli {
+
+struct RunArgs {
+  bool help = false;
+  std::string scenario_path;
+  int trials = 1;
+  std::optional<uint64_t> seed;   ///< overrides sim.seed
+  std::string out_dir;            ///< empty: out/<scenario name>
+  bool record = false;
+  bool log_csv = true;
+};
+
+/// Parses the words after "run"; throws UsageError.
+RunArgs parse_run_args(const std::vector<std::string>& args);
+
+const char* run_usage();
+
+/// summary.json for the trials of one run (per trial and aggregate).
+std::string summary_json(const sim_runner::Scenario& s, uint64_t base_seed,
+                         const std::vector<sim_runner::TrialMetrics>& trials);
+
+/// The table printed at the end of a run.
+std::string summary_table(const sim_runner::Scenario& s, uint64_t base_seed, const std::string& out_dir,
+                          const std::vector<sim_runner::TrialMetrics>& trials);
+
+/// The subcommand.
+int run_run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace sim_cli

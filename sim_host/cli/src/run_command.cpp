@@ -1,0 +1,293 @@
+#include "sim_cli/run_command.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <ostream>
+
+#include "sim_cli/args.hpp"
+#include "sim_cli/json_writer.hpp"
+#include "sim_runner/atomic_file.hpp"
+#include "sim_runner/simulation_setup.hpp"
+#include "sim_runner/trial.hpp"
+#include "sim_runner/trial_log.hpp"
+
+namespace sim_cli {
+
+using sim_runner::Scenario;
+using sim_runner::TrialMetrics;
+
+namespace {
+
+constexpr int kMaxTrials = 10000;
+
+bool all_digits(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (c < '0' || c > '9') return false;
+  return true;
+}
+
+uint64_t parse_unsigned(const std::string& text, const std::string& option, uint64_t lo, uint64_t hi) {
+  if (!all_digits(text)) throw UsageError(option + ": \"" + text + "\" is not a whole number >= 0");
+  errno = 0;
+  const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
+  if (errno == ERANGE || v < lo || v > hi)
+    throw UsageError(option + ": " + text + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<uint64_t>(v);
+}
+
+/// The whole check before anything is written: the scenario reads, and runs today.
+Scenario checked_scenario(const std::string& path) {
+  try {
+    Scenario s = sim_runner::load_scenario(path);
+    sim_runner::check_runnable(s);
+    return s;
+  } catch (const sim_runner::ScenarioError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void write_optional(JsonWriter& w, const char* key, const std::optional<double>& v) {
+  w.key(key);
+  if (v) {
+    w.value(*v);
+  } else {
+    w.null_value();
+  }
+}
+
+void write_trial(JsonWriter& w, const TrialMetrics& m) {
+  w.begin_object();
+  w.key("trial").value(m.trial);
+  w.key("seed").value(m.seed);
+  w.key("outcome").value(m.outcome);
+  w.key("success").value(m.success);
+  w.key("obstacles_cleared").value(m.obstacles_cleared);
+  w.key("obstacles_total").value(m.obstacles_total);
+  w.key("distance_m").value(m.distance_m);
+  w.key("duration_s").value(m.duration_s);
+  write_optional(w, "P_f_W", m.P_f_W);
+  write_optional(w, "P_o_W", m.P_o_W);
+  write_optional(w, "v_f_mps", m.v_f_mps);
+  write_optional(w, "v_o_mps", m.v_o_mps);
+  w.key("retractions").value(m.retractions);
+  w.key("true_detections").value(m.true_detections);
+  w.key("false_detections").value(m.false_detections);
+  w.key("missed_detections").value(m.missed_detections);
+  w.key("contact_episodes").value(m.contact_episodes);
+  write_optional(w, "detection_latency_s", m.detection_latency_s);
+  w.end_object();
+}
+
+/// Sums and means over the trials (the rules are in sim_runner/metrics.hpp).
+struct Aggregate {
+  int trials = 0;
+  int successes = 0;
+  int cleared = 0;
+  int total = 0;
+  int retractions = 0;
+  int true_detections = 0;
+  int false_detections = 0;
+  int missed = 0;
+  int episodes = 0;
+  std::optional<double> distance_m, duration_s, P_f_W, P_o_W, v_f_mps, v_o_mps, latency_s;
+};
+
+Aggregate aggregate_of(const std::vector<TrialMetrics>& trials) {
+  Aggregate a;
+  std::vector<std::optional<double>> distance, duration, pf, po, vf, vo;
+  double latency_sum = 0.0;
+  std::size_t latency_n = 0;
+  for (const TrialMetrics& m : trials) {
+    ++a.trials;
+    a.successes += m.success ? 1 : 0;
+    a.cleared += m.obstacles_cleared;
+    a.total += m.obstacles_total;
+    a.retractions += m.retractions;
+    a.true_detections += m.true_detections;
+    a.false_detections += m.false_detections;
+    a.missed += m.missed_detections;
+    a.episodes += m.contact_episodes;
+    distance.push_back(m.distance_m);
+    duration.push_back(m.duration_s);
+    pf.push_back(m.P_f_W);
+    po.push_back(m.P_o_W);
+    vf.push_back(m.v_f_mps);
+    vo.push_back(m.v_o_mps);
+    for (double l : m.latencies_s) latency_sum += l;
+    latency_n += m.latencies_s.size();
+  }
+  a.distance_m = sim_runner::mean_of(distance);
+  a.duration_s = sim_runner::mean_of(duration);
+  a.P_f_W = sim_runner::mean_of(pf);
+  a.P_o_W = sim_runner::mean_of(po);
+  a.v_f_mps = sim_runner::mean_of(vf);
+  a.v_o_mps = sim_runner::mean_of(vo);
+  if (latency_n > 0) a.latency_s = latency_sum / static_cast<double>(latency_n);
+  return a;
+}
+
+std::string cell(const std::optional<double>& v, const char* format) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, *v);
+  return buf;
+}
+
+std::string table_row(const std::string& label, const std::string& seed, const std::string& outcome,
+                      const std::string& cleared, const std::optional<double>& distance,
+                      const std::optional<double>& duration, const std::optional<double>& pf,
+                      const std::optional<double>& po, const std::optional<double>& vf, const std::optional<double>& vo,
+                      int retractions, int false_det, int missed, const std::optional<double>& latency) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-6s %6s %-8s %7s %9s %9s %7s %7s %7s %7s %7d %5d %6d %9s\n", label.c_str(),
+                seed.c_str(), outcome.c_str(), cleared.c_str(), cell(distance, "%.3f").c_str(),
+                cell(duration, "%.3f").c_str(), cell(pf, "%.1f").c_str(), cell(po, "%.1f").c_str(),
+                cell(vf, "%.3f").c_str(), cell(vo, "%.3f").c_str(), retractions, false_det, missed,
+                cell(latency, "%.3f").c_str());
+  return buf;
+}
+
+std::string trial_csv_path(const std::string& dir, int trial) { return dir + "/trial_" + std::to_string(trial) + ".csv"; }
+
+}  // namespace
+
+const char* run_usage() {
+  return "usage: sim_host run SCENARIO.yaml [--trials N] [--seed S] [--out DIR] [--record] [--log csv|none]\n"
+         "\n"
+         "Runs N trials (default 1) of the scenario; trial k uses seed S + k (S defaults to sim.seed).\n"
+         "Writes DIR/summary.json and, unless --log none, DIR/trial_<k>.csv (DIR defaults to\n"
+         "out/<scenario name>), and prints a summary table. --record (the per-trial replay file)\n"
+         "is not available yet. A bad scenario is one error line naming the file, the line and\n"
+         "the rule; exit status 2, and nothing is written.\n";
+}
+
+RunArgs parse_run_args(const std::vector<std::string>& args) {
+  // --record is the one flag without a value: take it out before the scan.
+  RunArgs r;
+  std::vector<std::string> rest;
+  for (const std::string& a : args) {
+    if (a == "--record") {
+      if (r.record) throw UsageError("--record: given more than once");
+      r.record = true;
+    } else {
+      rest.push_back(a);
+    }
+  }
+  const ScannedOptions o = scan_options(rest, {"--trials", "--seed", "--out", "--log"});
+  if (o.help) {
+    r.help = true;
+    return r;
+  }
+  if (o.positionals.empty()) throw UsageError("missing the scenario file (sim_host run SCENARIO.yaml)");
+  if (o.positionals.size() > 1) throw UsageError("one scenario file at a time (got \"" + o.positionals[1] + "\" too)");
+  r.scenario_path = o.positionals.front();
+  if (auto it = o.values.find("--trials"); it != o.values.end())
+    r.trials = static_cast<int>(parse_unsigned(it->second, "--trials", 1, kMaxTrials));
+  if (auto it = o.values.find("--seed"); it != o.values.end()) r.seed = parse_unsigned(it->second, "--seed", 0, UINT64_MAX);
+  if (auto it = o.values.find("--out"); it != o.values.end()) {
+    if (it->second.empty()) throw UsageError("--out: empty directory name");
+    r.out_dir = it->second;
+  }
+  if (auto it = o.values.find("--log"); it != o.values.end()) {
+    if (it->second == "csv") {
+      r.log_csv = true;
+    } else if (it->second == "none") {
+      r.log_csv = false;
+    } else {
+      throw UsageError("--log: \"" + it->second + "\" is not csv or none");
+    }
+  }
+  return r;
+}
+
+std::string summary_json(const Scenario& s, uint64_t base_seed, const std::vector<TrialMetrics>& trials) {
+  const Aggregate a = aggregate_of(trials);
+  JsonWriter w;
+  w.begin_object();
+  w.key("format").value("untangle.sim_host.summary");
+  w.key("version").value(1);
+  w.key("scenario").value(s.name);
+  w.key("scenario_file").value(s.file);
+  w.key("strategy").value(sim_runner::strategy_name(s.controller.strategy));
+  w.key("base_seed").value(base_seed);
+  w.key("trials").value(a.trials);
+  w.key("aggregate").begin_object();
+  w.key("success").value(a.successes);
+  w.key("obstacles_cleared").value(a.cleared);
+  w.key("obstacles_total").value(a.total);
+  write_optional(w, "distance_m", a.distance_m);
+  write_optional(w, "duration_s", a.duration_s);
+  write_optional(w, "P_f_W", a.P_f_W);
+  write_optional(w, "P_o_W", a.P_o_W);
+  write_optional(w, "v_f_mps", a.v_f_mps);
+  write_optional(w, "v_o_mps", a.v_o_mps);
+  w.key("retractions").value(a.retractions);
+  w.key("true_detections").value(a.true_detections);
+  w.key("false_detections").value(a.false_detections);
+  w.key("missed_detections").value(a.missed);
+  w.key("contact_episodes").value(a.episodes);
+  write_optional(w, "detection_latency_s", a.latency_s);
+  w.end_object();
+  w.key("per_trial").begin_array();
+  for (const TrialMetrics& m : trials) write_trial(w, m);
+  w.end_array();
+  w.end_object();
+  return w.str() + "\n";
+}
+
+std::string summary_table(const Scenario& s, uint64_t base_seed, const std::string& out_dir,
+                          const std::vector<TrialMetrics>& trials) {
+  std::string t = "scenario " + s.name + " (strategy " + sim_runner::strategy_name(s.controller.strategy) + "), " +
+                  std::to_string(trials.size()) + " trial(s) from seed " + std::to_string(base_seed) + " -> " + out_dir +
+                  "\n";
+  char head[256];
+  std::snprintf(head, sizeof head, "%-6s %6s %-8s %7s %9s %9s %7s %7s %7s %7s %7s %5s %6s %9s\n", "trial", "seed",
+                "outcome", "cleared", "dist_m", "time_s", "P_f_W", "P_o_W", "v_f", "v_o", "retract", "false", "missed",
+                "latency_s");
+  t += head;
+  for (const TrialMetrics& m : trials)
+    t += table_row(std::to_string(m.trial), std::to_string(m.seed), m.outcome,
+                   std::to_string(m.obstacles_cleared) + "/" + std::to_string(m.obstacles_total), m.distance_m,
+                   m.duration_s, m.P_f_W, m.P_o_W, m.v_f_mps, m.v_o_mps, m.retractions, m.false_detections,
+                   m.missed_detections, m.detection_latency_s);
+  const Aggregate a = aggregate_of(trials);
+  t += table_row("all", "", std::to_string(a.successes) + "/" + std::to_string(a.trials),
+                 std::to_string(a.cleared) + "/" + std::to_string(a.total), a.distance_m, a.duration_s, a.P_f_W, a.P_o_W,
+                 a.v_f_mps, a.v_o_mps, a.retractions, a.false_detections, a.missed, a.latency_s);
+  return t;
+}
+
+int run_run(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
+  const RunArgs r = parse_run_args(args);
+  if (r.help) {
+    out << run_usage();
+    return kExitOk;
+  }
+  const Scenario s = checked_scenario(r.scenario_path);
+  if (r.record)
+    throw UsageError("--record: not yet available: the replay file format (hal/include/hal/replay.hpp) has not "
+                     "landed; run without --record");
+  const uint64_t base_seed = r.seed.value_or(s.sim.seed);
+  const std::string dir = r.out_dir.empty() ? "out/" + s.name : r.out_dir;
+
+  // Everything is checked: only now does the output directory appear.
+  sim_runner::make_directories(dir);
+  std::vector<TrialMetrics> results;
+  for (int k = 0; k < r.trials; ++k) {
+    const uint64_t seed = sim_runner::trial_seed(base_seed, k);
+    if (r.log_csv) {
+      sim_runner::CsvTrialLog log(trial_csv_path(dir, k));
+      results.push_back(sim_runner::run_trial(s, k, seed, &log));
+      log.commit();
+    } else {
+      results.push_back(sim_runner::run_trial(s, k, seed, nullptr));
+    }
+  }
+  sim_runner::write_file_atomically(dir + "/summary.json", summary_json(s, base_seed, results));
+  out << summary_table(s, base_seed, dir, results);
+  return kExitOk;
+}
+
+}  // namespace sim_cli

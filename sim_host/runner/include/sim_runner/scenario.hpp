@@ -1,0 +1,102 @@
+// A scenario file (DESIGN.md section 5) as a checked value.
+//
+// Every key has a default (DESIGN.md sections 2, 3 and 5), so an empty file is
+// a valid scenario. Reading is strict: an unknown or misspelt key, a wrong
+// type, a duplicate key, a negative length or stiffness, an out-of-range value
+// or an infeasible gait is one ScenarioError whose message is a single line
+//   <file>:<line>: <key path>: <rule>
+// e.g. "scenarios/x.yaml:7: gait.period: 0.25 s is too short: a swing needs at
+// least 0.314 s at 20 rad/s". Nothing is simulated or written before a
+// scenario has been read and checked completely.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim_obstacles/obstacle_spec.hpp"
+#include "sim_plant/gait.hpp"
+
+namespace sim_runner {
+
+/// A scenario the runner refuses. what() is the whole one-line message.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Strategy { kOurs, kDefault, kHighStep, kKneeForward, kAlwaysRetract };
+
+/// "ours", "default", "high_step", "knee_forward", "always_retract".
+const char* strategy_name(Strategy s);
+/// False for an unknown name.
+bool parse_strategy(const std::string& name, Strategy& s);
+
+/// `controller:`. The reaction's parameters use the Quad-SDK names and
+/// defaults (DESIGN.md section 2); they are read and range-checked now and
+/// take effect when the reaction (issue 4) lands.
+struct ControllerSettings {
+  Strategy strategy = Strategy::kOurs;  ///< the product's method; only `default` runs today
+  double retract_vel_radps = 15.0;
+  double tau_push_Nm = 2.0;
+  double tau_contact_start_Nm = 2.0;
+  double tau_contact_end_Nm = 2.0;
+  double min_switch_s = 0.1;
+  double t_down_s = 0.135;
+  double t_up_s = 0.04;
+  double observer_gain_per_s = 25.0;  ///< K_O (1/s, not Hz)
+  double reset_window_s = 0.03;       ///< swing-start re-initialisation window
+  int entrapped_after = 3;            ///< consecutive stuck swings before ENTRAPPED (assumed)
+  bool free_on_knee_only = false;     ///< the reference's release rule (knee alone below tau_contact_end)
+};
+
+/// `sensors:`. Noise is seeded by the trial's seed.
+struct SensorSettings {
+  int encoder_bits = 16;           ///< counts per joint-side turn = 2^bits
+  double current_noise_A = 0.05;   ///< standard deviation of each phase-current reading (A, assumed unit)
+};
+
+/// `sim:`.
+struct SimSettings {
+  double duration_s = 20.0;        ///< a trial times out after this
+  uint64_t seed = 1;               ///< trial k uses seed + k (--seed overrides)
+  double course_length_m = 3.0;    ///< success: the body passes this (same sign as gait.speed)
+};
+
+struct Scenario {
+  std::string file;                ///< as given, for messages
+  std::string name;                ///< the file name without directory and extension
+  std::string robot = "spirit40";
+  ControllerSettings controller{};
+  untangle::sim::GaitParams gait{};  ///< period, duty, speed, body_height, ground_clearance from the file
+  SensorSettings sensors{};
+  SimSettings sim{};
+  std::vector<untangle::sim::ObstacleSpec> obstacles;  ///< unset values stay unset (obstacle_defaults fills them)
+  /// Line of every key the file set, by path ("gait.period", "obstacles[1].x").
+  std::map<std::string, int> key_lines;
+
+  /// The line of `key_path`, or of the nearest enclosing key the file set, or 0.
+  int line_of(const std::string& key_path) const;
+  /// "<file>:<line>: <key_path>: <rule>" (the line from line_of).
+  std::string message(const std::string& key_path, const std::string& rule) const;
+};
+
+/// Reads and checks `text` (the file's contents); `file` names it in messages.
+/// Throws ScenarioError.
+Scenario parse_scenario(const std::string& text, const std::string& file);
+
+/// Reads the file and parses it; an unreadable file is a ScenarioError too.
+Scenario load_scenario(const std::string& path);
+
+/// The checks across keys, after every key was read (parse_scenario calls it):
+/// the gait against the joint speed and the control tick (through sim_plant's
+/// validate_gait), the course's sign against the speed's, the thresholds'
+/// order, the times against the swing. Throws ScenarioError.
+void check_scenario(const Scenario& s);
+
+/// The message for a gait the simulator refuses, on the key it is about.
+std::string gait_refusal_message(const Scenario& s, untangle::sim::GaitStatus status, double control_period_s);
+
+}  // namespace sim_runner

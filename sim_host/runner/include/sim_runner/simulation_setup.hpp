@@ -1,0 +1,61 @@
+// From a checked Scenario and a trial seed to a ready Simulation: the seed
+// rule, the seeded initial gait phase, the obstacle wiring, and the check that
+// the scenario can run with what is built today.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "sim_obstacles/obstacle_spec.hpp"
+#include "sim_plant/simulation.hpp"
+#include "sim_runner/scenario.hpp"
+
+namespace sim_runner {
+
+/// The control tick every scenario runs at (the plant's default substeps under it).
+constexpr double kControlPeriod_s = 1e-3;
+
+/// Trial k of a run uses base + k (DESIGN.md section 5); unsigned, so it wraps
+/// instead of overflowing at the top of the range.
+uint64_t trial_seed(uint64_t base_seed, int trial);
+
+/// A well-mixed 64-bit value from a seed and a stream id (splitmix64). Used
+/// instead of <random> distributions, whose output the standard leaves to the
+/// library: the same seed must give the same trial on every host.
+uint64_t seeded_value(uint64_t seed, uint64_t stream);
+
+/// The seeded start of the gait: every leg's phase offset moves by this many
+/// ticks (the trot pairing is kept). Up to a tenth of the period, so the legs
+/// that start in swing start early in it (a smooth first step).
+int64_t initial_phase_shift_ticks(uint64_t seed, int64_t period_ticks);
+
+/// The simulator's configuration for one trial of the scenario.
+untangle::sim::SimulationConfig simulation_config(const Scenario& s, uint64_t seed);
+
+/// Throws ScenarioError if the scenario cannot run with what is built today:
+/// a strategy other than `default` (the reaction, issue 4, has not landed),
+/// obstacles while the obstacle models are not built, a configuration the
+/// simulator refuses (validate_simulation_config), or a pose it cannot stand in.
+void check_runnable(const Scenario& s);
+
+/// True once sim_host/obstacles provides the models (ObstacleField).
+bool obstacle_models_available();
+
+/// A Simulation with its obstacle field attached (the field is owned here,
+/// next to the plant that holds a pointer to it).
+struct TrialSimulation {
+  std::unique_ptr<untangle::sim::ExternalLoads> obstacles;  ///< null without obstacles
+  /// The field's own count of obstacles behind every leg and the torso; empty
+  /// without a field (the runner then uses the geometric rule of metrics.hpp).
+  std::function<int()> obstacles_cleared;
+  std::unique_ptr<untangle::sim::Simulation> sim;
+};
+
+/// The one place the obstacle models are wired in: builds the field of the
+/// scenario's obstacles for a trial and attaches it to t.sim's plant.
+void attach_obstacle_field(const Scenario& s, uint64_t seed, TrialSimulation& t);
+TrialSimulation make_trial_simulation(const Scenario& s, uint64_t seed);
+
+}  // namespace sim_runner

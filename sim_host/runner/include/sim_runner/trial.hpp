@@ -1,0 +1,41 @@
+// One trial: build the simulation for a seed, step it until the body passes
+// the course with every obstacle behind all legs (success), or it makes no
+// progress for kStallWindow_s (stall), or sim.duration passes (timeout).
+#pragma once
+
+#include <cstdint>
+
+#include "sim_plant/simulation.hpp"
+#include "sim_runner/metrics.hpp"
+#include "sim_runner/scenario.hpp"
+
+namespace sim_runner {
+
+/// Stall: the body has not moved kStallProgress_m further along travel than
+/// its best for kStallWindow_s ("no progress for 2 s", DESIGN.md section 5;
+/// 5 cm so that sway in place is not progress).
+constexpr double kStallWindow_s = 2.0;
+constexpr double kStallProgress_m = 0.05;
+
+/// Receives every tick of a trial (the initial state first), e.g. the CSV log.
+class TickSink {
+ public:
+  virtual ~TickSink() = default;
+  virtual void tick(const untangle::sim::TickState& s, const LegReaction& reaction) = 0;
+};
+
+/// The metrics settings of a scenario on this plant (signs, far edges, ...).
+MetricsSettings metrics_settings(const Scenario& s, const untangle::sim::Plant& plant);
+
+/// Far edge (world x) of each obstacle: x, plus the length along travel for
+/// the ones that have an extent (net, vines; 0 when unset).
+std::vector<double> obstacle_far_edges_m(const Scenario& s);
+
+/// Rearmost world x of each leg along travel: hip, knee and toe, less the toe radius.
+LegRearX leg_rear_x_m(const untangle::sim::Plant& plant, double travel_sign);
+
+/// Runs trial `trial` with `seed` (the caller applies the seed rule). The
+/// scenario must have passed check_runnable. `sink` may be null.
+TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* sink);
+
+}  // namespace sim_runner

@@ -1,0 +1,116 @@
+#include "sim_runner/trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "observer/entanglement_detector.hpp"
+#include "sim_runner/simulation_setup.hpp"
+
+namespace sim_runner {
+
+using untangle::sim::kLegCount;
+using untangle::sim::Plant;
+using untangle::sim::Vec2d;
+
+namespace {
+
+double travel_sign_of(const Scenario& s) { return s.gait.speed_mps < 0.0 ? -1.0 : 1.0; }
+
+}  // namespace
+
+std::vector<double> obstacle_far_edges_m(const Scenario& s) {
+  const double d = travel_sign_of(s);
+  std::vector<double> far;
+  for (const untangle::sim::ObstacleSpec& o : s.obstacles) {
+    // Net and vines start at x and extend along travel (assumed; the obstacle
+    // models define the geometry). Cords are at x.
+    const double extent = o.length_m.value_or(0.0);
+    far.push_back(o.x_m + d * extent);
+  }
+  return far;
+}
+
+LegRearX leg_rear_x_m(const Plant& plant, double travel_sign) {
+  LegRearX rear{};
+  const Vec2d body = plant.body_position();
+  for (int i = 0; i < kLegCount; ++i) {
+    const untangle::sim::LegKinematics k(plant.leg(i), plant.leg_state(i).q);
+    const double hip = body.x() + k.hip.x();
+    const double knee = hip + k.knee_rel.x();
+    const double toe = plant.foot_world(i).x();
+    const double along = std::min({travel_sign * hip, travel_sign * knee, travel_sign * toe}) -
+                         plant.leg(i).params().foot_radius_m;
+    rear[static_cast<std::size_t>(i)] = travel_sign * along;
+  }
+  return rear;
+}
+
+MetricsSettings metrics_settings(const Scenario& s, const Plant& plant) {
+  MetricsSettings m;
+  m.travel_sign = travel_sign_of(s);
+  const untangle::sim::NominalControllerConfig defaults{};
+  m.settle_s = std::fabs(s.gait.speed_mps) / defaults.start_acceleration_mps2 + s.gait.period_s;
+  m.gait_period_s = s.gait.period_s;
+  m.gait_duty = s.gait.duty;
+  m.tau_contact_start_Nm = s.controller.tau_contact_start_Nm;
+  m.t_up_s = s.controller.t_up_s;
+  const untangle::TravelDirection dir =
+      m.travel_sign > 0.0 ? untangle::TravelDirection::kForward : untangle::TravelDirection::kBackward;
+  for (int i = 0; i < kLegCount; ++i) {
+    const auto& joints = plant.leg(i).params().joints;
+    m.opposing_sign[static_cast<std::size_t>(i)] =
+        Vec2d(untangle::travel_opposing_sign(joints[0].axis, dir), untangle::travel_opposing_sign(joints[1].axis, dir));
+  }
+  m.obstacle_far_x_m = obstacle_far_edges_m(s);
+  return m;
+}
+
+TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* sink) {
+  TrialSimulation t = make_trial_simulation(s, seed);
+  untangle::sim::Simulation& sim = *t.sim;
+  const MetricsSettings settings = metrics_settings(s, sim.plant());
+  MetricsRecorder recorder(settings);
+  const double d = settings.travel_sign;
+  const int64_t max_ticks = static_cast<int64_t>(std::llround(s.sim.duration_s / sim.control_period_s()));
+  const int64_t stall_ticks = static_cast<int64_t>(std::llround(kStallWindow_s / sim.control_period_s()));
+  // The default strategy has no reaction: every leg stays nominal. A strategy
+  // controller will report its per-leg state here.
+  LegReaction reaction{};
+  reaction.fill(ReactionState::kNominal);
+
+  const int total = static_cast<int>(s.obstacles.size());
+  auto observe = [&]() {
+    const int cleared = t.obstacles_cleared ? t.obstacles_cleared()
+                                            : obstacles_behind(settings.obstacle_far_x_m, d, leg_rear_x_m(sim.plant(), d));
+    recorder.add(sim.state(), cleared, reaction);
+    if (sink != nullptr) sink->tick(sim.state(), reaction);
+    return cleared;
+  };
+  observe();
+  double best_progress_m = 0.0;
+  int64_t best_tick = 0;
+  std::string outcome = "timeout";
+  while (sim.tick() < max_ticks) {
+    sim.step();
+    const int cleared = observe();
+    const double progress_m = d * sim.state().body_position_m.x();
+    if (progress_m >= d * s.sim.course_length_m && cleared == total) {
+      outcome = "success";
+      break;
+    }
+    if (progress_m > best_progress_m + kStallProgress_m) {
+      best_progress_m = progress_m;
+      best_tick = sim.tick();
+    }
+    if (sim.tick() - best_tick >= stall_ticks) {
+      outcome = "stall";
+      break;
+    }
+  }
+  TrialMetrics m = recorder.finish(outcome);
+  m.trial = trial;
+  m.seed = seed;
+  return m;
+}
+
+}  // namespace sim_runner
