@@ -130,8 +130,7 @@ TEST(DynamicsArgs, TopLevelHelpListsOnlyExistingSubcommands) {
   LONGS_EQUAL(0, r.status);
   STRCMP_EQUAL("", r.err.c_str());
   CHECK(r.out.find("dynamics") != std::string::npos);
-  CHECK(r.out.find("run ") == std::string::npos);
-  CHECK(r.out.find("paper") == std::string::npos);
+  CHECK(r.out.find("run ") != std::string::npos);
   STRCMP_EQUAL(r.out.c_str(), run_sim_host({"-h"}).out.c_str());
 }
 

@@ -95,8 +95,9 @@ std::string gait_refusal_message(const Scenario& s, untangle::sim::GaitStatus st
       if (!(g.body_height_m > 0.1 && g.body_height_m < 0.40))
         return s.message("gait.body_height", num(g.body_height_m) + " m is out of range: must be in (0.1, 0.4) m (the leg's reach)");
       return s.message("gait.ground_clearance", num(g.ground_clearance_m) +
-                                                   " m is out of range: must be > 0 and below body_height - 0.1 m (" +
-                                                   num(g.body_height_m - 0.1) + " m)");
+                                                   " m is out of range: must be > 0 and below body_height - " +
+                                                   num(untangle::sim::kMinApexBelowHip_m) + " m (" +
+                                                   num(g.body_height_m - untangle::sim::kMinApexBelowHip_m) + " m)");
     case GaitStatus::kBadSpeed: return s.message("gait.speed", num(g.speed_mps) + " m/s is out of range: |speed| <= 2 m/s");
   }
   return s.message("gait", untangle::sim::to_string(status));

@@ -43,6 +43,24 @@ int64_t initial_phase_shift_ticks(uint64_t seed, int64_t period_ticks) {
   return static_cast<int64_t>(seeded_value(seed, kPhaseStream) % static_cast<uint64_t>(spread));
 }
 
+namespace {
+
+untangle::SwingStrategy swing_strategy_of(Strategy s) {
+  switch (s) {
+    case Strategy::kOurs: return untangle::SwingStrategy::kOurs;
+    case Strategy::kDefault: return untangle::SwingStrategy::kDefault;
+    case Strategy::kHighStep: return untangle::SwingStrategy::kHighStep;
+    case Strategy::kKneeForward: return untangle::SwingStrategy::kKneeForward;
+    case Strategy::kAlwaysRetract: return untangle::SwingStrategy::kAlwaysRetract;
+  }
+  return untangle::SwingStrategy::kDefault;
+}
+
+/// The paper's high-step baseline: the default swing with this clearance.
+constexpr double kHighStepClearance_m = 0.20;
+
+}  // namespace
+
 SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   SimulationConfig c;
   c.control_period_s = kControlPeriod_s;
@@ -68,6 +86,16 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   b.detector.tau_contact_end_Nm = static_cast<float>(s.controller.tau_contact_end_Nm);
   b.detector.t_up_s = static_cast<float>(s.controller.t_up_s);
   b.detector.free_on_knee_only = s.controller.free_on_knee_only;
+  // The strategy: the reaction runs on the board (ours, always_retract); the
+  // two open-loop baselines change what the planner asks for.
+  b.strategy = swing_strategy_of(s.controller.strategy);
+  b.reaction.retract_vel_radps = static_cast<float>(s.controller.retract_vel_radps);
+  b.reaction.tau_push_Nm = static_cast<float>(s.controller.tau_push_Nm);
+  b.reaction.min_switch_s = static_cast<float>(s.controller.min_switch_s);
+  b.reaction.t_down_s = static_cast<float>(s.controller.t_down_s);
+  b.reaction.entrapped_after = static_cast<uint8_t>(s.controller.entrapped_after);
+  if (s.controller.strategy == Strategy::kHighStep) c.controller.gait.ground_clearance_m = kHighStepClearance_m;
+  if (s.controller.strategy == Strategy::kKneeForward) c.plant.posture = untangle::sim::LegPosture::kKneeForward;
   return c;
 }
 
@@ -94,10 +122,6 @@ void attach_obstacle_field(const Scenario& s, uint64_t seed, TrialSimulation& t)
 }
 
 void check_runnable(const Scenario& s) {
-  if (s.controller.strategy != Strategy::kDefault)
-    throw ScenarioError(s.message("controller.strategy",
-                                  std::string("'") + strategy_name(s.controller.strategy) +
-                                      "' cannot run yet: the reaction (issue 4) has not landed; only 'default' runs today"));
   if (!s.obstacles.empty() && !obstacle_models_available())
     throw ScenarioError(s.message("obstacles", std::to_string(s.obstacles.size()) +
                                                    " obstacle(s), but the obstacle models (sim_host/obstacles) are not built "

@@ -73,13 +73,15 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
   const double d = settings.travel_sign;
   const int64_t max_ticks = static_cast<int64_t>(std::llround(s.sim.duration_s / sim.control_period_s()));
   const int64_t stall_ticks = static_cast<int64_t>(std::llround(kStallWindow_s / sim.control_period_s()));
-  // The default strategy has no reaction: every leg stays nominal. A strategy
-  // controller will report its per-leg state here.
   LegReaction reaction{};
   reaction.fill(ReactionState::kNominal);
 
   const int total = static_cast<int>(s.obstacles.size());
   auto observe = [&]() {
+    // The board's per-leg reaction state (same numbering as ReactionState here).
+    for (int i = 0; i < kLegCount; ++i)
+      reaction[static_cast<std::size_t>(i)] =
+          static_cast<ReactionState>(static_cast<uint8_t>(sim.state().legs[static_cast<std::size_t>(i)].reaction));
     const int cleared = t.obstacles_cleared ? t.obstacles_cleared()
                                             : obstacles_behind(settings.obstacle_far_x_m, d, leg_rear_x_m(sim.plant(), d));
     recorder.add(sim.state(), cleared, reaction);

@@ -32,6 +32,9 @@ struct GaitParams {
   bool stand_still = false;
 };
 
+/// The swing apex must leave the toe at least this far below the hip.
+constexpr double kMinApexBelowHip_m = 0.05;
+
 enum class GaitStatus : uint8_t {
   kOk = 0,
   kPeriodTooShortForJointSpeed,  ///< pi / ((1 - duty) T) > working joint speed
