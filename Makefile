@@ -4,7 +4,7 @@
 #   make test       host tests (CTest) + the Cortex-M4F core build with its no-heap check
 #   make sanitize   the whole suite under AddressSanitizer and UBSan
 #   make bench      observer benchmarks (Google Benchmark, Orocos KDL for comparison)
-#   make demo       the main job (for now: the dynamics inspection of the Spirit-40 leg)
+#   make demo       the main job: the paper reproduction (sim_host paper -> out/paper)
 #   make cross      the core libraries for Cortex-M4F
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
@@ -45,7 +45,7 @@ bench: build
 	./build/host-release/bench/observer_bench
 
 demo: build
-	./build/host-release/bin/sim_host dynamics --leg spirit3 --corner FL --q 0,0.76,1.52 --qd 0,2,-4
+	./build/host-release/bin/sim_host paper --out out/paper
 
 cross:
 	cmake --preset cortex-m4f

@@ -63,6 +63,8 @@ def plot_leg(ax, log, leg, t0=0.0, label_prefix=""):
         truth = [SIGNS[joint] * v for v in log[f"{leg}_tau_ext_{joint}"]]
         ax.plot(t, truth, style, lw=0.8, alpha=0.5, label=f"{label_prefix}{leg} {joint} true (obstacle)")
     ax.axhline(THRESHOLD_NM, color="k", lw=0.8, ls=":", label="threshold 2 N m")
+    # Stance loads reach tens of N m; the swing-phase story is within +-12.
+    ax.set_ylim(-12.0, 12.0)
     ax.set_ylabel("s_j r_j (N m)")
     ax.grid(True, alpha=0.3)
 

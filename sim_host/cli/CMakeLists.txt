@@ -6,10 +6,13 @@ add_library(sim_cli STATIC
   src/cli.cpp
   src/dynamics_command.cpp
   src/json_writer.cpp
-  src/run_command.cpp)
+  src/run_command.cpp
+  src/paper_command.cpp)
 target_include_directories(sim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sim_cli PUBLIC leg_model sim_runner)
 untangle_host_flags(sim_cli)
+# `sim_host paper` draws its figures with scripts/plot_paper.py from the source tree.
+target_compile_definitions(sim_cli PRIVATE UNTANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(sim_host main.cpp)
 target_link_libraries(sim_host PRIVATE sim_cli)

@@ -5,6 +5,7 @@
 
 #include "sim_cli/args.hpp"
 #include "sim_cli/dynamics_command.hpp"
+#include "sim_cli/paper_command.hpp"
 #include "sim_cli/run_command.hpp"
 
 namespace sim_cli {
@@ -15,6 +16,7 @@ namespace {
 const Subcommand kSubcommands[] = {
     {"dynamics", "print M, G, C qd and beta of one Spirit-40 leg at (q, qd) as JSON", &run_dynamics},
     {"run", "run the trials of a scenario file: summary.json, CSV logs, a summary table", &run_run},
+    {"paper", "reproduce the paper's Tables I and II and Figs. 5 and 7; mark each claim HOLDS or DEVIATES", &run_paper},
 };
 
 }  // namespace

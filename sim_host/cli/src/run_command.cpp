@@ -80,19 +80,31 @@ void write_trial(JsonWriter& w, const TrialMetrics& m) {
   w.end_object();
 }
 
-/// Sums and means over the trials (the rules are in sim_runner/metrics.hpp).
-struct Aggregate {
-  int trials = 0;
-  int successes = 0;
-  int cleared = 0;
-  int total = 0;
-  int retractions = 0;
-  int true_detections = 0;
-  int false_detections = 0;
-  int missed = 0;
-  int episodes = 0;
-  std::optional<double> distance_m, duration_s, P_f_W, P_o_W, v_f_mps, v_o_mps, latency_s;
-};
+
+std::string cell(const std::optional<double>& v, const char* format) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, *v);
+  return buf;
+}
+
+std::string table_row(const std::string& label, const std::string& seed, const std::string& outcome,
+                      const std::string& cleared, const std::optional<double>& distance,
+                      const std::optional<double>& duration, const std::optional<double>& pf,
+                      const std::optional<double>& po, const std::optional<double>& vf, const std::optional<double>& vo,
+                      int retractions, int false_det, int missed, const std::optional<double>& latency) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-6s %6s %-8s %7s %9s %9s %7s %7s %7s %7s %7d %5d %6d %9s\n", label.c_str(),
+                seed.c_str(), outcome.c_str(), cleared.c_str(), cell(distance, "%.3f").c_str(),
+                cell(duration, "%.3f").c_str(), cell(pf, "%.1f").c_str(), cell(po, "%.1f").c_str(),
+                cell(vf, "%.3f").c_str(), cell(vo, "%.3f").c_str(), retractions, false_det, missed,
+                cell(latency, "%.3f").c_str());
+  return buf;
+}
+
+std::string trial_csv_path(const std::string& dir, int trial) { return dir + "/trial_" + std::to_string(trial) + ".csv"; }
+
+}  // namespace
 
 Aggregate aggregate_of(const std::vector<TrialMetrics>& trials) {
   Aggregate a;
@@ -127,31 +139,6 @@ Aggregate aggregate_of(const std::vector<TrialMetrics>& trials) {
   if (latency_n > 0) a.latency_s = latency_sum / static_cast<double>(latency_n);
   return a;
 }
-
-std::string cell(const std::optional<double>& v, const char* format) {
-  if (!v) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, *v);
-  return buf;
-}
-
-std::string table_row(const std::string& label, const std::string& seed, const std::string& outcome,
-                      const std::string& cleared, const std::optional<double>& distance,
-                      const std::optional<double>& duration, const std::optional<double>& pf,
-                      const std::optional<double>& po, const std::optional<double>& vf, const std::optional<double>& vo,
-                      int retractions, int false_det, int missed, const std::optional<double>& latency) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%-6s %6s %-8s %7s %9s %9s %7s %7s %7s %7s %7d %5d %6d %9s\n", label.c_str(),
-                seed.c_str(), outcome.c_str(), cleared.c_str(), cell(distance, "%.3f").c_str(),
-                cell(duration, "%.3f").c_str(), cell(pf, "%.1f").c_str(), cell(po, "%.1f").c_str(),
-                cell(vf, "%.3f").c_str(), cell(vo, "%.3f").c_str(), retractions, false_det, missed,
-                cell(latency, "%.3f").c_str());
-  return buf;
-}
-
-std::string trial_csv_path(const std::string& dir, int trial) { return dir + "/trial_" + std::to_string(trial) + ".csv"; }
-
-}  // namespace
 
 const char* run_usage() {
   return "usage: sim_host run SCENARIO.yaml [--trials N] [--seed S] [--out DIR] [--record] [--log csv|none]\n"

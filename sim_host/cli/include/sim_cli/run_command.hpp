@@ -30,6 +30,21 @@ struct RunArgs {
 /// Parses the words after "run"; throws UsageError.
 RunArgs parse_run_args(const std::vector<std::string>& args);
 
+/// Sums and means over the trials (the rules are in sim_runner/metrics.hpp).
+struct Aggregate {
+  int trials = 0;
+  int successes = 0;
+  int cleared = 0;
+  int total = 0;
+  int retractions = 0;
+  int true_detections = 0;
+  int false_detections = 0;
+  int missed = 0;
+  int episodes = 0;
+  std::optional<double> distance_m, duration_s, P_f_W, P_o_W, v_f_mps, v_o_mps, latency_s;
+};
+Aggregate aggregate_of(const std::vector<sim_runner::TrialMetrics>& trials);
+
 const char* run_usage();
 
 /// summary.json for the trials of one run (per trial and aggregate).

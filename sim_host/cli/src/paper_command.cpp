@@ -1,0 +1,376 @@
+// `sim_host paper [--out DIR]`: the paper's experiments in the simulator.
+//
+// Table I (the 4-bungee course, five strategies x 3 trials) and Table II
+// (ours on soft bungee, rope, rigid bar, mixed: 3 trials each; net: 4), the
+// figures (Fig. 5: estimates with and without re-initialisation and into a
+// wire; Fig. 7: front legs into soft, rope and rigid), and each headline claim
+// of DESIGN.md s.3 marked HOLDS or DEVIATES with the figures behind it. The
+// scenarios are written into DIR/scenarios so any row can be rerun with
+// `sim_host run`. make test does not gate on these claims (they are results).
+#include "sim_cli/paper_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sim_cli/args.hpp"
+#include "sim_cli/json_writer.hpp"
+#include "sim_cli/run_command.hpp"
+#include "sim_runner/atomic_file.hpp"
+#include "sim_runner/scenario.hpp"
+#include "sim_runner/simulation_setup.hpp"
+#include "sim_runner/trial.hpp"
+#include "sim_runner/trial_log.hpp"
+
+#ifndef UNTANGLE_SOURCE_DIR
+#define UNTANGLE_SOURCE_DIR "."
+#endif
+
+namespace sim_cli {
+
+namespace {
+
+using sim_runner::Scenario;
+using sim_runner::Strategy;
+using sim_runner::TrialMetrics;
+
+// ------------------------------------------------------------ the scenarios
+// Common part: Spirit-40 at 0.5 m/s, T = 0.54 s, body 0.27 m (DESIGN.md s.3).
+const char* kGait = "gait: {period: 0.54, duty: 0.5, speed: 0.5, body_height: 0.27, ground_clearance: 0.07}\n";
+const char* kNetGait = "gait: {period: 0.54, duty: 0.5, speed: 0.4, body_height: 0.35, ground_clearance: 0.07}\n";
+const char* kSensors = "sensors: {encoder_bits: 16, current_noise: 0.05}\n";
+
+std::string scenario_text(const std::string& strategy, const std::string& gait, const std::string& sim,
+                          const std::string& obstacles, const std::string& extra_controller = "") {
+  return "robot: spirit40\ncontroller: {strategy: " + strategy + extra_controller + "}\n" + gait + kSensors + sim +
+         "obstacles:\n" + obstacles;
+}
+
+const char* kFourBungees =
+    "  - {type: bungee, x: 0.60, height: 0.203}\n"
+    "  - {type: bungee, x: 1.03, height: 0.127}\n"
+    "  - {type: bungee, x: 1.03, height: 0.229}\n"
+    "  - {type: bungee, x: 1.36, height: 0.152}\n";
+const char* kCourse = "sim: {duration: 20.0, seed: 1, course_length: 2.2}\n";
+
+struct Row {
+  std::string name;       ///< also the scenario's file name
+  std::string text;       ///< YAML
+  int trials;
+};
+
+std::vector<Row> table1_rows() {
+  std::vector<Row> rows;
+  for (const char* s : {"default", "high_step", "knee_forward", "always_retract", "ours"})
+    rows.push_back({std::string("table1_") + s, scenario_text(s, kGait, kCourse, kFourBungees), 3});
+  return rows;
+}
+
+std::vector<Row> table2_rows() {
+  return {
+      {"table2_soft", scenario_text("ours", kGait, kCourse, "  - {type: soft_bungee, x: 0.60, height: 0.203}\n"), 3},
+      {"table2_rope", scenario_text("ours", kGait, kCourse, "  - {type: rope, x: 0.60, height: 0.203}\n"), 3},
+      {"table2_rigid", scenario_text("ours", kGait, kCourse, "  - {type: rigid, x: 0.60, height: 0.203}\n"), 3},
+      {"table2_mixed", scenario_text("ours", kGait, kCourse,
+                                     "  - {type: rigid, x: 0.60, height: 0.203}\n"
+                                     "  - {type: bungee, x: 1.03, height: 0.127}\n"
+                                     "  - {type: bungee, x: 1.03, height: 0.229}\n"
+                                     "  - {type: rope, x: 1.36, height: 0.152}\n"),
+       3},
+      {"table2_net", scenario_text("ours", kNetGait, "sim: {duration: 20.0, seed: 1, course_length: 2.4}\n",
+                                   "  - {type: net, x: 0.60, length: 1.0, height: 0.076, mesh: 0.14}\n"),
+       4},
+  };
+}
+
+// ------------------------------------------------------------ the paper's numbers
+struct PaperRow {
+  const char* label;
+  const char* success;
+  const char* cleared;
+  const char* P_f;
+  const char* P_o;
+  const char* v_f;
+  const char* v_o;
+};
+const PaperRow kPaperTable1[] = {
+    {"default", "0/3", "0/12", "87", "133", "0.49", "0"},   {"high_step", "0/3", "2/12", "126", "191", "0.46", "0"},
+    {"knee_forward", "0/3", "6/12", "94", "106", "0.43", "0"}, {"always_retract", "3/3", "12/12", "170", "173", "0.41", "0.42"},
+    {"ours", "3/3", "12/12", "87", "157", "0.35", "0.17"},
+};
+const char* kPaperTable2[] = {"3/3", "3/3", "3/3", "3/3", "2/4"};
+
+// ------------------------------------------------------------ running
+struct RowResult {
+  Row row;
+  std::vector<TrialMetrics> trials;
+  Aggregate total;
+};
+
+Scenario scenario_of(const Row& row) {
+  Scenario s = sim_runner::parse_scenario(row.text, "paper/" + row.name + ".yaml");
+  sim_runner::check_scenario(s);
+  sim_runner::check_runnable(s);
+  return s;
+}
+
+RowResult run_row(const Row& row, const std::string& dir, bool log_first) {
+  const Scenario s = scenario_of(row);
+  RowResult r{row, {}, {}};
+  for (int k = 0; k < row.trials; ++k) {
+    const uint64_t seed = sim_runner::trial_seed(s.sim.seed, k);
+    if (log_first && k == 0) {
+      sim_runner::CsvTrialLog log(dir + "/" + row.name + ".csv");
+      r.trials.push_back(sim_runner::run_trial(s, k, seed, &log));
+      log.commit();
+    } else {
+      r.trials.push_back(sim_runner::run_trial(s, k, seed, nullptr));
+    }
+  }
+  r.total = aggregate_of(r.trials);
+  return r;
+}
+
+std::string fmt(const std::optional<double>& v, const char* format) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, *v);
+  return buf;
+}
+
+std::string ratio(int a, int b) { return std::to_string(a) + "/" + std::to_string(b); }
+
+std::string table1_text(const std::vector<RowResult>& rows) {
+  std::string t =
+      "Table I: the 4-bungee course (ours, simulated | paper, hardware). Bungee positions and heights assumed\n"
+      "(DESIGN.md s.3); stiffness 250 N/m below 8 cm, 70 N/m beyond (paper).\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-15s %-11s %-13s %-13s %-13s %-13s %-13s\n", "strategy", "success", "cleared",
+                "P_f W", "P_o W", "v_f m/s", "v_o m/s");
+  t += line;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Aggregate& a = rows[i].total;
+    const PaperRow& p = kPaperTable1[i];
+    std::snprintf(line, sizeof line, "%-15s %-4s| %-5s %-6s| %-5s %-6s| %-5s %-6s| %-5s %-6s| %-5s %-6s| %-5s\n", p.label,
+                  ratio(a.successes, a.trials).c_str(), p.success, ratio(a.cleared, a.total).c_str(), p.cleared,
+                  fmt(a.P_f_W, "%.0f").c_str(), p.P_f, fmt(a.P_o_W, "%.0f").c_str(), p.P_o, fmt(a.v_f_mps, "%.2f").c_str(),
+                  p.v_f, fmt(a.v_o_mps, "%.2f").c_str(), p.v_o);
+    t += line;
+  }
+  return t;
+}
+
+std::string table2_text(const std::vector<RowResult>& rows) {
+  std::string t = "Table II: ours against obstacles of various stiffness (simulated | paper)\n";
+  const char* names[] = {"Soft", "Rope", "Rigid", "Mixed", "Net"};
+  char line[128];
+  int ok = 0, all = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::snprintf(line, sizeof line, "  %-6s %-4s| %-4s  (cleared %s, stalled at %s m)\n", names[i],
+                  ratio(rows[i].total.successes, rows[i].total.trials).c_str(), kPaperTable2[i],
+                  ratio(rows[i].total.cleared, rows[i].total.total).c_str(), fmt(rows[i].total.distance_m, "%.2f").c_str());
+    t += line;
+    ok += rows[i].total.successes;
+    all += rows[i].total.trials;
+  }
+  t += "  Total  " + ratio(ok, all) + " | 14/16\n";
+  return t;
+}
+
+// ------------------------------------------------------------ claims
+struct Claim {
+  std::string text;
+  bool holds;
+  std::string evidence;
+};
+
+std::string claims_text(const std::vector<Claim>& claims) {
+  std::string t = "Claims (DESIGN.md s.3; the planar simulator reproduces shape, not watts):\n";
+  for (const Claim& c : claims) t += std::string("  ") + (c.holds ? "HOLDS    " : "DEVIATES ") + c.text + ": " + c.evidence + "\n";
+  return t;
+}
+
+double value_or(const std::optional<double>& v, double fallback) { return v ? *v : fallback; }
+
+/// A one-trial run with a CSV log, for the figures and the latency claims.
+RowResult logged_run(const std::string& name, const std::string& text, const std::string& dir) {
+  return run_row(Row{name, text, 1}, dir, true);
+}
+
+int run_plot(const std::string& args, std::ostream& err) {
+  const std::string cmd = std::string("/usr/bin/python3 ") + UNTANGLE_SOURCE_DIR + "/scripts/plot_paper.py " + args;
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) err << "sim_host paper: plotting failed (" << cmd << ")\n";
+  return rc;
+}
+
+}  // namespace
+
+const char* paper_usage() {
+  return "usage: sim_host paper [--out DIR]\n"
+         "  Runs Table I (4-bungee course, 5 strategies x 3 trials) and Table II (soft, rope,\n"
+         "  rigid, mixed x 3; net x 4), writes DIR/paper.json, DIR/scenarios/*.yaml, the CSV logs\n"
+         "  behind the figures and DIR/fig5_reset.png, DIR/fig7_stiffness.png (default DIR: out/paper),\n"
+         "  and prints both tables beside the paper's numbers and each claim as HOLDS or DEVIATES.\n";
+}
+
+int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::string dir = "out/paper";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--help" || args[i] == "-h") {
+      out << paper_usage();
+      return kExitOk;
+    }
+    if (args[i] == "--out") {
+      if (i + 1 >= args.size() || args[i + 1].empty()) throw UsageError("--out: missing value");
+      dir = args[++i];
+    } else {
+      throw UsageError("unexpected argument \"" + args[i] + "\"");
+    }
+  }
+  // Check every scenario before anything is written.
+  const std::vector<Row> t1 = table1_rows();
+  const std::vector<Row> t2 = table2_rows();
+  for (const Row& r : t1) scenario_of(r);
+  for (const Row& r : t2) scenario_of(r);
+  sim_runner::make_directories(dir + "/scenarios");
+  sim_runner::make_directories(dir + "/logs");
+  for (const std::vector<Row>* rows : {&t1, &t2})
+    for (const Row& r : *rows) sim_runner::write_file_atomically(dir + "/scenarios/" + r.name + ".yaml", r.text);
+
+  std::vector<RowResult> r1, r2;
+  for (const Row& r : t1) r1.push_back(run_row(r, dir + "/logs", true));
+  for (const Row& r : t2) r2.push_back(run_row(r, dir + "/logs", true));
+
+  // Figure runs: the FL leg into bungee A with and without re-initialisation
+  // (default strategy, so contact lasts), a wire, and free walking for the
+  // false-detection claim.
+  const std::string logs = dir + "/logs";
+  const std::string bungee_a = "  - {type: bungee, x: 0.60, height: 0.203}\n";
+  const std::string short_sim = "sim: {duration: 4.0, seed: 1, course_length: 2.2}\n";
+  const RowResult no_reset = logged_run("fig5_no_reset", scenario_text("default", kGait, short_sim, bungee_a, ", reset_window: 0.0"), logs);
+  const RowResult reset = logged_run("fig5_reset", scenario_text("default", kGait, short_sim, bungee_a), logs);
+  const RowResult wire = logged_run("fig5_wire", scenario_text("ours", kGait, short_sim, "  - {type: wire, x: 0.60, height: 0.12}\n"), logs);
+  const std::string free_sim = "sim: {duration: 6.0, seed: 1, course_length: 2.8}\n";
+  const RowResult free_no_reset = logged_run("free_no_reset", scenario_text("ours", kGait, free_sim, "  []\n", ", reset_window: 0.0"), logs);
+  const RowResult free_reset = logged_run("free_reset", scenario_text("ours", kGait, free_sim, "  []\n"), logs);
+
+  const int fig5 = run_plot("fig5 " + dir + "/fig5_reset.png " + logs + "/fig5_no_reset.csv " + logs + "/fig5_reset.csv " + logs +
+                                "/fig5_wire.csv", err);
+  const int fig7 = run_plot("fig7 " + dir + "/fig7_stiffness.png " + logs + "/table2_soft.csv " + logs + "/table2_rope.csv " + logs +
+                                "/table2_rigid.csv", err);
+
+  // The claims.
+  std::vector<Claim> claims;
+  auto success_text = [](const RowResult& r) { return ratio(r.total.successes, r.total.trials); };
+  {
+    const bool holds = r1[0].total.successes == 0 && r1[1].total.successes == 0 && r1[2].total.successes == 0;
+    claims.push_back({"default, high_step and knee_forward fail the 4-bungee course", holds,
+                      "success " + success_text(r1[0]) + ", " + success_text(r1[1]) + ", " + success_text(r1[2]) +
+                          " (Table I)"});
+  }
+  {
+    const bool holds = r1[3].total.successes == 3 && r1[4].total.successes == 3;
+    claims.push_back({"always_retract and ours succeed 3/3", holds,
+                      "always_retract " + success_text(r1[3]) + ", ours " + success_text(r1[4]) + "; ours cleared " +
+                          ratio(r1[4].total.cleared, r1[4].total.total) + ", mean distance " +
+                          fmt(r1[4].total.distance_m, "%.2f") + " m (Table I)"});
+  }
+  const double pf_default = value_or(r1[0].total.P_f_W, -1.0);
+  {
+    const double pf_ours = value_or(r1[4].total.P_f_W, -1.0);
+    const bool holds = pf_default > 0.0 && pf_ours > 0.0 && std::fabs(pf_ours - pf_default) <= 0.05 * pf_default;
+    claims.push_back({"ours' free-walking power within 5 % of default's", holds,
+                      "P_f ours " + fmt(r1[4].total.P_f_W, "%.1f") + " W, default " + fmt(r1[0].total.P_f_W, "%.1f") +
+                          " W (Table I)"});
+  }
+  {
+    const double pf_always = value_or(r1[3].total.P_f_W, -1.0);
+    const bool holds = pf_default > 0.0 && pf_always >= 1.5 * pf_default;
+    claims.push_back({"always_retract's free-walking power at least 1.5 x default's", holds,
+                      "P_f always_retract " + fmt(r1[3].total.P_f_W, "%.1f") + " W = " +
+                          fmt(pf_default > 0.0 ? std::optional<double>(pf_always / pf_default) : std::nullopt, "%.2f") +
+                          " x default (Table I)"});
+  }
+  {
+    bool holds = true;
+    std::string ev;
+    const char* names[] = {"soft", "rope", "rigid", "mixed"};
+    for (int i = 0; i < 4; ++i) {
+      holds = holds && r2[static_cast<std::size_t>(i)].total.successes == 3;
+      ev += std::string(i ? ", " : "") + names[i] + " " + success_text(r2[static_cast<std::size_t>(i)]);
+    }
+    claims.push_back({"ours 3/3 on soft, rope, rigid and mixed", holds, ev + " (Table II)"});
+  }
+  claims.push_back({"ours at least 2/4 on the net (reported, not required)", r2[4].total.successes >= 2,
+                    "net " + success_text(r2[4]) + " (Table II)"});
+  {
+    const auto lat = [](const RowResult& r) { return r.total.latency_s; };
+    const double soft = value_or(lat(r2[0]), 1e9), rope = value_or(lat(r2[1]), 1e9), rigid = value_or(lat(r2[2]), 1e9);
+    const bool wire_never = wire.total.true_detections + wire.total.false_detections == 0;
+    const bool holds = lat(r2[2]).has_value() && rigid < soft && rigid < rope && wire_never;
+    claims.push_back({"trigger latency after first contact: rigid shortest, soft and rope later, wire never", holds,
+                      "latency rigid " + fmt(lat(r2[2]), "%.3f") + " s, soft " + fmt(lat(r2[0]), "%.3f") + " s, rope " +
+                          fmt(lat(r2[1]), "%.3f") + " s; wire detections " +
+                          std::to_string(wire.total.true_detections + wire.total.false_detections) + " (Fig. 7, Table II)"});
+  }
+  {
+    const int with = free_reset.total.false_detections + free_reset.total.true_detections;
+    const int without = free_no_reset.total.false_detections + free_no_reset.total.true_detections;
+    const bool holds = without > 0 && with == 0;
+    claims.push_back({"without re-initialisation, false detections at swing start that disappear with it", holds,
+                      "free walk 6 s: " + std::to_string(without) + " detections without, " + std::to_string(with) +
+                          " with (Fig. 5)"});
+  }
+
+  // Report.
+  std::string report = table1_text(r1) + "\n" + table2_text(r2) + "\n" + claims_text(claims);
+  report += "\nFigures: " + dir + "/fig5_reset.png" + (fig5 == 0 ? "" : " (failed)") + ", " + dir + "/fig7_stiffness.png" +
+            (fig7 == 0 ? "" : " (failed)") + "; scenarios in " + dir + "/scenarios, CSV logs in " + logs + "\n";
+  report += "Not reproducible in the planar simulator: a robot falling over (it stalls or times out instead), a net\n"
+            "caught sideways.\n";
+  JsonWriter w;
+  w.begin_object();
+  auto write_rows = [&w](const char* key, const std::vector<RowResult>& rows) {
+    w.key(key).begin_object();
+    for (const RowResult& r : rows) {
+      w.key(r.row.name).begin_object();
+      w.key("success").value(r.total.successes);
+      w.key("trials").value(r.total.trials);
+      w.key("obstacles_cleared").value(r.total.cleared);
+      w.key("obstacles_total").value(r.total.total);
+      if (r.total.P_f_W) w.key("P_f_W").value(*r.total.P_f_W);
+      if (r.total.P_o_W) w.key("P_o_W").value(*r.total.P_o_W);
+      if (r.total.v_f_mps) w.key("v_f_mps").value(*r.total.v_f_mps);
+      if (r.total.v_o_mps) w.key("v_o_mps").value(*r.total.v_o_mps);
+      if (r.total.latency_s) w.key("detection_latency_s").value(*r.total.latency_s);
+      w.key("retractions").value(r.total.retractions);
+      w.end_object();
+    }
+    w.end_object();
+  };
+  write_rows("table1", r1);
+  write_rows("table2", r2);
+  w.key("claims").begin_array();
+  for (const Claim& c : claims) {
+    w.begin_object();
+    w.key("claim").value(c.text);
+    w.key("holds").value(c.holds);
+    w.key("evidence").value(c.evidence);
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  sim_runner::write_file_atomically(dir + "/paper.json", w.str());
+  sim_runner::write_file_atomically(dir + "/paper.txt", report);
+  out << report;
+  return fig5 == 0 && fig7 == 0 ? kExitOk : 1;
+}
+
+}  // namespace sim_cli
