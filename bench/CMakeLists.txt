@@ -48,3 +48,10 @@ if(_eigen_inc)
   target_include_directories(observer_bench SYSTEM PRIVATE ${_eigen_inc})
 endif()
 untangle_host_flags(observer_bench)
+
+# sim_speed_bench: simulated seconds per wall second of the 4-leg robot, CSV
+# logging off and on (make bench runs it after observer_bench).
+add_executable(sim_speed_bench sim_speed_bench.cpp)
+target_compile_definitions(sim_speed_bench PRIVATE EIGEN_DONT_VECTORIZE)
+target_link_libraries(sim_speed_bench PRIVATE sim_runner)
+untangle_host_flags(sim_speed_bench)

@@ -67,7 +67,17 @@ template <typename T> class PlanarLeg {
   /// M, G, C qd and C^T qd in one pass (the observer's and the plant's call).
   void dynamics(const Vector& q, const Vector& qd, Dynamics& out) const {
     SagittalState<T> s;
-    geo_.evaluate(q(0), q(1), s);
+    chain_state(q, s);
+    dynamics_from(s, qd, out);
+  }
+
+  /// The chain's bodies at q (positions, derivatives, link angles): what
+  /// dynamics() is built from, for a caller that needs both (the simulator's
+  /// plant) without evaluating the trigonometry twice.
+  void chain_state(const Vector& q, SagittalState<T>& s) const { geo_.evaluate(q(0), q(1), s); }
+
+  /// dynamics() from an already evaluated chain_state().
+  void dynamics_from(const SagittalState<T>& s, const Vector& qd, Dynamics& out) const {
     out.mass = rotor_diagonal();
     out.gravity.setZero();
     out.coriolis.setZero();

@@ -39,6 +39,14 @@ LegKinematics::LegKinematics(const Leg& leg, const Vec2d& q)
   knee_rel = SagittalGeometry<double>::rotate(upper, xz(leg.params().joints[1].origin_m));
 }
 
+LegKinematics::LegKinematics(const Leg& leg, const SinCos<double>& upper_link, const SinCos<double>& lower_link)
+    : hip(xz(leg.params().joints[0].origin_m)),
+      knee_rel(SagittalGeometry<double>::rotate(upper_link, xz(leg.params().joints[1].origin_m))),
+      upper(upper_link),
+      lower(lower_link),
+      hip_sign(leg.axis_sign(0)),
+      knee_sign(leg.axis_sign(1)) {}
+
 Vec2d LegKinematics::point(int link, const Vec3<double>& offset) const {
   if (link <= 0) return hip + SagittalGeometry<double>::rotate(upper, xz(offset));
   return hip + knee_rel + SagittalGeometry<double>::rotate(lower, xz(offset));
@@ -176,8 +184,11 @@ void Plant::leg_terms(int i, LegTerms& t) const {
   const Leg& model = leg(i);
   const LegJointState& s = leg_state(i);
   const auto& p = model.params();
-  model.dynamics(s.q, s.qd, t.dyn);
-  const LegKinematics kin(model, s.q);
+  SagittalState<double> chain;
+  model.chain_state(s.q, chain);
+  model.dynamics_from(chain, s.qd, t.dyn);
+  const LegKinematics kin(model, SinCos<double>{chain.body[0].sin_theta, chain.body[0].cos_theta},
+                          SinCos<double>{chain.body[1].sin_theta, chain.body[1].cos_theta});
   t.coupling.setZero();
   t.centripetal.setZero();
   for (int l = 0; l < 2; ++l) {

@@ -1,5 +1,6 @@
 #include "sim_runner/trial_log.hpp"
 
+#include <charconv>
 #include <cstdio>
 
 namespace sim_runner {
@@ -9,12 +10,14 @@ using untangle::sim::leg_name;
 
 namespace {
 
-// %.9g: enough digits for any plot, short rows, and printf's output for a
-// given double is fixed by the C library, so the bytes repeat run to run.
+// Nine significant digits (printf's %.9g, written by std::to_chars, which
+// is several times faster than snprintf and just as fixed: the same double
+// always gives the same bytes).
 void append_number(std::string& out, double v) {
   char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, ",%.9g", v);
-  out.append(buf, static_cast<std::size_t>(n));
+  buf[0] = ',';
+  const std::to_chars_result r = std::to_chars(buf + 1, buf + sizeof buf, v, std::chars_format::general, 9);
+  out.append(buf, static_cast<std::size_t>(r.ptr - buf));
 }
 
 void append_integer(std::string& out, long long v) {

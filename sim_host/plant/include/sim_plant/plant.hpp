@@ -242,6 +242,8 @@ class Plant {
 /// are bit-identical to PlanarLeg::point_position / point_jacobian.
 struct LegKinematics {
   LegKinematics(const Leg& leg, const Vec2d& q);
+  /// From link rotations already evaluated (the leg's chain_state()).
+  LegKinematics(const Leg& leg, const SinCos<double>& upper_link, const SinCos<double>& lower_link);
   Vec2d point(int link, const Vec3<double>& offset) const;      ///< in the torso frame
   Mat2d jacobian(int link, const Vec3<double>& offset) const;   ///< d point / dq
   /// Jdot qd of that point: -(p - hip) w_u^2 on the upper link, -(knee - hip) w_u^2 - (p - knee) w_l^2 on the lower.
