@@ -172,7 +172,7 @@ std::string table2_text(const std::vector<RowResult>& rows) {
   char line[128];
   int ok = 0, all = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    std::snprintf(line, sizeof line, "  %-6s %-4s| %-4s  (cleared %s, stalled at %s m)\n", names[i],
+    std::snprintf(line, sizeof line, "  %-6s %-4s| %-4s  (cleared %s, mean distance %s m)\n", names[i],
                   ratio(rows[i].total.successes, rows[i].total.trials).c_str(), kPaperTable2[i],
                   ratio(rows[i].total.cleared, rows[i].total.total).c_str(), fmt(rows[i].total.distance_m, "%.2f").c_str());
     t += line;
