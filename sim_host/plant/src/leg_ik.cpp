@@ -1,5 +1,7 @@
 #include "sim_plant/leg_ik.hpp"
 
+#include "leg_model/planar_ik.hpp"
+
 #include <cmath>
 
 #include <Eigen/LU>
@@ -17,69 +19,17 @@ const char* to_string(IkStatus s) {
   return "?";
 }
 
-namespace {
-
-Vec2d xz(const Vec3<double>& v) { return Vec2d(v.x(), v.z()); }
-
-/// R(phi) v in the chain's convention.
-Vec2d rotate(double phi, const Vec2d& v) {
-  const double c = std::cos(phi);
-  const double s = std::sin(phi);
-  return Vec2d(v.x() * c + v.y() * s, -v.x() * s + v.y() * c);
-}
-
-/// The angle phi with R(phi) a parallel to b (a, b non-zero).
-double rotation_between(const Vec2d& a, const Vec2d& b) {
-  // R(phi) turns a vector by -phi in atan2(z, x).
-  return std::atan2(a.y(), a.x()) - std::atan2(b.y(), b.x());
-}
-
-double wrap_pi(double a) {
-  const double two_pi = 2.0 * M_PI;
-  while (a > M_PI) a -= two_pi;
-  while (a < -M_PI) a += two_pi;
-  return a;
-}
-
-}  // namespace
 
 IkResult leg_inverse_kinematics(const Leg& leg, const Vec2d& foot_m) {
-  const auto& p = leg.params();
-  const Vec2d hip = xz(p.joints[0].origin_m);
-  const Vec2d k0 = xz(p.joints[1].origin_m);
-  const Vec2d f0 = xz(p.foot_m);
-  const double s_hip = leg.axis_sign(0);
-  const double s_knee = leg.axis_sign(1);
-  const Vec2d target = foot_m - hip;
-  const double d2 = target.squaredNorm();
-  // |k0 + R(t) f0|^2 = |k0|^2 + |f0|^2 + 2 rho cos(t - alpha), with
-  // k0 . R(t) f0 = a cos t + b sin t.
-  const double a = k0.x() * f0.x() + k0.y() * f0.y();
-  const double b = k0.x() * f0.y() - k0.y() * f0.x();
-  const double rho = std::sqrt(a * a + b * b);
-  const double alpha = std::atan2(b, a);
+  // The core's IK (the one the board's reaction runs), in double.
+  const PlanarIkResult<double> core = planar_inverse_kinematics(leg, foot_m);
   IkResult out;
-  if (!(rho > 0.0)) return out;
-  const double c = (d2 - k0.squaredNorm() - f0.squaredNorm()) / (2.0 * rho);
-  if (!(c >= -1.0 && c <= 1.0) || d2 <= 0.0) return out;  // kUnreachable
-  const double spread = std::acos(c);
-  const double candidates[2] = {alpha + spread, alpha - spread};  // relative angle t = t_l - t_u
-  bool any = false;
-  for (double t_rel : candidates) {
-    const double q_knee = wrap_pi(t_rel) * s_knee;
-    const Vec2d w = k0 + rotate(t_rel, f0);  // foot - hip at t_u = 0
-    const double t_upper = rotation_between(w, target);
-    const double q_hip = wrap_pi(t_upper * s_hip);
-    const bool inside = q_knee >= p.joints[1].q_min_rad && q_knee <= p.joints[1].q_max_rad &&
-                        q_hip >= p.joints[0].q_min_rad && q_hip <= p.joints[0].q_max_rad;
-    if (inside) {
-      out.status = IkStatus::kOk;
-      out.q = Vec2d(q_hip, q_knee);
-      return out;
-    }
-    any = true;
+  out.q = core.q;
+  switch (core.status) {
+    case PlanarIkStatus::kOk: out.status = IkStatus::kOk; break;
+    case PlanarIkStatus::kUnreachable: out.status = IkStatus::kUnreachable; break;
+    case PlanarIkStatus::kOutsideJointLimits: out.status = IkStatus::kOutsideJointLimits; break;
   }
-  if (any) out.status = IkStatus::kOutsideJointLimits;
   return out;
 }
 

@@ -1,6 +1,7 @@
 // Inverse kinematics of the planar hip-knee leg, and the foot-space to
 // joint-space maps the swing controller needs.
 //
+// The solution is the core's (leg_model/planar_ik.hpp, the one the board runs).
 // The chain (leg_model/sagittal_chain.hpp): foot - hip = R(t_u) k0 + R(t_l) f0,
 // with t_u = s_hip q_hip, t_l = t_u + s_knee q_knee, k0 the knee in the upper
 // link's frame, f0 the foot in the lower link's, R(phi) (x, z) = (x c + z s,
