@@ -11,3 +11,7 @@ untangle_add_suite(sim_host_tests
 # bare `python3` may be a pyenv shim; the system one has the json module.
 add_test(NAME sim_host.dynamics_cli
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_dynamics_cli.py $<TARGET_FILE:sim_host>)
+
+# `sim_host paper` end to end (tables, claims, figures written); not its results.
+add_test(NAME sim_host.paper_smoke
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_paper_cli.py $<TARGET_FILE:sim_host>)
