@@ -123,7 +123,7 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     const Leg& leg = plant.leg(i);
-    const LegKinematics kin(leg, plant.leg_state(i).q);
+    const LegKinematics& kin = plant.kinematics(i);
     knee_offset[k] = leg.params().joints[1].origin_m;
     LegSurfaces& s = legs[k];
     s.hip = body + kin.point(0, Vec3<double>::Zero());

@@ -105,6 +105,7 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
   }
   total_mass_kg_ = body_mass_kg_;
   for (int i = 0; i < kLegCount; ++i) total_mass_kg_ += leg_mass_kg(i);
+  for (int i = 0; i < kLegCount; ++i) refresh_kinematics(i);
 }
 
 double Plant::leg_mass_kg(int i) const {
@@ -123,6 +124,15 @@ void Plant::set_leg(int i, const Vec2d& q, const Vec2d& qd) {
   joints_[static_cast<size_t>(i)].q = q;
   joints_[static_cast<size_t>(i)].qd = qd;
   contact_[static_cast<size_t>(i)] = FootContact{};
+  refresh_kinematics(i);
+}
+
+void Plant::refresh_kinematics(int i) {
+  const size_t k = static_cast<size_t>(i);
+  const Leg& model = leg(i);
+  model.chain_state(joints_[k].q, chain_[k]);
+  kin_[k] = LegKinematics(model, SinCos<double>{chain_[k].body[0].sin_theta, chain_[k].body[0].cos_theta},
+                          SinCos<double>{chain_[k].body[1].sin_theta, chain_[k].body[1].cos_theta});
 }
 
 Vec2d Plant::foot_world(int i) const { return body_pos_ + leg(i).foot_position(leg_state(i).q); }
@@ -184,11 +194,9 @@ void Plant::leg_terms(int i, LegTerms& t) const {
   const Leg& model = leg(i);
   const LegJointState& s = leg_state(i);
   const auto& p = model.params();
-  SagittalState<double> chain;
-  model.chain_state(s.q, chain);
-  model.dynamics_from(chain, s.qd, t.dyn);
-  const LegKinematics kin(model, SinCos<double>{chain.body[0].sin_theta, chain.body[0].cos_theta},
-                          SinCos<double>{chain.body[1].sin_theta, chain.body[1].cos_theta});
+  // The chain and its rotations at this q were evaluated when q last changed.
+  model.dynamics_from(chain_[static_cast<size_t>(i)], s.qd, t.dyn);
+  const LegKinematics& kin = kin_[static_cast<size_t>(i)];
   t.coupling.setZero();
   t.centripetal.setZero();
   for (int l = 0; l < 2; ++l) {
@@ -213,7 +221,7 @@ void ExternalLoadSet::clear() {
 void ExternalLoadSet::add_link_force(const Plant& plant, int leg, int link, const Vec3<double>& offset_m,
                                      const Vec2d& force_N) {
   const size_t k = static_cast<size_t>(leg);
-  const Mat2d jac = plant.leg(leg).point_jacobian(plant.leg_state(leg).q, link, offset_m);
+  const Mat2d jac = plant.kinematics(leg).jacobian(link, offset_m);
   leg_torque_Nm[k] += jac.transpose() * force_N;
   leg_force_N[k] += force_N;
   links_touched[k] = static_cast<uint8_t>(links_touched[k] | (1u << link));
@@ -269,6 +277,7 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
     const Vec2d qdd = t.mass_inverse * (t.generalised - t.coupling.transpose() * body_acc_);
     joints_[k].qd += dt * qdd;
     joints_[k].q += dt * joints_[k].qd;
+    refresh_kinematics(i);
   }
   body_vel_ += dt * body_acc_;
   body_pos_ += dt * body_vel_;

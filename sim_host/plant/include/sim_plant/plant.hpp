@@ -142,6 +142,29 @@ struct LegJointState {
   Vec2d qd = Vec2d::Zero();
 };
 
+/// One leg's link rotations at one q, evaluated once and reused for every
+/// point, Jacobian and centripetal term the plant needs in a step (the leg
+/// model re-evaluates sin/cos on every call, which made up 85 % of a step).
+/// Same arithmetic as leg_model's SagittalGeometry::point(), so the results
+/// are bit-identical to PlanarLeg::point_position / point_jacobian.
+struct LegKinematics {
+  LegKinematics() = default;
+  LegKinematics(const Leg& leg, const Vec2d& q);
+  /// From link rotations already evaluated (the leg's chain_state()).
+  LegKinematics(const Leg& leg, const SinCos<double>& upper_link, const SinCos<double>& lower_link);
+  Vec2d point(int link, const Vec3<double>& offset) const;      ///< in the torso frame
+  Mat2d jacobian(int link, const Vec3<double>& offset) const;   ///< d point / dq
+  /// Jdot qd of that point: -(p - hip) w_u^2 on the upper link, -(knee - hip) w_u^2 - (p - knee) w_l^2 on the lower.
+  Vec2d centripetal(int link, const Vec3<double>& offset, const Vec2d& qd) const;
+
+  Vec2d hip = Vec2d::Zero();  ///< hip joint in the torso frame
+  Vec2d knee_rel = Vec2d::Zero();  ///< knee - hip
+  SinCos<double> upper{0.0, 1.0};
+  SinCos<double> lower{0.0, 1.0};
+  double hip_sign = 1.0;
+  double knee_sign = 1.0;
+};
+
 class Plant;
 
 /// Forces other than the ground's, for one plant step: obstacles, scripted
@@ -193,6 +216,10 @@ class Plant {
   const Vec2d& applied_torque(int i) const { return applied_[static_cast<size_t>(i)]; }
   /// External torque on leg i from the ground in the last step (J^T F).
   const Vec2d& ground_torque(int i) const { return ground_tau_[static_cast<size_t>(i)]; }
+  /// Leg i's link rotations at its current q (kept up to date whenever q
+  /// changes): load sources read positions and Jacobians here instead of
+  /// evaluating the trigonometry again.
+  const LegKinematics& kinematics(int i) const { return kin_[static_cast<size_t>(i)]; }
   /// Loads other than the ground's (obstacles, scripted forces) in the last step.
   const ExternalLoadSet& external_loads() const { return loads_; }
   /// Attach a load source (not owned; nullptr detaches). Asked every step.
@@ -230,32 +257,14 @@ class Plant {
   std::array<FootContact, kLegCount> contact_{};
   std::array<Vec2d, kLegCount> applied_{};
   std::array<Vec2d, kLegCount> ground_tau_{};
+  void refresh_kinematics(int i);
+  std::array<SagittalState<double>, kLegCount> chain_{};  ///< leg model's chain state at the current q
+  std::array<LegKinematics, kLegCount> kin_{};
   ExternalLoads* load_source_ = nullptr;
   ExternalLoadSet loads_{};
   int64_t steps_ = 0;
 };
 
-/// One leg's link rotations at one q, evaluated once and reused for every
-/// point, Jacobian and centripetal term the plant needs in a step (the leg
-/// model re-evaluates sin/cos on every call, which made up 85 % of a step).
-/// Same arithmetic as leg_model's SagittalGeometry::point(), so the results
-/// are bit-identical to PlanarLeg::point_position / point_jacobian.
-struct LegKinematics {
-  LegKinematics(const Leg& leg, const Vec2d& q);
-  /// From link rotations already evaluated (the leg's chain_state()).
-  LegKinematics(const Leg& leg, const SinCos<double>& upper_link, const SinCos<double>& lower_link);
-  Vec2d point(int link, const Vec3<double>& offset) const;      ///< in the torso frame
-  Mat2d jacobian(int link, const Vec3<double>& offset) const;   ///< d point / dq
-  /// Jdot qd of that point: -(p - hip) w_u^2 on the upper link, -(knee - hip) w_u^2 - (p - knee) w_l^2 on the lower.
-  Vec2d centripetal(int link, const Vec3<double>& offset, const Vec2d& qd) const;
-
-  Vec2d hip;           ///< hip joint in the torso frame
-  Vec2d knee_rel;      ///< knee - hip
-  SinCos<double> upper;
-  SinCos<double> lower;
-  double hip_sign;
-  double knee_sign;
-};
 
 /// The centripetal (Jdot qd) accelerations of a point fixed in a link of the
 /// planar chain, relative to the hip: for the upper link -a w_u^2, for the
