@@ -3,9 +3,12 @@
 #   make            build the host tools, tests and benchmarks (build/host-release)
 #   make test       host tests (CTest) + the Cortex-M4F core build with its no-heap check
 #   make sanitize   the whole suite under AddressSanitizer and UBSan
-#   make bench      observer benchmarks (Google Benchmark, Orocos KDL for comparison)
+#   make bench      observer step vs Orocos KDL (Google Benchmark), simulator speed
 #   make demo       the main job: the paper reproduction (sim_host paper -> out/paper)
 #   make cross      the core libraries for Cortex-M4F
+#   make firmware   the Cortex-M4F images (build/cortex-m4f/firmware/target/*.elf) with their
+#                   size, no-heap and stack checks; `make test` replays one under QEMU
+#   make firmware-bench  instruction counts per control tick under QEMU
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
@@ -14,7 +17,7 @@ DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libcpputest-dev \
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi \
   qemu-system-arm
 
-.PHONY: all deps build test sanitize bench demo cross clean
+.PHONY: all deps build test sanitize bench demo cross firmware firmware-bench clean
 
 all: build
 
@@ -33,16 +36,17 @@ build:
 	cmake --preset host-release
 	cmake --build --preset host-release -j $(JOBS)
 
-test: build cross
+test: build cross firmware
 	ctest --preset host-release -j $(JOBS)
 
-sanitize:
+sanitize: firmware
 	cmake --preset host-asan
 	cmake --build --preset host-asan -j $(JOBS)
 	ctest --preset host-asan -j $(JOBS)
 
 bench: build
 	./build/host-release/bench/observer_bench
+	./build/host-release/bench/sim_speed_bench
 
 demo: build
 	./build/host-release/bin/sim_host paper --out out/paper
@@ -50,6 +54,13 @@ demo: build
 cross:
 	cmake --preset cortex-m4f
 	cmake --build --preset cortex-m4f -j $(JOBS)
+
+firmware:
+	cmake --preset cortex-m4f
+	cmake --build --preset cortex-m4f -j $(JOBS) --target firmware_images
+
+firmware-bench: firmware
+	cmake --build --preset cortex-m4f --target firmware_bench
 
 clean:
 	rm -rf build

@@ -6,6 +6,17 @@ target_include_directories(board_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 target_link_libraries(board_core PUBLIC reaction observer leg_model hal)
 untangle_core_flags(board_core)
 
+# Replay file codec (core) and its host-only file writer; the HAL ports
+# (hal/ports: host, emulated, null; chosen by UNTANGLE_HAL_PORT).
+target_sources(board_core PRIVATE src/replay.cpp)
+add_subdirectory(${PROJECT_SOURCE_DIR}/hal/ports ${CMAKE_BINARY_DIR}/hal/ports)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_library(replay_writer STATIC host/replay_writer.cpp)
+  target_include_directories(replay_writer PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/host>)
+  target_link_libraries(replay_writer PUBLIC board_core)
+  untangle_host_flags(replay_writer)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/target/CMakeLists.txt)
   add_subdirectory(target)
 endif()

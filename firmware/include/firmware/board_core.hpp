@@ -48,7 +48,7 @@ template <typename T, int NLegs, int Dof> struct BoardTickOutput {
   uint8_t sensor_faults[NLegs];  ///< OR of the leg's JointSensorFault bits
   uint8_t observer_faults[NLegs];
   bool link_timed_out;
-  // The reaction (appended: replay format version 1 does not record these).
+  // The reaction's outputs (recorded in the replay file too).
   ReactionState reaction_state[NLegs];
   bool overrides_nominal[NLegs];     ///< true: `command` replaces the planner's swing for this leg
   JointTarget<T> command[NLegs][Dof];  ///< joint targets while overriding (ab/ad holds)
@@ -129,6 +129,9 @@ template <typename Model, int NLegs> class BoardCore {
   }
 
   const Model& model(int leg) const { return models_[leg]; }
+  /// The planner's last accepted command and its sequence number.
+  const link::PlannerCommand& command() const { return receiver_.last_good(); }
+  uint16_t last_command_seq() const { return receiver_.last_sequence(); }
   const link::LinkStats& link_stats() const { return receiver_.stats(); }
 
  private:

@@ -1,0 +1,208 @@
+// Instruction-count benchmark image. Runs the board on a synthetic walk
+// (leg FL in swing, the others in stance; a planner frame every 10 ticks),
+// and brackets the measured pieces with calls to bench_begin() / bench_end().
+// tools/qemu_icount.py runs this under `qemu-system-arm -singlestep -d
+// exec,nochain` and counts the executed instructions between the two markers.
+// No SysTick: nothing interrupts a measured segment.
+//
+// Segments per measured tick, in this order (printed by the image too):
+//   tick      BoardSupervisor::tick, all four legs (sensors, observer,
+//             detector on the swing leg, link receiver, actuator commands)
+//   sensors   JointSensor::update for the two joints of one leg
+//   observer  MomentumObserver::step for one leg
+//   detector  EntanglementDetector::update for one leg
+//   reaction  SwingReaction::update for one leg, nominal swing (the typical path)
+//   retract   the same in RETRACT (stuck; hip driven back, knee pushed)
+//   extend    the same in EXTEND-ADVANCE (foot target tracked through the
+//             inverse kinematics): the worst path
+//   telemetry BoardSupervisor::status + encoding the BoardStatus frame (the
+//             loop does this every 10th tick)
+//   empty     nothing (the markers' own cost, subtracted by the script)
+#include <cstddef>
+#include <cstdint>
+#include <new>
+
+#include "board_defaults.hpp"
+#include "firmware/board_supervisor.hpp"
+#include "hal/link/link_codec.hpp"
+#include "hal/ports.hpp"
+#include "observer/entanglement_detector.hpp"
+#include "observer/momentum_observer.hpp"
+#include "reaction/swing_reaction.hpp"
+
+extern "C" {
+__attribute__((noinline, used)) void bench_begin() { asm volatile("" ::: "memory"); }
+__attribute__((noinline, used)) void bench_end() { asm volatile("" ::: "memory"); }
+}
+
+namespace {
+
+using namespace untangle;
+using Model = PlanarLeg<float>;
+constexpr int kLegs = 4;
+using Board = BoardSupervisor<Model, kLegs>;
+constexpr int kDof = Board::kDof;
+constexpr uint32_t kWarmupTicks = 50;  // past the 30 ms reset window and t_up = 40 ms
+constexpr uint32_t kMeasuredTicks = 20;
+
+struct LegPieces {
+  Model model;
+  MomentumObserver<Model> observer;
+  EntanglementDetector<float, kDof> detector;
+  JointSensor<float> sensors[kDof];
+  PlanarLeg<float> chain;               // the reaction's hip-knee chain (planar: the leg itself)
+  SwingReaction<float> nominal, retract, extend;
+};
+
+SwingInput<float> reaction_input(const LegPieces& leg, int32_t tick, bool stuck, const Model::Vector& q,
+                                 const Model::Vector& qd) {
+  SwingInput<float> in{};
+  in.swing = true;
+  in.ticks_to_touchdown = 270 - tick;
+  in.stuck = stuck;
+  in.free_condition = !stuck || tick > 20;  // the retracting leg comes free after 20 ms
+  in.q_rad = Vec2<float>(q(0), q(1));
+  in.qd_radps = Vec2<float>(qd(0), qd(1));
+  const auto& hip = leg.chain.params().joints[0].origin_m;
+  in.foothold_m = Vec2<float>(hip.x() + 0.05f, hip.z() - 0.26f);
+  return in;
+}
+
+alignas(Board) uint8_t g_board_storage[sizeof(Board)];
+alignas(LegPieces) uint8_t g_leg_storage[sizeof(LegPieces)];
+Board::Input g_input;
+Board::Output g_output;
+volatile float g_sink;
+
+void make_input(uint32_t t, link::LinkTransmitter& tx, const link::PlannerCommand& cmd) {
+  g_input.tick = t;
+  for (int i = 0; i < kLegs; ++i) {
+    for (int j = 0; j < kDof; ++j) {
+      RawJointSample& s = g_input.joints[i][j];
+      // A slow ramp (3 counts/ms = 0.29 rad/s) from a bent-knee pose.
+      const int32_t base = j == 0 ? 5000 : 14000;
+      s.encoder_counts = base + static_cast<int32_t>(3u * t) * (j == 0 ? 1 : -1);
+      s.current_counts = static_cast<int16_t>(j == 0 ? 300 : -450);
+      s.sample_tick = t;
+    }
+  }
+  g_input.planner_byte_count = 0;
+  if (t % 10u == 0) {
+    const link::EncodeResult r = tx.send(cmd, g_input.planner_bytes, kMaxPlannerBytesPerTick);
+    g_input.planner_byte_count = static_cast<uint16_t>(r.length);
+  }
+}
+
+}  // namespace
+
+int main() {
+  Board& board = *new (g_board_storage) Board();
+  LegPieces& leg = *new (g_leg_storage) LegPieces();
+  const BoardConfig<Model, kLegs> cfg = default_planar_board_config<kLegs>();
+  if (board.configure(cfg) != BoardConfigStatus::kOk) semihost::exit(2);
+  leg.observer.attach(leg.model);
+  if (leg.model.set_params(cfg.legs[0]) != ParamStatus::kOk ||
+      leg.observer.configure(cfg.observer) != ObserverConfigStatus::kOk ||
+      leg.detector.configure(cfg.detector, cfg.legs[0], cfg.travel) != DetectorConfigStatus::kOk ||
+      !leg.sensors[0].configure(cfg.sensors[0][0]) || !leg.sensors[1].configure(cfg.sensors[0][1]) ||
+      leg.chain.set_params(cfg.legs[0]) != ParamStatus::kOk)
+    semihost::exit(3);
+  ReactionParams<float> rp = cfg.reaction;
+  rp.period_s = cfg.observer.period_s;
+  if (leg.nominal.configure(rp, leg.chain, cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk ||
+      leg.retract.configure(rp, leg.chain, cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk ||
+      leg.extend.configure(rp, leg.chain, cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk)
+    semihost::exit(4);
+  // `extend` runs kExtendLead ticks ahead: stuck at lift-off, retracting for
+  // min_switch (100 ms), then in EXTEND-ADVANCE when the measured ticks come.
+  constexpr int32_t kExtendLead = 80;
+  {
+    Model::Vector q0, qd0;
+    q0 << 0.7f, 1.4f;
+    qd0 << 0.0f, 0.0f;
+    for (int32_t k = 0; k < kExtendLead; ++k) leg.extend.update(reaction_input(leg, k, true, q0, qd0));
+  }
+  leg.observer.start_swing();
+  leg.detector.start_swing();
+
+  link::PlannerCommand cmd = link::damped_hold_command();
+  cmd.mode = link::BoardMode::kWalk;
+  for (int i = 0; i < link::kNumLegs; ++i) {
+    cmd.legs[i].mode = i == 0 ? link::LegMode::kSwing : link::LegMode::kStance;
+    cmd.legs[i].swing_duration_ms = 270;
+    cmd.legs[i].clearance_m = 0.07f;
+  }
+  link::LinkTransmitter tx;
+  link::LinkTransmitter status_tx;
+  LoopTiming timing;
+  port::Log::line("bench: segments=tick,sensors,observer,detector,reaction,retract,extend,telemetry,empty");
+
+  ReactionState states[3] = {};
+  for (uint32_t t = 0; t < kWarmupTicks + kMeasuredTicks; ++t) {
+    make_input(t, tx, cmd);
+    const bool measure = t >= kWarmupTicks;
+    if (measure) bench_begin();
+    board.tick(g_input, g_output);
+    if (measure) bench_end();
+
+    JointReading<float> r[kDof];
+    if (measure) bench_begin();
+    for (int j = 0; j < kDof; ++j) r[j] = leg.sensors[j].update(g_input.joints[0][j], t);
+    if (measure) bench_end();
+    Model::Vector q, qd, tau;
+    for (int j = 0; j < kDof; ++j) {
+      q(j) = r[j].q_rad;
+      qd(j) = r[j].qd_radps;
+      tau(j) = r[j].tau_Nm;
+    }
+    if (measure) bench_begin();
+    const uint8_t f = leg.observer.step(q, qd, tau, 0.001f);
+    if (measure) bench_end();
+    if (measure) bench_begin();
+    const DetectorOutput<float, kDof> d = leg.detector.update(leg.observer.residual());
+    if (measure) bench_end();
+    const int32_t ti = static_cast<int32_t>(t);
+    const SwingInput<float> in_nominal = reaction_input(leg, ti, false, q, qd);
+    const SwingInput<float> in_retract = reaction_input(leg, ti, true, q, qd);
+    const SwingInput<float> in_extend = reaction_input(leg, ti + kExtendLead, true, q, qd);
+    if (measure) bench_begin();
+    const SwingOutput<float> ra = leg.nominal.update(in_nominal);
+    if (measure) bench_end();
+    if (measure) bench_begin();
+    const SwingOutput<float> rb = leg.retract.update(in_retract);
+    if (measure) bench_end();
+    if (measure) bench_begin();
+    const SwingOutput<float> rc = leg.extend.update(in_extend);
+    if (measure) bench_end();
+    if (measure) {
+      states[0] = ra.state;
+      states[1] = rb.state;
+      states[2] = rc.state;
+    }
+    uint8_t frame[link::kMaxWireFrameSize];
+    if (measure) bench_begin();
+    const link::BoardStatus st = board.status(timing, port::kCoreClockHz / 1000000u);
+    const link::EncodeResult sent = status_tx.send(st, frame, sizeof frame);
+    if (measure) bench_end();
+    timing.record(t, t, 1000);
+    if (measure) {
+      bench_begin();
+      bench_end();
+    }
+    g_sink = d.opposing_Nm[1] + static_cast<float>(f) + g_output.core.residual_Nm[0][1] + static_cast<float>(sent.length);
+  }
+  char line[160];
+  std::size_t n = semihost::append_str(line, sizeof line, 0, "bench: iterations=");
+  n = semihost::append_u32(line, sizeof line, n, kMeasuredTicks);
+  n = semihost::append_str(line, sizeof line, n, " swing_leg_in_swing=");
+  n = semihost::append_u32(line, sizeof line, n, g_output.core.in_swing[0] ? 1u : 0u);
+  n = semihost::append_str(line, sizeof line, n, " observer_faults=");
+  n = semihost::append_u32(line, sizeof line, n, g_output.core.observer_faults[0]);
+  n = semihost::append_str(line, sizeof line, n, " reaction_states=");
+  for (int k = 0; k < 3; ++k) {
+    n = semihost::append_u32(line, sizeof line, n, static_cast<uint32_t>(states[k]));
+    if (k < 2) n = semihost::append_str(line, sizeof line, n, ",");
+  }
+  port::Log::line(line);
+  return 0;
+}

@@ -1,0 +1,114 @@
+// The board image: what a motor board runs, without the replay harness.
+// Configures four planar Spirit-40 legs from the compiled-in defaults, then
+// runs the fixed-rate loop (SysTick, 1 kHz by default): read sensors, tick
+// the board (observer, detector, reaction per leg; link receiver), write
+// the saturated torque commands, and every 10th tick build the status frame.
+// Its size is the one the text and RAM budgets are about.
+//
+// The emulated board has no encoders, ADC or planner UART: the stub drivers
+// below report a still pose sampled this tick and no planner bytes, so the
+// link times out and the board holds in its safe mode (damped hold), which
+// is what a board without a planner must do. After UNTANGLE_BOARD_RUN_TICKS
+// ticks the run ends with the loop statistics and exit status 0.
+#include <cstddef>
+#include <cstdint>
+#include <new>
+
+#include "board_defaults.hpp"
+#include "firmware/board_supervisor.hpp"
+#include "hal/link/link_codec.hpp"
+#include "hal/ports.hpp"
+
+#ifndef UNTANGLE_BOARD_RUN_TICKS
+#define UNTANGLE_BOARD_RUN_TICKS 500
+#endif
+
+namespace {
+
+using namespace untangle;
+using Model = PlanarLeg<float>;
+constexpr int kLegs = 4;
+using Board = BoardSupervisor<Model, kLegs>;
+constexpr int kDof = Board::kDof;
+constexpr uint32_t kStatusEveryTicks = 10;
+
+alignas(Board) uint8_t g_board_storage[sizeof(Board)];
+Board* g_board = nullptr;
+alignas(link::LinkTransmitter) uint8_t g_tx_storage[sizeof(link::LinkTransmitter)];
+link::LinkTransmitter* g_tx = nullptr;
+Board::Input g_input;
+Board::Output g_output;
+LoopTiming g_timing;
+uint8_t g_tx_frame[link::kMaxWireFrameSize];
+uint32_t g_status_frames = 0;
+volatile float g_motor_torque_Nm[kLegs][kDof];  // the stub motor driver's registers
+
+/// Stub sensor driver: a still mid-range pose, sampled this tick.
+void read_sensors(uint32_t tick) {
+  g_input.tick = tick;
+  for (int i = 0; i < kLegs; ++i) {
+    for (int j = 0; j < kDof; ++j) {
+      const bool back = i == 1 || i == 3;
+      g_input.joints[i][j].encoder_counts = j == 0 ? (back ? -6259 : 7301) : 14602;  // hip -0.6/0.7, knee 1.4 rad
+      g_input.joints[i][j].current_counts = 0;
+      g_input.joints[i][j].sample_tick = tick;
+    }
+  }
+  g_input.planner_byte_count = 0;
+}
+
+/// One control tick: the loop's work and the root of its stack bound.
+__attribute__((noinline)) void control_tick(uint32_t tick) {
+  read_sensors(tick);
+  g_board->tick(g_input, g_output);
+  for (int i = 0; i < kLegs; ++i)
+    for (int j = 0; j < kDof; ++j) g_motor_torque_Nm[i][j] = g_output.tau_command_Nm[i][j];
+  if (tick % kStatusEveryTicks == 0) {
+    const link::BoardStatus st = g_board->status(g_timing, port::kCoreClockHz / 1000000u);
+    g_tx->send(st, g_tx_frame, sizeof g_tx_frame);
+    ++g_status_frames;
+  }
+}
+
+/// Set-up, in its own frame: the (large) configuration is gone before the loop starts.
+__attribute__((noinline)) void set_up() {
+  g_board = new (g_board_storage) Board();
+  g_tx = new (g_tx_storage) link::LinkTransmitter();
+  const Board::Config cfg = default_planar_board_config<kLegs>();
+  if (g_board->configure(cfg) != BoardConfigStatus::kOk) port::FaultSink::internal_error(InternalError::kNotConfigured);
+}
+
+}  // namespace
+
+int main() {
+  set_up();
+  port::Log::line("untangle board: mps2-an386, four planar legs, 1 kHz");
+  if (!port::Clock::start(kDefaultTickRateHz)) port::FaultSink::internal_error(InternalError::kNotConfigured);
+  port::Watchdog::start(100);
+  const uint32_t cycles_per_tick = port::Clock::sub_ticks_per_tick();
+  uint32_t seen = port::Clock::now_ticks();
+  for (uint32_t k = 0; k < UNTANGLE_BOARD_RUN_TICKS; ++k) {
+    seen = port::Clock::wait_for_tick_after(seen);
+    const uint32_t start_sub = port::Clock::sub_tick_count();
+    control_tick(k);
+    const uint32_t end_sub = port::Clock::sub_tick_count();
+    const uint32_t end_tick = port::Clock::now_ticks();
+    g_timing.record(seen, end_tick, (end_tick - seen) * cycles_per_tick + end_sub - start_sub);
+    port::Watchdog::kick();
+    seen = end_tick;
+  }
+  port::Clock::stop();
+  char line[160];
+  std::size_t n = semihost::append_str(line, sizeof line, 0, "board: ticks=");
+  n = semihost::append_u32(line, sizeof line, n, g_timing.ticks);
+  n = semihost::append_str(line, sizeof line, n, " overruns=");
+  n = semihost::append_u32(line, sizeof line, n, g_timing.overruns);
+  n = semihost::append_str(line, sizeof line, n, " worst_tick_cycles=");
+  n = semihost::append_u32(line, sizeof line, n, g_timing.worst_sub_ticks);
+  n = semihost::append_str(line, sizeof line, n, " link_timed_out=");
+  n = semihost::append_u32(line, sizeof line, n, g_output.core.link_timed_out ? 1u : 0u);
+  n = semihost::append_str(line, sizeof line, n, " status_frames=");
+  semihost::append_u32(line, sizeof line, n, g_status_frames);
+  port::Log::line(line);
+  return 0;
+}

@@ -1,0 +1,229 @@
+// Replay-check image: configures the board from a replay file's header, runs
+// the fixed-rate loop (SysTick at the recorded rate) over every recorded
+// tick, feeds the recorded HAL inputs and compares every output field bit for
+// bit with what the host's build of the same core produced. One summary line;
+// exit status 0 only if every tick matched.
+//
+//   qemu-system-arm -M mps2-an386 -nographic -semihosting-config
+//     enable=on,target=native,arg=untangle_replay,arg=FILE -kernel untangle_replay.elf
+//
+// Semihosting (file reads, the log) is used before the loop, between ticks
+// (fetching the next record, outside the timed part) and after it, never
+// inside a tick's computation.
+#include <cstddef>
+#include <cstdint>
+#include <cassert>
+#include <new>
+
+#include "firmware/board_supervisor.hpp"
+#include "firmware/replay.hpp"
+#include "hal/link/link_codec.hpp"
+#include "hal/ports.hpp"
+#include "leg_model/planar_leg.hpp"
+
+namespace {
+
+using namespace untangle;
+using Model = PlanarLeg<float>;
+constexpr int kLegs = 4;
+using Board = BoardSupervisor<Model, kLegs>;
+constexpr int kDof = Board::kDof;
+
+// Statics without constructors (zero-initialised .bss); the board is built in
+// place by main, so the image has no static constructors or destructors.
+alignas(Board) uint8_t g_board_storage[sizeof(Board)];
+Board* g_board = nullptr;
+// One record of this image's shape; the header is read into set-up's frame.
+uint8_t g_buffer[replay::record_size(kLegs, kDof, kMaxPlannerBytesPerTick)];
+Board::Input g_input;
+Board::Output g_output;
+Board::CoreOutput g_expected;
+LoopTiming g_timing;
+// Telemetry: one BoardStatus frame every kStatusEveryTicks ticks. On a real
+// board a UART DMA would send g_tx; here the frame is built and counted.
+constexpr uint32_t kStatusEveryTicks = 10;
+alignas(link::LinkTransmitter) uint8_t g_tx_storage[sizeof(link::LinkTransmitter)];
+link::LinkTransmitter* g_tx = nullptr;
+uint8_t g_tx_frame[link::kMaxWireFrameSize];
+uint32_t g_tx_frames = 0;
+uint32_t g_tx_bytes = 0;
+
+void log_line(const char* a, const char* b = "") {
+  char text[160];
+  std::size_t n = semihost::append_str(text, sizeof text, 0, a);
+  semihost::append_str(text, sizeof text, n, b);
+  port::Log::line(text);
+}
+
+[[noreturn]] void fail(const char* what, const char* detail) {
+  log_line(what, detail);
+  semihost::exit(2);
+}
+
+/// The last whitespace-separated token of the command line that is not a
+/// flag; `flag_seen` is set if `flag` appears.
+void parse_command_line(char* cmd, const char*& path, const char* flag, bool& flag_seen) {
+  path = "replay.bin";
+  flag_seen = false;
+  bool first = true;
+  char* p = cmd;
+  while (*p != '\0') {
+    while (*p == ' ') ++p;
+    if (*p == '\0') break;
+    char* token = p;
+    while (*p != '\0' && *p != ' ') ++p;
+    if (*p == ' ') *p++ = '\0';
+    if (first) {  // argv[0]
+      first = false;
+      continue;
+    }
+    const char* a = token;
+    const char* b = flag;
+    while (*a != '\0' && *a == *b) ++a, ++b;
+    if (*a == '\0' && *b == '\0') flag_seen = true;
+    else if (token[0] != '-') path = token;
+  }
+}
+
+/// Reads and applies the header; the (large) config lives on this frame only.
+__attribute__((noinline)) uint32_t configure_from_header(int32_t fd, uint32_t& rate_hz) {
+  uint8_t bytes[replay::header_size(kLegs, kDof)];
+  if (!semihost::read_exact(fd, bytes, 8)) fail("replay: ", "cannot read the header");
+  std::size_t size = 0;
+  replay::ReplayStatus s = replay::peek_header_size(bytes, 8, size);
+  if (s != replay::ReplayStatus::kOk) fail("replay: bad header: ", replay::to_string(s));
+  if (size > sizeof bytes) fail("replay: header does not fit this image: ", "more legs or joints than 4 x 2");
+  if (!semihost::read_exact(fd, bytes + 8, size - 8)) fail("replay: ", "truncated header");
+  replay::ReplayHeader header;
+  std::size_t used = 0;
+  s = replay::decode_header(bytes, size, header, used);
+  if (s != replay::ReplayStatus::kOk) fail("replay: bad header: ", replay::to_string(s));
+  Board::Config cfg;
+  s = replay::make_board_config(header, cfg);
+  if (s != replay::ReplayStatus::kOk) fail("replay: header does not fit this image: ", replay::to_string(s));
+  if (g_board->configure(cfg) != BoardConfigStatus::kOk) fail("replay: ", "the board refused the configuration");
+  rate_hz = header.tick_rate_hz;
+  return header.tick_count;
+}
+
+bool read_record(int32_t fd) {
+  if (!semihost::read_exact(fd, g_buffer, 2)) return false;
+  std::size_t size = 0;
+  replay::ReplayStatus s = replay::peek_record_size(g_buffer, 2, size);
+  if (s != replay::ReplayStatus::kOk) fail("replay: bad record: ", replay::to_string(s));
+  if (!semihost::read_exact(fd, g_buffer + 2, size - 2)) fail("replay: ", "truncated record");
+  std::size_t used = 0;
+  s = replay::decode_tick(g_buffer, size, g_input, g_expected, used);
+  if (s != replay::ReplayStatus::kOk) fail("replay: bad record: ", replay::to_string(s));
+  return true;
+}
+
+/// One control tick: the work the fixed-rate loop does (board tick, and every
+/// kStatusEveryTicks the status frame), and the root of the stack bound
+/// (tools/stack_bound.py).
+__attribute__((noinline)) void control_tick() {
+  g_board->tick(g_input, g_output);
+  if (g_input.tick % kStatusEveryTicks == 0) {
+    const link::BoardStatus st = g_board->status(g_timing, port::kCoreClockHz / 1000000u);
+    const link::EncodeResult r = g_tx->send(st, g_tx_frame, sizeof g_tx_frame);
+    g_tx_bytes += static_cast<uint32_t>(r.length);
+    ++g_tx_frames;
+  }
+}
+
+[[noreturn]] void assert_self_test() {
+  // Exercise the failed-assert path as a real assert would, even with NDEBUG.
+  __assert_func(__FILE__, __LINE__, __func__, "self-test: an assert fails");
+}
+
+}  // namespace
+
+int main() {
+  g_board = new (g_board_storage) Board();
+  g_tx = new (g_tx_storage) link::LinkTransmitter();
+  port::Log::line("untangle replay check: mps2-an386, BoardCore<PlanarLeg<float>, 4>");
+  char cmd[192];
+  const char* path = "replay.bin";
+  bool assert_test = false;
+  if (semihost::command_line(cmd, sizeof cmd)) parse_command_line(cmd, path, "--assert-self-test", assert_test);
+  if (assert_test) assert_self_test();
+
+  const int32_t fd = semihost::open_read(path);
+  if (fd < 0) fail("replay: cannot open ", path);
+  uint32_t rate_hz = 0;
+  const uint32_t expected_ticks = configure_from_header(fd, rate_hz);
+  if (!port::Clock::start(rate_hz)) fail("replay: ", "tick rate out of range");
+  port::Watchdog::start(100);
+
+  uint32_t ticks = 0;
+  uint32_t mismatching_ticks = 0;
+  uint32_t first_tick = 0;
+  replay::OutputDiff first{0, replay::OutputField::kNone, -1, -1};
+  uint32_t seen = port::Clock::now_ticks();
+  const uint32_t cycles_per_tick = port::Clock::sub_ticks_per_tick();
+  // Bounded by the file: at most expected_ticks records are read.
+  while (ticks < expected_ticks && read_record(fd)) {
+    seen = port::Clock::wait_for_tick_after(seen);
+    const uint32_t start_sub = port::Clock::sub_tick_count();
+    control_tick();
+    const uint32_t end_sub = port::Clock::sub_tick_count();
+    const uint32_t end_tick = port::Clock::now_ticks();
+    // The SysTick count may have wrapped between the two reads; count whole ticks.
+    const uint32_t spanned = end_tick - seen;
+    const uint32_t elapsed = spanned * cycles_per_tick + end_sub - start_sub;
+    g_timing.record(seen, end_tick, elapsed);
+    port::Watchdog::kick();
+    seen = end_tick;
+    const replay::OutputDiff d = replay::compare_outputs(g_output.core, g_expected);
+    if (d.differing_fields != 0) {
+      if (mismatching_ticks == 0) {
+        first = d;
+        first_tick = g_input.tick;
+      }
+      ++mismatching_ticks;
+    }
+    ++ticks;
+  }
+  port::Clock::stop();
+  uint8_t extra = 0;
+  const bool trailing = semihost::read(fd, &extra, 1) > 0;
+  semihost::close(fd);
+
+  char line[256];
+  std::size_t n = semihost::append_str(line, sizeof line, 0, "replay-check: ticks=");
+  n = semihost::append_u32(line, sizeof line, n, ticks);
+  n = semihost::append_str(line, sizeof line, n, "/");
+  n = semihost::append_u32(line, sizeof line, n, expected_ticks);
+  n = semihost::append_str(line, sizeof line, n, " mismatches=");
+  n = semihost::append_u32(line, sizeof line, n, mismatching_ticks);
+  n = semihost::append_str(line, sizeof line, n, " first_mismatch=");
+  if (mismatching_ticks == 0) {
+    n = semihost::append_str(line, sizeof line, n, "none");
+  } else {
+    n = semihost::append_str(line, sizeof line, n, "tick:");
+    n = semihost::append_u32(line, sizeof line, n, first_tick);
+    n = semihost::append_str(line, sizeof line, n, ",");
+    n = semihost::append_str(line, sizeof line, n, replay::to_string(first.first));
+    n = semihost::append_str(line, sizeof line, n, "[");
+    n = semihost::append_i32(line, sizeof line, n, first.leg);
+    n = semihost::append_str(line, sizeof line, n, "][");
+    n = semihost::append_i32(line, sizeof line, n, first.joint);
+    n = semihost::append_str(line, sizeof line, n, "]");
+  }
+  n = semihost::append_str(line, sizeof line, n, " overruns=");
+  n = semihost::append_u32(line, sizeof line, n, g_timing.overruns);
+  n = semihost::append_str(line, sizeof line, n, " worst_tick_cycles=");
+  n = semihost::append_u32(line, sizeof line, n, g_timing.worst_sub_ticks);
+  n = semihost::append_str(line, sizeof line, n, " link_accepted=");
+  n = semihost::append_u32(line, sizeof line, n, g_board->core().link_stats().frames_accepted);
+  n = semihost::append_str(line, sizeof line, n, " link_rejected=");
+  n = semihost::append_u32(line, sizeof line, n, g_board->core().link_stats().rejected_total());
+  n = semihost::append_str(line, sizeof line, n, " status_frames=");
+  n = semihost::append_u32(line, sizeof line, n, g_tx_frames);
+  n = semihost::append_str(line, sizeof line, n, " status_bytes=");
+  semihost::append_u32(line, sizeof line, n, g_tx_bytes);
+  port::Log::line(line);
+  if (trailing) port::Log::line("replay-check: bytes after the last record");
+  const bool pass = mismatching_ticks == 0 && ticks == expected_ticks && ticks > 0 && !trailing;
+  return pass ? 0 : 1;
+}

@@ -1,0 +1,57 @@
+# Firmware: replay codec, bad-input behaviour of the board (host CppUTest),
+# and the end-to-end check of the Cortex-M4F image under QEMU.
+set(_fw_includes ${PROJECT_SOURCE_DIR}/firmware/target ${PROJECT_SOURCE_DIR}/firmware/host)
+
+untangle_add_suite(firmware_tests
+  SOURCES test_replay_codec.cpp test_bad_input.cpp test_actuator.cpp test_hal_ports.cpp
+  LIBS board_core replay_writer hal_port_host)
+target_include_directories(firmware_tests PRIVATE ${_fw_includes})
+
+# The fallback recorder (sim_host run --record writes the same format).
+add_executable(replay_gen replay_gen.cpp)
+target_link_libraries(replay_gen PRIVATE replay_writer board_core Eigen3::Eigen)
+target_include_directories(replay_gen PRIVATE ${_fw_includes})
+untangle_host_flags(replay_gen)
+
+# The image comes from the cross build (make firmware: build/cortex-m4f). Its
+# absence, or QEMU's, fails these tests; they never skip.
+set(UNTANGLE_FIRMWARE_IMAGE_DIR "${PROJECT_SOURCE_DIR}/build/cortex-m4f/firmware/target"
+    CACHE PATH "where the cross build put untangle_replay.elf")
+find_program(UNTANGLE_QEMU_SYSTEM_ARM qemu-system-arm)
+if(NOT UNTANGLE_QEMU_SYSTEM_ARM)
+  set(UNTANGLE_QEMU_SYSTEM_ARM qemu-system-arm)  # the test reports it missing
+endif()
+set(_run ${CMAKE_COMMAND} -D GEN=$<TARGET_FILE:replay_gen> -D IMAGE=${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_replay.elf
+         -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM} -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu)
+add_test(NAME firmware.QemuReplayMatchesHost
+         COMMAND ${_run} -D CASE=match -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+add_test(NAME firmware.QemuReplayReportsMismatch
+         COMMAND ${_run} -D CASE=mismatch -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+add_test(NAME firmware.QemuFailedAssertEndsRun
+         COMMAND ${_run} -D CASE=assert -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+add_test(NAME firmware.QemuMissingReplayFails
+         COMMAND ${_run} -D CASE=missing -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+add_test(NAME firmware.QemuBoardLoopRuns
+         COMMAND ${CMAKE_COMMAND} -D GEN=none -D IMAGE=${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_board.elf
+                 -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM} -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu -D CASE=board
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+# Instruction counts per tick (tools/qemu_icount.py): fails above 1,500
+# instructions per leg for observer + detector + reaction on the typical path.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(UNTANGLE_ARM_NM arm-none-eabi-nm)
+if(NOT UNTANGLE_ARM_NM)
+  set(UNTANGLE_ARM_NM arm-none-eabi-nm)
+endif()
+add_test(NAME firmware.QemuInstructionsPerLeg
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/qemu_icount.py
+                 --elf ${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_bench.elf --nm ${UNTANGLE_ARM_NM}
+                 --qemu ${UNTANGLE_QEMU_SYSTEM_ARM})
+set_tests_properties(firmware.QemuReplayMatchesHost firmware.QemuReplayReportsMismatch
+                     firmware.QemuFailedAssertEndsRun firmware.QemuMissingReplayFails
+                     firmware.QemuBoardLoopRuns firmware.QemuInstructionsPerLeg
+                     PROPERTIES TIMEOUT 120)
+
+# The null port builds against the same contract (compile-only check).
+add_library(hal_port_null_check OBJECT null_port_check.cpp)
+target_link_libraries(hal_port_null_check PRIVATE hal_port_null)
+untangle_core_flags(hal_port_null_check)
