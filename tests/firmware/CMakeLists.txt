@@ -31,6 +31,12 @@ add_test(NAME firmware.QemuFailedAssertEndsRun
          COMMAND ${_run} -D CASE=assert -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
 add_test(NAME firmware.QemuMissingReplayFails
          COMMAND ${_run} -D CASE=missing -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+# The simulator's own recording (an obstacle, the reaction) replayed on the target.
+add_test(NAME firmware.QemuReplaysSimulatorRecording
+         COMMAND ${CMAKE_COMMAND} -D GEN=$<TARGET_FILE:sim_host> -D SCENARIO=${PROJECT_SOURCE_DIR}/scenarios/replay_bungee.yaml
+                 -D IMAGE=${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_replay.elf -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM}
+                 -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu -D CASE=simulated
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
 add_test(NAME firmware.QemuBoardLoopRuns
          COMMAND ${CMAKE_COMMAND} -D GEN=none -D IMAGE=${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_board.elf
                  -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM} -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu -D CASE=board

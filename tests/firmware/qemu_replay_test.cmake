@@ -6,6 +6,8 @@
 # assert    a failed assert ends the run with 134 and its message (never a hang)
 # missing   no replay file: a non-zero exit, not a pass
 # board     the board image (IMAGE=untangle_board.elf) runs its loop and exits 0
+# simulated GEN=sim_host, SCENARIO=file: `sim_host run --record` writes the replay of
+#           a simulated trial with an obstacle; the image reproduces it bit for bit
 # Missing QEMU or a missing image is a failure, never a skip.
 cmake_minimum_required(VERSION 3.25)
 foreach(v GEN IMAGE QEMU WORK CASE)
@@ -40,6 +42,18 @@ if(CASE STREQUAL "match" OR CASE STREQUAL "mismatch")
   endif()
 elseif(CASE STREQUAL "missing")
   file(REMOVE "${replay}")
+elseif(CASE STREQUAL "simulated")
+  if(NOT DEFINED SCENARIO)
+    message(FATAL_ERROR "qemu_replay_test: SCENARIO not given")
+  endif()
+  file(REMOVE_RECURSE "${WORK}/simulated")
+  execute_process(COMMAND ${GEN} run ${SCENARIO} --record --log none --out ${WORK}/simulated
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "${out}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "FAIL: sim_host run --record failed (${rc})")
+  endif()
+  set(replay "${WORK}/simulated/trial_0.replay")
 endif()
 
 set(semihosting "enable=on,target=native,arg=untangle_replay,arg=${replay}")
@@ -63,7 +77,17 @@ if(rc EQUAL 124 OR rc EQUAL 137)
   message(FATAL_ERROR "FAIL: QEMU timed out (the image hung)")
 endif()
 
-if(CASE STREQUAL "match")
+if(CASE STREQUAL "simulated")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "FAIL: image exit code ${rc}, expected 0: the target differs from the simulator's board")
+  endif()
+  if(NOT out MATCHES "replay-check: ticks=([0-9]+)/([0-9]+) mismatches=0 first_mismatch=none")
+    message(FATAL_ERROR "FAIL: no all-matched summary line")
+  endif()
+  if(NOT CMAKE_MATCH_1 EQUAL CMAKE_MATCH_2 OR CMAKE_MATCH_1 LESS 1000)
+    message(FATAL_ERROR "FAIL: replayed ${CMAKE_MATCH_1} of ${CMAKE_MATCH_2} ticks")
+  endif()
+elseif(CASE STREQUAL "match")
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "FAIL: image exit code ${rc}, expected 0")
   endif()

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "firmware/replay.hpp"
 #include "sim_cli/cli.hpp"
 #include "sim_runner/atomic_file.hpp"
 
@@ -132,13 +133,32 @@ TEST(RunOutputs, EveryStrategyRuns) {
   }
 }
 
-TEST(RunOutputs, RecordIsRefusedUntilTheReplayFormatLands) {
+// --record writes one replay file per trial: a valid header (the format's own
+// decoder accepts it) with one record per board tick, and the same bytes on a
+// second run.
+TEST(RunOutputs, RecordWritesADecodableDeterministicReplay) {
   const fs::path scenario = write_scenario("walk.yaml", kShortWalk);
-  const fs::path out = work / "out";
-  const RunResult r = run_sim_host({"run", scenario.string(), "--record", "--out", out.string()});
-  LONGS_EQUAL(2, r.status);
-  STRCMP_CONTAINS("--record: not yet available", r.err.c_str());
-  CHECK(!fs::exists(out));
+  std::string first;
+  for (const char* name : {"out_a", "out_b"}) {
+    const fs::path out = work / name;
+    const RunResult r = run_sim_host({"run", scenario.string(), "--record", "--log", "none", "--out", out.string()});
+    LONGS_EQUAL(0, r.status);
+    const std::string bytes = read_bytes(out / "trial_0.replay");
+    CHECK(bytes.size() > 1000);
+    CHECK(!fs::exists(out / "trial_0.replay.partial"));
+    untangle::replay::ReplayHeader h;
+    std::size_t consumed = 0;
+    CHECK(untangle::replay::decode_header(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), h, consumed) ==
+          untangle::replay::ReplayStatus::kOk);
+    LONGS_EQUAL(4, h.legs);
+    LONGS_EQUAL(2, h.dof);
+    CHECK(h.tick_count > 500);  // the short walk runs about a second of 1 kHz ticks
+    if (first.empty()) {
+      first = bytes;
+    } else {
+      CHECK(bytes == first);
+    }
+  }
 }
 
 TEST(RunOutputs, BadCommandLines) {

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <memory>
 #include <cstdlib>
 #include <ostream>
 
@@ -103,6 +104,9 @@ std::string table_row(const std::string& label, const std::string& seed, const s
 }
 
 std::string trial_csv_path(const std::string& dir, int trial) { return dir + "/trial_" + std::to_string(trial) + ".csv"; }
+std::string trial_replay_path(const std::string& dir, int trial) {
+  return dir + "/trial_" + std::to_string(trial) + ".replay";
+}
 
 }  // namespace
 
@@ -145,9 +149,10 @@ const char* run_usage() {
          "\n"
          "Runs N trials (default 1) of the scenario; trial k uses seed S + k (S defaults to sim.seed).\n"
          "Writes DIR/summary.json and, unless --log none, DIR/trial_<k>.csv (DIR defaults to\n"
-         "out/<scenario name>), and prints a summary table. --record (the per-trial replay file)\n"
-         "is not available yet. A bad scenario is one error line naming the file, the line and\n"
-         "the rule; exit status 2, and nothing is written.\n";
+         "out/<scenario name>), and prints a summary table. --record also writes DIR/trial_<k>.replay:\n"
+         "the board's exact inputs and outputs at every tick (firmware/REPLAY_FORMAT.md), which the\n"
+         "firmware image replays under QEMU. A bad scenario is one error line naming the file, the\n"
+         "line and the rule; exit status 2, and nothing is written.\n";
 }
 
 RunArgs parse_run_args(const std::vector<std::string>& args) {
@@ -253,9 +258,6 @@ int run_run(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return kExitOk;
   }
   const Scenario s = checked_scenario(r.scenario_path);
-  if (r.record)
-    throw UsageError("--record: not yet available: the replay file format (hal/include/hal/replay.hpp) has not "
-                     "landed; run without --record");
   const uint64_t base_seed = r.seed.value_or(s.sim.seed);
   const std::string dir = r.out_dir.empty() ? "out/" + s.name : r.out_dir;
 
@@ -264,13 +266,16 @@ int run_run(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   std::vector<TrialMetrics> results;
   for (int k = 0; k < r.trials; ++k) {
     const uint64_t seed = sim_runner::trial_seed(base_seed, k);
-    if (r.log_csv) {
-      sim_runner::CsvTrialLog log(trial_csv_path(dir, k));
-      results.push_back(sim_runner::run_trial(s, k, seed, &log));
-      log.commit();
-    } else {
-      results.push_back(sim_runner::run_trial(s, k, seed, nullptr));
-    }
+    // Each output is written under a temporary name and renamed once the
+    // trial is complete: nothing half-written is left under the final name.
+    std::unique_ptr<sim_runner::CsvTrialLog> csv;
+    std::unique_ptr<sim_runner::ReplaySink> replay;
+    sim_runner::SinkList sinks;
+    if (r.log_csv) sinks.add((csv = std::make_unique<sim_runner::CsvTrialLog>(trial_csv_path(dir, k))).get());
+    if (r.record) sinks.add((replay = std::make_unique<sim_runner::ReplaySink>(trial_replay_path(dir, k))).get());
+    results.push_back(sim_runner::run_trial(s, k, seed, sinks.empty() ? nullptr : &sinks));
+    if (csv) csv->commit();
+    if (replay) replay->commit();
   }
   sim_runner::write_file_atomically(dir + "/summary.json", summary_json(s, base_seed, results));
   out << summary_table(s, base_seed, dir, results);

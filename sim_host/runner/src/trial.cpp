@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "observer/entanglement_detector.hpp"
 #include "sim_runner/simulation_setup.hpp"
+#include "replay_writer.hpp"
 
 namespace sim_runner {
 
@@ -85,7 +87,10 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
     const int cleared = t.obstacles_cleared ? t.obstacles_cleared()
                                             : obstacles_behind(settings.obstacle_far_x_m, d, leg_rear_x_m(sim.plant(), d));
     recorder.add(sim.state(), cleared, reaction);
-    if (sink != nullptr) sink->tick(sim.state(), reaction);
+    if (sink != nullptr) {
+      sink->tick(sim.state(), reaction);
+      sink->board_tick(sim.board());
+    }
     return cleared;
   };
   observe();
@@ -113,6 +118,30 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
   m.trial = trial;
   m.seed = seed;
   return m;
+}
+
+struct ReplaySink::Impl {
+  untangle::replay::ReplayWriter writer;
+};
+
+ReplaySink::ReplaySink(std::string path) : path_(std::move(path)), impl_(std::make_unique<Impl>()) {}
+
+ReplaySink::~ReplaySink() = default;  // an unclosed writer removes its temporary file
+
+void ReplaySink::board_tick(const untangle::sim::SimBoard& board) {
+  untangle::replay::ReplayWriter& w = impl_->writer;
+  if (!w.is_open()) {
+    // The header carries the board's whole configuration, so the image can
+    // set itself up exactly as the simulator's board was.
+    if (!w.open(path_, untangle::replay::make_header(board.core_config(), 1000)))
+      throw std::runtime_error("--record: " + path_ + ": " + w.error());
+  }
+  if (!w.append(board.last_input(), board.last_output()))
+    throw std::runtime_error("--record: " + path_ + ": " + w.error());
+}
+
+void ReplaySink::commit() {
+  if (!impl_->writer.close()) throw std::runtime_error("--record: " + path_ + ": " + impl_->writer.error());
 }
 
 }  // namespace sim_runner

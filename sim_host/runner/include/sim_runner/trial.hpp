@@ -4,6 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "sim_plant/simulation.hpp"
 #include "sim_runner/metrics.hpp"
@@ -22,6 +25,45 @@ class TickSink {
  public:
   virtual ~TickSink() = default;
   virtual void tick(const untangle::sim::TickState& s, const LegReaction& reaction) = 0;
+  /// The board's exact inputs and outputs of the same tick (for replay files).
+  virtual void board_tick(const untangle::sim::SimBoard& board) { (void)board; }
+};
+
+/// Forwards every tick to several sinks (a CSV log and a replay file, say).
+class SinkList : public TickSink {
+ public:
+  void add(TickSink* sink) {
+    if (sink != nullptr) sinks_.push_back(sink);
+  }
+  bool empty() const { return sinks_.empty(); }
+  void tick(const untangle::sim::TickState& s, const LegReaction& reaction) override {
+    for (TickSink* k : sinks_) k->tick(s, reaction);
+  }
+  void board_tick(const untangle::sim::SimBoard& board) override {
+    for (TickSink* k : sinks_) k->board_tick(board);
+  }
+
+ private:
+  std::vector<TickSink*> sinks_;
+};
+
+/// Writes the replay file of one trial (firmware/REPLAY_FORMAT.md): the
+/// board's raw inputs and outputs at every control tick, which the firmware
+/// image replays under QEMU. Written to a temporary name and renamed by
+/// commit(), so an abandoned trial leaves nothing under `path`.
+class ReplaySink : public TickSink {
+ public:
+  explicit ReplaySink(std::string path);
+  ~ReplaySink() override;
+  void tick(const untangle::sim::TickState&, const LegReaction&) override {}
+  void board_tick(const untangle::sim::SimBoard& board) override;
+  /// Closes and renames; throws std::runtime_error naming what failed.
+  void commit();
+
+ private:
+  struct Impl;
+  std::string path_;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// The metrics settings of a scenario on this plant (signs, far edges, ...).
