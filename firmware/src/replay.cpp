@@ -3,6 +3,8 @@
 // never an overrun.
 #include "firmware/replay.hpp"
 
+#include "hal/byte_stream.hpp"
+
 #include <cstring>
 
 #include "hal/link/crc32.hpp"
@@ -14,87 +16,26 @@ namespace untangle {
 namespace replay {
 namespace {
 
-uint32_t float_bits(float f) {
-  uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
-float bits_float(uint32_t u) {
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return f;
-}
+using bytes::bits_float;
+using bytes::float_bits;
 
-/// Writes into [buf, buf + cap); once a write would overrun, `ok` is false
-/// and nothing more is written.
-class Writer {
+/// The shared little-endian writer plus the record's closing CRC-32.
+class Writer : public bytes::ByteWriter {
  public:
-  Writer(uint8_t* buf, std::size_t cap) : buf_(buf), cap_(cap) {}
-  void u8(uint8_t v) {
-    if (pos_ >= cap_) {
-      ok_ = false;
-      return;
-    }
-    buf_[pos_++] = v;
-  }
-  void u16(uint16_t v) {
-    u8(static_cast<uint8_t>(v & 0xFFu));
-    u8(static_cast<uint8_t>(v >> 8));
-  }
-  void u32(uint32_t v) {
-    for (int k = 0; k < 4; ++k) u8(static_cast<uint8_t>((v >> (8 * k)) & 0xFFu));
-  }
-  void i16(int16_t v) { u16(static_cast<uint16_t>(v)); }
-  void i32(int32_t v) { u32(static_cast<uint32_t>(v)); }
-  void f32(float v) { u32(float_bits(v)); }
-  void bytes(const uint8_t* p, std::size_t n) {
-    for (std::size_t k = 0; k < n; ++k) u8(p[k]);
-  }
+  using ByteWriter::ByteWriter;
+  void bytes(const uint8_t* p, std::size_t n) { raw(p, n); }
+  /// CRC-32 of everything written so far, appended.
   void crc() {
-    if (!ok_) return;
-    u32(link::crc32(buf_, pos_));
+    if (!ok()) return;
+    u32(link::crc32(data(), position()));
   }
-  bool ok() const { return ok_; }
-  std::size_t pos() const { return pos_; }
-
- private:
-  uint8_t* buf_;
-  std::size_t cap_;
-  std::size_t pos_ = 0;
-  bool ok_ = true;
+  std::size_t pos() const { return position(); }
 };
 
-class Reader {
+class Reader : public bytes::ByteReader {
  public:
-  Reader(const uint8_t* buf, std::size_t len) : buf_(buf), len_(len) {}
-  uint8_t u8() {
-    if (pos_ >= len_) {
-      ok_ = false;
-      return 0;
-    }
-    return buf_[pos_++];
-  }
-  uint16_t u16() {
-    const uint16_t lo = u8();
-    const uint16_t hi = u8();
-    return static_cast<uint16_t>(lo | (hi << 8));
-  }
-  uint32_t u32() {
-    uint32_t v = 0;
-    for (int k = 0; k < 4; ++k) v |= static_cast<uint32_t>(u8()) << (8 * k);
-    return v;
-  }
-  int16_t i16() { return static_cast<int16_t>(u16()); }
-  int32_t i32() { return static_cast<int32_t>(u32()); }
-  float f32() { return bits_float(u32()); }
-  bool ok() const { return ok_; }
-  std::size_t pos() const { return pos_; }
-
- private:
-  const uint8_t* buf_;
-  std::size_t len_;
-  std::size_t pos_ = 0;
-  bool ok_ = true;
+  using ByteReader::ByteReader;
+  std::size_t pos() const { return position(); }
 };
 
 constexpr uint8_t kHeaderFlagFriction = 0x01u;

@@ -1,84 +1,14 @@
 #include "hal/link/link_codec.hpp"
 
+#include "hal/byte_stream.hpp"
 #include "hal/link/crc32.hpp"
 
 namespace untangle {
 namespace link {
 namespace {
 
-// ---- Little-endian byte access, one byte at a time -------------------------
-
-// Writes within a fixed capacity; a write past it is dropped and remembered,
-// so a layout mistake shows up as a failed encode, never as memory damage.
-class ByteWriter {
- public:
-  ByteWriter(uint8_t* buf, std::size_t capacity) : buf_(buf), capacity_(capacity) {}
-  void u8(uint8_t v) {
-    if (pos_ >= capacity_) {
-      overflow_ = true;
-      return;
-    }
-    buf_[pos_++] = v;
-  }
-  void u16(uint16_t v) {
-    u8(static_cast<uint8_t>(v & 0xFFu));
-    u8(static_cast<uint8_t>(v >> 8));
-  }
-  void u32(uint32_t v) {
-    u16(static_cast<uint16_t>(v & 0xFFFFu));
-    u16(static_cast<uint16_t>(v >> 16));
-  }
-  // Two's complement by modular conversion to unsigned (well defined in C++).
-  void i16(int32_t v) { u16(static_cast<uint16_t>(static_cast<uint32_t>(v) & 0xFFFFu)); }
-  void i32(int32_t v) { u32(static_cast<uint32_t>(v)); }
-  std::size_t position() const { return pos_; }
-  bool overflow() const { return overflow_; }
-
- private:
-  uint8_t* buf_;
-  std::size_t capacity_;
-  std::size_t pos_ = 0;
-  bool overflow_ = false;
-};
-
-class ByteReader {
- public:
-  ByteReader(const uint8_t* buf, std::size_t length) : buf_(buf), length_(length) {}
-  uint8_t u8() {
-    if (pos_ >= length_) {
-      underflow_ = true;
-      return 0;
-    }
-    return buf_[pos_++];
-  }
-  uint16_t u16() {
-    const uint32_t lo = u8();
-    const uint32_t hi = u8();
-    return static_cast<uint16_t>(lo | (hi << 8));
-  }
-  uint32_t u32() {
-    const uint32_t lo = u16();
-    const uint32_t hi = u16();
-    return lo | (hi << 16);
-  }
-  // Sign from the top bit explicitly: converting an out-of-range unsigned to
-  // a signed type is implementation-defined before C++20.
-  int32_t i16() {
-    const int32_t v = u16();
-    return v >= 0x8000 ? v - 0x10000 : v;
-  }
-  int32_t i32() {
-    const uint32_t v = u32();
-    return v >= 0x80000000u ? -static_cast<int32_t>(~v) - 1 : static_cast<int32_t>(v);
-  }
-  bool underflow() const { return underflow_; }
-
- private:
-  const uint8_t* buf_;
-  std::size_t length_;
-  std::size_t pos_ = 0;
-  bool underflow_ = false;
-};
+using bytes::ByteReader;
+using bytes::ByteWriter;
 
 uint16_t get_u16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
 uint32_t get_u32(const uint8_t* p) {
@@ -285,7 +215,7 @@ std::size_t serialise_payload(const PlannerCommand& msg, uint8_t* out, std::size
   w.u8(used);
   for (const LegCommand& leg : msg.legs) write_leg_command(w, leg, report);
   write_param_slots(w, msg, used, report);
-  return w.overflow() ? 0u : w.position();
+  return !w.ok() ? 0u : w.position();
 }
 
 std::size_t serialise_payload(const BoardStatus& msg, uint8_t* out, std::size_t out_capacity, EncodeResult& report) {
@@ -306,7 +236,7 @@ std::size_t serialise_payload(const BoardStatus& msg, uint8_t* out, std::size_t 
   w.u32(msg.loop.tick_counter);
   w.u16(msg.last_command_seq);
   w.u16(msg.rx_rejected_frames);
-  return w.overflow() ? 0u : w.position();
+  return !w.ok() ? 0u : w.position();
 }
 
 bool parse_payload(const uint8_t* payload, std::size_t length, PlannerCommand& msg) {
@@ -324,7 +254,7 @@ bool parse_payload(const uint8_t* payload, std::size_t length, PlannerCommand& m
   msg.param_count = count <= kMaxParamUpdates ? count : static_cast<uint8_t>(0u);
   for (LegCommand& leg : msg.legs) read_leg_command(r, leg, check);
   read_param_slots(r, msg, check);
-  return check.ok && !r.underflow();
+  return check.ok && r.ok();
 }
 
 bool parse_payload(const uint8_t* payload, std::size_t length, BoardStatus& msg) {
@@ -343,7 +273,7 @@ bool parse_payload(const uint8_t* payload, std::size_t length, BoardStatus& msg)
   msg.loop.tick_counter = r.u32();
   msg.last_command_seq = r.u16();
   msg.rx_rejected_frames = r.u16();
-  return check.ok && !r.underflow();
+  return check.ok && r.ok();
 }
 
 EncodeResult encode_frame(const PlannerCommand& msg, const TxHeader& header, uint8_t* out, std::size_t out_capacity) {
