@@ -5,6 +5,7 @@ untangle_add_suite(sim_runner_tests
   SOURCES
     test_scenario.cpp
     test_seed.cpp
+    test_direction.cpp
     test_metrics.cpp
     test_outputs.cpp
     test_warmup.cpp

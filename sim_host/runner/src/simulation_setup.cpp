@@ -95,7 +95,13 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   b.reaction.t_down_s = static_cast<float>(s.controller.t_down_s);
   b.reaction.entrapped_after = static_cast<uint8_t>(s.controller.entrapped_after);
   if (s.controller.strategy == Strategy::kHighStep) c.controller.gait.ground_clearance_m = kHighStepClearance_m;
-  if (s.controller.strategy == Strategy::kKneeForward) c.plant.posture = untangle::sim::LegPosture::kKneeForward;
+  // Knees point away from the travel direction (DESIGN.md s.2: walking
+  // backward uses the mirrored posture), except in the knee-forward baseline,
+  // where they point toward it.
+  const bool backward = s.gait.speed_mps < 0.0;
+  const bool knees_toward_travel = s.controller.strategy == Strategy::kKneeForward;
+  c.plant.posture = backward != knees_toward_travel ? untangle::sim::LegPosture::kKneeForward
+                                                    : untangle::sim::LegPosture::kKneeBackward;
   return c;
 }
 
