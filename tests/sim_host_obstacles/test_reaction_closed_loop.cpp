@@ -156,3 +156,47 @@ TEST(ReactionClosedLoop, LateHitLatchesIntoNextSwing) {
   CHECK_TRUE(swings_after_hit >= 1);
   CHECK_TRUE(next_swing_starts_retracting);
 }
+
+namespace {
+
+/// A force against travel on the FL shin in every swing after start-up: the
+/// leg is stuck swing after swing.
+class EverySwingHit : public ExternalLoads {
+ public:
+  EverySwingHit(const GaitScheduler& gait, int64_t steps_per_tick) : gait_(gait), steps_per_tick_(steps_per_tick) {}
+  void apply(const Plant& plant, int64_t step, ExternalLoadSet& out) override {
+    const int64_t tick = step / steps_per_tick_;
+    if (tick < 1000 || gait_.phase(0, tick).stance) return;
+    out.add_link_force(plant, 0, 1, Vec3<double>(0.12, 0.0, 0.0), Vec2d(-25.0, 0.0));
+  }
+
+ private:
+  const GaitScheduler& gait_;
+  int64_t steps_per_tick_;
+};
+
+}  // namespace
+
+// Escalation: after entrapped_after (3) consecutive stuck swings the board
+// raises ENTRAPPED; with level 3 enabled the planner then swings higher and
+// walks slower, and without it nothing changes.
+TEST(ReactionClosedLoop, EntrappedLegRaisesLevelThree) {
+  for (bool level3 : {false, true}) {
+    SimulationConfig c = config_with(SwingStrategy::kOurs);
+    c.controller.level3_enabled = level3;
+    Simulation sim(c);
+    EverySwingHit hit(sim.gait(), sim.plant_steps_per_tick());
+    sim.plant().set_external_loads(&hit);
+    int64_t entrapped_at = -1;
+    for (int64_t k = 0; k < 4000 && entrapped_at < 0; ++k) {
+      sim.step();
+      if (sim.state().legs[0].entrapped) entrapped_at = k;
+    }
+    CHECK_TRUE(entrapped_at > 1000);
+    // At least three swings (540-tick period) after the hits began.
+    CHECK_TRUE(entrapped_at >= 1000 + 2 * sim.gait().period_ticks());
+    const auto& controller = dynamic_cast<const NominalController&>(sim.controller());
+    sim.step();
+    CHECK_EQUAL(level3, controller.level3_active());
+  }
+}

@@ -261,6 +261,14 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
   const RowResult free_no_reset = logged_run("free_no_reset", scenario_text("ours", kGait, free_sim, "  []\n", ", reset_window: 0.0"), logs);
   const RowResult free_reset = logged_run("free_reset", scenario_text("ours", kGait, free_sim, "  []\n"), logs);
 
+  // Escalation (the paper's level 3, not tested there): the net again with
+  // the planner's response to ENTRAPPED enabled.
+  const RowResult net_level3 = run_row(
+      Row{"net_level3", scenario_text("ours", kNetGait, "sim: {duration: 20.0, seed: 1, course_length: 2.4}\n",
+                                      "  - {type: net, x: 0.60, length: 1.0, height: 0.076, mesh: 0.14}\n",
+                                      ", level3: true"),
+          4},
+      logs, false);
   const int fig5 = run_plot("fig5 " + dir + "/fig5_reset.png " + logs + "/fig5_no_reset.csv " + logs + "/fig5_reset.csv " + logs +
                                 "/fig5_wire.csv", err);
   const int fig7 = run_plot("fig7 " + dir + "/fig7_stiffness.png " + logs + "/table2_soft.csv " + logs + "/table2_rope.csv " + logs +
@@ -333,6 +341,9 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
   std::string report = table1_text(r1) + "\n" + table2_text(r2) + "\n" + claims_text(claims);
   report += "\nFigures: " + dir + "/fig5_reset.png" + (fig5 == 0 ? "" : " (failed)") + ", " + dir + "/fig7_stiffness.png" +
             (fig7 == 0 ? "" : " (failed)") + "; scenarios in " + dir + "/scenarios, CSV logs in " + logs + "\n";
+  report += "Escalation (level 3: on ENTRAPPED, clearance 0.12 m and 0.6 x speed, assumed) on the net: " +
+            success_text(net_level3) + " with it, " + success_text(r2[4]) + " without; mean distance " +
+            fmt(net_level3.total.distance_m, "%.2f") + " vs " + fmt(r2[4].total.distance_m, "%.2f") + " m\n";
   report += "Not reproducible in the planar simulator: a robot falling over (it stalls or times out instead), a net\n"
             "caught sideways.\n";
   JsonWriter w;

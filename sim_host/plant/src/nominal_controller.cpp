@@ -31,8 +31,21 @@ RobotModel robot_model_of(const Plant& plant) {
 NominalController::NominalController(const NominalControllerConfig& config, const RobotModel& model)
     : config_(config), model_(model) {}
 
+void NominalController::update_level3(const ControllerInput& in) {
+  if (!config_.level3_enabled) return;
+  bool any = false;
+  for (bool e : in.entrapped) any = any || e;
+  const int64_t hold_ticks = static_cast<int64_t>(std::llround(config_.gait.period_s / in.control_period_s));
+  if (any) {
+    level3_ticks_left_ = hold_ticks;
+  } else if (level3_ticks_left_ > 0) {
+    --level3_ticks_left_;
+  }
+}
+
 void NominalController::speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const {
-  const double target = config_.gait.stand_still ? 0.0 : config_.gait.speed_mps;
+  const double speed = config_.gait.speed_mps * (level3_active() ? config_.level3_speed_factor : 1.0);
+  const double target = config_.gait.stand_still ? 0.0 : speed;
   const double accel = config_.start_acceleration_mps2;
   const double ramp = accel * static_cast<double>(tick) * dt;
   if (ramp < std::fabs(target)) {
@@ -48,6 +61,7 @@ ControllerOutput NominalController::compute(const ControllerInput& in) {
   const double dt = in.control_period_s;
   double v_ref = 0.0;
   double a_ref = 0.0;
+  update_level3(in);
   speed_reference(in.tick, dt, v_ref, a_ref);
 
   // Body force the stance feet must put on the robot: weight, a PD on height,
@@ -162,7 +176,8 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const double foothold_x = hip_x + b.velocity_mps.x() * (remaining_s + 0.5 * stance_s);
 
   const double toe_z = model_.ground_height_m + leg.params().foot_radius_m;
-  const SwingSample s = swing_foot(mem.liftoff_m.x(), foothold_x, mem.liftoff_m.y(), toe_z + config_.gait.ground_clearance_m,
+  const double clearance_m = level3_active() ? config_.level3_clearance_m : config_.gait.ground_clearance_m;
+  const SwingSample s = swing_foot(mem.liftoff_m.x(), foothold_x, mem.liftoff_m.y(), toe_z + clearance_m,
                                    toe_z, g.progress, swing_s);
   const Vec2d p_world(s.x.p, s.z.p);
   out.foot_target_m = p_world;

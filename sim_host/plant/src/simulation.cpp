@@ -86,6 +86,7 @@ ControllerInput Simulation::controller_input() const {
       in.legs[k].qd(j) = static_cast<double>(b.qd_radps[i][j]);
       in.legs[k].tau(j) = static_cast<double>(b.tau_measured_Nm[i][j]);
     }
+    in.entrapped[k] = b.entrapped[i];
     in.gait[k] = gait_.phase(i, tick_);
   }
   in.body.position_m = plant_.body_position();

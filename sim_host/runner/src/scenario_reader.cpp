@@ -235,7 +235,10 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
                [&](const YAML::Node& v, const std::string& p) {
                  c.entrapped_after = static_cast<int>(r.unsigned_integer(v, p, 1, 1000));
                }},
-              {"free_on_knee_only", [&](const YAML::Node& v, const std::string& p) { c.free_on_knee_only = r.flag(v, p); }}});
+              {"free_on_knee_only", [&](const YAML::Node& v, const std::string& p) { c.free_on_knee_only = r.flag(v, p); }},
+              {"level3", [&](const YAML::Node& v, const std::string& p) { c.level3 = r.flag(v, p); }},
+              {"level3_clearance", in(c.level3_clearance_m, {0.0, 0.3, true, "m", "is out of range: must be in (0, 0.3] m"})},
+              {"level3_speed_factor", in(c.level3_speed_factor, {0.0, 1.0, true, "", "is out of range: must be in (0, 1]"})}});
 }
 
 void read_gait(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {

@@ -94,6 +94,9 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   b.reaction.min_switch_s = static_cast<float>(s.controller.min_switch_s);
   b.reaction.t_down_s = static_cast<float>(s.controller.t_down_s);
   b.reaction.entrapped_after = static_cast<uint8_t>(s.controller.entrapped_after);
+  c.controller.level3_enabled = s.controller.level3;
+  c.controller.level3_clearance_m = s.controller.level3_clearance_m;
+  c.controller.level3_speed_factor = s.controller.level3_speed_factor;
   if (s.controller.strategy == Strategy::kHighStep) c.controller.gait.ground_clearance_m = kHighStepClearance_m;
   // Knees point away from the travel direction (DESIGN.md s.2: walking
   // backward uses the mirrored posture), except in the knee-forward baseline,

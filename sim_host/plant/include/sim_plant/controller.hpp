@@ -59,6 +59,7 @@ struct ControllerInput {
   std::array<LegMeasurement, kLegCount> legs{};
   std::array<GaitPhase, kLegCount> gait{};
   BodyEstimate body{};
+  std::array<bool, kLegCount> entrapped{};  ///< the board's ENTRAPPED per leg (escalation)
 };
 
 /// One joint's impedance command: tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff.
@@ -119,6 +120,11 @@ struct NominalControllerConfig {
   bool stance_friction_compensation = true;
   /// The speed command ramps from 0 at this acceleration (start-up).
   double start_acceleration_mps2 = 1.0;
+  /// Escalation, the paper's level 3: while the board reports a leg ENTRAPPED
+  /// (and for one gait period after), swing higher and walk slower.
+  bool level3_enabled = false;
+  double level3_clearance_m = 0.12;
+  double level3_speed_factor = 0.6;
 };
 
 class NominalController : public Controller {
@@ -129,6 +135,8 @@ class NominalController : public Controller {
   /// The ramped speed and acceleration reference at a tick.
   void speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const;
   const NominalControllerConfig& config() const { return config_; }
+  /// True while the level-3 response (higher clearance, slower body) runs.
+  bool level3_active() const { return level3_ticks_left_ > 0; }
 
  private:
   struct LegMemory {
@@ -141,8 +149,11 @@ class NominalController : public Controller {
   void stance_leg(int i, const ControllerInput& in, const Vec2d& leg_force, double v_ref, LegCommand& out);
   void swing_leg(int i, const ControllerInput& in, LegCommand& out);
 
+  void update_level3(const ControllerInput& in);
+
   NominalControllerConfig config_;
   RobotModel model_;
+  int64_t level3_ticks_left_ = 0;
   std::array<LegMemory, kLegCount> memory_{};
 };
 

@@ -103,6 +103,7 @@ class Simulation {
   /// What the controller sees this tick: the board's measurements.
   ControllerInput controller_input() const;
   const SimBoard& board() const { return *board_; }
+  const Controller& controller() const { return *controller_; }
 
  private:
   void stand_up();
