@@ -92,6 +92,23 @@ TEST(Metrics, PowerAndSpeedSplitIntoFreeAndContactTicks) {
   STRCMP_EQUAL("timeout", m.outcome.c_str());
 }
 
+// A cord on the torso alone is contact too: those ticks count in P_o, not P_f.
+TEST(Metrics, TorsoContactCountsAsContact) {
+  MetricsRecorder rec(settings());
+  for (int64_t k = 0; k < 10; ++k) {
+    TickState s = tick_at(k);
+    if (k >= 6) {
+      s.torso_contact = true;
+      s.electrical_power_W = 120.0;
+    }
+    rec.add(s, 0, nominal());
+  }
+  const TrialMetrics m = rec.finish("timeout");
+  DOUBLES_EQUAL(50.0, m.P_f_W.value(), 1e-12);
+  DOUBLES_EQUAL(120.0, m.P_o_W.value(), 1e-12);
+  LONGS_EQUAL(0, m.contact_episodes);  // episodes are per leg: no leg was touched
+}
+
 TEST(Metrics, NoContactLeavesTheContactFiguresEmpty) {
   MetricsRecorder rec(settings());
   for (int64_t k = 0; k < 5; ++k) rec.add(tick_at(k), 0, nominal());

@@ -170,6 +170,7 @@ void Simulation::record(double energy_J) {
     l.obstacle_torque_Nm = loads.leg_torque_Nm[k];
     l.obstacle_links = loads.links_touched[k];
   }
+  state_.torso_contact = plant_.external_loads().torso_force_N.squaredNorm() > 0.0;
   state_.electrical_power_W = energy_J / config_.control_period_s;
 }
 

@@ -54,6 +54,8 @@ void MetricsRecorder::add(const TickState& s, int obstacles_cleared, const LegRe
     any_contact = any_contact || contact;
     if (last_reaction_[k] == ReactionState::kNominal && reaction[k] == ReactionState::kRetract) ++retractions_;
   }
+  // An obstacle on the torso is contact too (it is not walking free).
+  any_contact = any_contact || s.torso_contact;
   last_reaction_ = reaction;
   last_cleared_ = obstacles_cleared;
   last_x_m_ = s.body_position_m.x();

@@ -71,6 +71,7 @@ struct TickState {
   Vec2d body_position_m = Vec2d::Zero();
   Vec2d body_velocity_mps = Vec2d::Zero();
   std::array<LegTickState, kLegCount> legs{};
+  bool torso_contact = false;            ///< ground truth: an obstacle presses on the torso
   /// Electrical power over the last tick, averaged over its plant steps: per
   /// joint, mechanical tau qd plus copper loss (tau / kt)^2 R, each joint's sum
   /// clamped at 0 (no regeneration credit: a joint that brakes draws nothing
