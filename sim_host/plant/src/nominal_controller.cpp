@@ -8,6 +8,16 @@
 namespace untangle {
 namespace sim {
 
+namespace {
+
+/// The link rotations of an evaluated chain, as the plant's kinematics helper.
+LegKinematics kinematics_of(const Leg& leg, const SagittalState<double>& chain) {
+  return LegKinematics(leg, SinCos<double>{chain.body[0].sin_theta, chain.body[0].cos_theta},
+                       SinCos<double>{chain.body[1].sin_theta, chain.body[1].cos_theta});
+}
+
+}  // namespace
+
 Vec2d joint_law(const std::array<JointCommand, kLegJoints>& cmd, const LegMeasurement& m, const Leg& leg) {
   Vec2d tau;
   for (int j = 0; j < kLegJoints; ++j) {
@@ -114,7 +124,11 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   const LegMeasurement& meas = in.legs[k];
   const BodyEstimate& b = in.body;
   // Remember where the stance began (for logs and strategies).
-  const Vec2d foot_world = b.position_m + leg.foot_position(meas.q);
+  // The chain at the measured q, evaluated once for everything below.
+  SagittalState<double> chain;
+  leg.chain_state(meas.q, chain);
+  const LegKinematics kin = kinematics_of(leg, chain);
+  const Vec2d foot_world = b.position_m + kin.point(1, leg.params().foot_m);
   if (!mem.was_stance) mem.touchdown_m = foot_world;
 
   // Target: the toe where it is now (along the ground), on the ground, with
@@ -139,8 +153,8 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   // with leg_force in statics, G(q) - J^T f (G is the leg's own weight, which
   // the stance legs carry too: f includes it through m_total).
   Leg::Dynamics dyn;
-  leg.dynamics(meas.q, meas.qd, dyn);
-  Vec2d ff = dyn.gravity - leg.foot_jacobian(meas.q).transpose() * leg_force;
+  leg.dynamics_from(chain, meas.qd, dyn);
+  Vec2d ff = dyn.gravity - kin.jacobian(1, leg.params().foot_m).transpose() * leg_force;
   // The stance joints turn at the body speed; their friction would act as a
   // drag on the body (about 1.6 N, 0.05 m/s of speed error through the
   // velocity law). Cancel the identified friction at the planned joint speed
@@ -165,7 +179,9 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const GaitPhase& g = in.gait[k];
   const double dt = in.control_period_s;
   // Swing starts at the planned lift-off, from wherever the toe is.
-  if (mem.was_stance) mem.liftoff_m = b.position_m + leg.foot_position(meas.q);
+  SagittalState<double> chain;
+  leg.chain_state(meas.q, chain);
+  if (mem.was_stance) mem.liftoff_m = b.position_m + kinematics_of(leg, chain).point(1, leg.params().foot_m);
 
   // Foothold (Raibert): under the hip at mid-stance of the coming stance,
   // predicted from the current torso speed; re-planned every tick.
@@ -200,7 +216,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   }
   // Inverse-dynamics feed-forward of the swing: M qdd_des + C qd + G.
   Leg::Dynamics dyn;
-  leg.dynamics(meas.q, meas.qd, dyn);
+  leg.dynamics_from(chain, meas.qd, dyn);
   const Vec2d ff = dyn.mass * qdd_des + dyn.coriolis + dyn.gravity;
   for (int j = 0; j < kLegJoints; ++j) {
     JointCommand& c = out.joints[static_cast<size_t>(j)];

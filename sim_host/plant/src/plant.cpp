@@ -197,13 +197,16 @@ void Plant::leg_terms(int i, LegTerms& t) const {
   // The chain and its rotations at this q were evaluated when q last changed.
   model.dynamics_from(chain_[static_cast<size_t>(i)], s.qd, t.dyn);
   const LegKinematics& kin = kin_[static_cast<size_t>(i)];
-  t.coupling.setZero();
-  t.centripetal.setZero();
-  for (int l = 0; l < 2; ++l) {
-    const double m = p.links[l].mass_kg;
-    t.coupling += m * kin.jacobian(l, p.links[l].com_m);
-    t.centripetal += m * kin.centripetal(l, p.links[l].com_m, s.qd);
-  }
+  // A = sum m J_com and h = sum m Jdot_com qd straight from the chain state,
+  // which already holds each COM's Jacobian and second derivatives.
+  const SagittalState<double>& chain = chain_[static_cast<size_t>(i)];
+  const BodyMotion<double, 0> upper(chain.body[0], s.qd(0), s.qd(1));
+  const BodyMotion<double, 1> lower(chain.body[1], s.qd(0), s.qd(1));
+  const double m_upper = p.links[0].mass_kg;
+  const double m_lower = p.links[1].mass_kg;
+  for (int j = 0; j < 2; ++j)
+    t.coupling.col(j) = m_upper * chain.body[0].dp[j] + m_lower * chain.body[1].dp[j];
+  t.centripetal = m_upper * upper.a_vel + m_lower * lower.a_vel;
   t.mass_inverse = t.dyn.mass.inverse();
   t.foot_jacobian = kin.jacobian(1, p.foot_m);
   t.foot_m = kin.point(1, p.foot_m);

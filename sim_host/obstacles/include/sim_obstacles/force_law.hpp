@@ -44,9 +44,9 @@ constexpr double kRopeSlack_m = 0.05;              ///< assumed
 constexpr double kRopeTautStiffness_Npm = 5000.0;  ///< assumed
 /// Rigid bar: a stiff spring-damper. 2e5 N/m is ten times the ground contact
 /// and deflects 0.1 mm under 20 N ("effectively unyielding"). Stability under
-/// the plant's semi-implicit Euler at its 0.25 ms step needs omega dt < 2 and
+/// the plant's semi-implicit Euler at its 1/3 ms step needs omega dt < 2 and
 /// c dt / m < 2 for the lightest effective mass at a contact point; even at
-/// 0.05 kg (the shin alone, without its knee rotor) omega dt = 0.5 and c dt / m = 1.
+/// 0.05 kg (the shin alone, without its knee rotor) omega dt = 0.67 and c dt / m = 1.3.
 constexpr double kRigidStiffness_Npm = 2.0e5;      ///< assumed (see above)
 /// About 0.4 of critical for 0.3 kg (the shin with the knee rotor reflected to the foot):
 /// it stops the contact ringing; it pushes only (the total force never pulls).

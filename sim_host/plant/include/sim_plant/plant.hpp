@@ -31,15 +31,15 @@
 //   eliminating qdd_i (Schur complement, one 2x2 solve for rdd, then one 2x2
 //   solve per leg).
 //
-// Integrator: semi-implicit (symplectic) Euler at a fixed step (0.25 ms
-//   default, four per 1 ms control tick): velocities from the accelerations at
-//   the start of the step, then positions from the new velocities. It is
+// Integrator: semi-implicit (symplectic) Euler at a fixed step (1/3 ms
+//   default, three per 1 ms control tick): velocities from the accelerations
+//   at the start of the step, then positions from the new velocities. It is
 //   first order but symplectic, so with no dissipation the energy error stays
 //   bounded (it does not drift), which RK4 does not guarantee; with stiff
-//   springs it is stable for omega * dt < 2 (ground: about 0.08; the rigid
-//   bar on the lightest contact mass: 0.5). The step is what limits the
-//   simulator's speed: 0.25 ms walks exactly as 0.1 ms did (speed, height,
-//   slip and power agree to 3 digits) at 2.5 times the speed. One force evaluation per
+//   springs it is stable for omega * dt < 2 (ground: about 0.1; the rigid
+//   bar on the lightest contact mass: 0.67). The step is what limits the
+//   simulator's speed: 1/3 ms walks as 0.1 ms did (speed, height, slip and
+//   power agree to 3 digits) at three times the speed. One force evaluation per
 //   step, so it is four times cheaper than RK4, and the contact/friction state
 //   updates once per step (RK4's sub-stages would see a hybrid switch mid-step).
 //
@@ -116,7 +116,7 @@ struct EndStopParams {
 enum class LegPosture : uint8_t { kKneeBackward = 0, kKneeForward = 1 };
 
 struct PlantConfig {
-  double step_s = 2.5e-4;         ///< fixed integration step
+  double step_s = 1.0e-3 / 3.0;   ///< fixed integration step
   LegPosture posture = LegPosture::kKneeBackward;
   double gravity_mps2 = 9.81;     ///< magnitude, along -z
   bool body_fixed = false;        ///< torso held in place (legs-in-the-air rigs)

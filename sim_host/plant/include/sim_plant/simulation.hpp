@@ -2,7 +2,7 @@
 //
 // Time is an integer control tick (1 ms default); each tick the controller
 // runs once on the state at that tick and its torques are held over the
-// plant's substeps (0.25 ms default: 4 per tick). Nothing is accumulated in
+// plant's substeps (1/3 ms default: 3 per tick). Nothing is accumulated in
 // floating-point seconds, so a run is exactly repeatable.
 #pragma once
 
