@@ -4,6 +4,7 @@
 // limit, the fault is flagged in the tick it happens, and the board recovers
 // once inputs are good again.
 #include <cmath>
+#include <type_traits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -329,13 +330,7 @@ TEST(BadInput, ReactionTargetsAreSaturatedLikeAnyCommand) {
       ++overriding;
       for (int j = 0; j < 2; ++j) {
         const JointTarget<float>& t = out.core.command[i][j];
-        JointCommand<float> c;
-        c.mode = ActuatorMode::kImpedance;
-        c.tau_ff_Nm = t.tau_ff_Nm;
-        c.q_des_rad = t.q_des_rad;
-        c.qd_des_radps = t.qd_des_radps;
-        c.kp_Nmprad = t.kp_Nmprad;
-        c.kd_Nmsprad = t.kd_Nmsprad;
+        const JointCommand<float> c = std::remove_reference_t<decltype(board)>::from_target(t);
         const ActuatorOutput<float> a = actuator_torque(c, out.core.q_rad[i][j], out.core.qd_radps[i][j], board.limits(i, j));
         CHECK_EQUAL(a.tau_Nm, out.tau_command_Nm[i][j]);
       }

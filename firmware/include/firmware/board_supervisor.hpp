@@ -166,10 +166,7 @@ template <typename Model, int NLegs> class BoardSupervisor {
   uint8_t consecutive_stuck_swings(int leg) const { return consecutive_stuck_[leg]; }
 
   const Core& core() const { return core_; }
-  const FaultSet& faults() const { return fault_set_; }
-  const ActuatorLimits<T>& limits(int leg, int joint) const { return limits_[leg][joint]; }
-
- private:
+  /// The impedance command for a reaction target (what tick() hands the actuator law).
   static JointCommand<T> from_target(const JointTarget<T>& t) {
     JointCommand<T> c;
     c.mode = ActuatorMode::kImpedance;
@@ -180,6 +177,11 @@ template <typename Model, int NLegs> class BoardSupervisor {
     c.kd_Nmsprad = t.kd_Nmsprad;
     return c;
   }
+
+  const FaultSet& faults() const { return fault_set_; }
+  const ActuatorLimits<T>& limits(int leg, int joint) const { return limits_[leg][joint]; }
+
+ private:
 
   /// A swing that ended with the leg stuck at any time counts; a free one resets.
   void count_stuck_swings(const CoreOutput& c) {
