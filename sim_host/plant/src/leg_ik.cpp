@@ -34,7 +34,10 @@ IkResult leg_inverse_kinematics(const Leg& leg, const Vec2d& foot_m) {
 }
 
 IkStatus foot_velocity_to_joint(const Leg& leg, const Vec2d& q, const Vec2d& foot_velocity, Vec2d& qd) {
-  const Leg::Jacobian j = leg.foot_jacobian(q);
+  return foot_velocity_to_joint(leg.foot_jacobian(q), foot_velocity, qd);
+}
+
+IkStatus foot_velocity_to_joint(const Mat2d& j, const Vec2d& foot_velocity, Vec2d& qd) {
   const double det = j.determinant();
   // |det J| = l1 l2 |sin(knee)|: 1e-4 m^2 is a Spirit knee within 0.14 deg of straight.
   if (std::fabs(det) < 1e-4) return IkStatus::kSingular;

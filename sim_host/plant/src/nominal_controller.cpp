@@ -207,10 +207,13 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   if (ik.status == IkStatus::kOk) mem.q_des = ik.q;
   Vec2d qd_des = Vec2d::Zero();
   Vec2d qdd_des = Vec2d::Zero();
-  if (foot_velocity_to_joint(leg, mem.q_des, v_rel, qd_des) == IkStatus::kOk) {
+  // The target pose's kinematics, evaluated once for J and Jdot qd.
+  const LegKinematics target(leg, mem.q_des);
+  const Mat2d jacobian = target.jacobian(1, leg.params().foot_m);
+  if (foot_velocity_to_joint(jacobian, v_rel, qd_des) == IkStatus::kOk) {
     // qdd = J^-1 (a - Jdot qd), Jdot qd being the foot's centripetal term.
-    const Vec2d centripetal = centripetal_acceleration(leg, mem.q_des, qd_des, 1, leg.params().foot_m);
-    if (foot_velocity_to_joint(leg, mem.q_des, a_rel - centripetal, qdd_des) != IkStatus::kOk) qdd_des.setZero();
+    const Vec2d centripetal = target.centripetal(1, leg.params().foot_m, qd_des);
+    if (foot_velocity_to_joint(jacobian, a_rel - centripetal, qdd_des) != IkStatus::kOk) qdd_des.setZero();
   } else {
     qd_des.setZero();
   }

@@ -40,6 +40,8 @@ IkResult leg_inverse_kinematics(const Leg& leg, const Vec2d& foot_m);
 /// qd for a foot velocity (relative to the torso): J^{-1} v. kSingular when
 /// |det J| is tiny.
 IkStatus foot_velocity_to_joint(const Leg& leg, const Vec2d& q, const Vec2d& foot_velocity, Vec2d& qd);
+/// The same with the foot Jacobian already at hand.
+IkStatus foot_velocity_to_joint(const Mat2d& foot_jacobian, const Vec2d& foot_velocity, Vec2d& qd);
 
 }  // namespace sim
 }  // namespace untangle
