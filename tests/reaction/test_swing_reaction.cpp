@@ -196,6 +196,57 @@ TEST(ReactionRules, AdvanceIsHorizontalThenDescendReachesFoothold) {
   LONGS_EQUAL(0, out.faults);
 }
 
+// A foot that does not follow (held back, or lagging): the advance still
+// hands over to the descent on time, so the leg is on its way down before
+// the planned touchdown.
+TEST(ReactionRules, AdvanceEndsOnTimeWhenTheFootLags) {
+  Driver drv;  // follow = false: the measured leg stays where it is
+  drv.tick(0, true, false);
+  int descend_at = -1;
+  for (int k = 1; k < drv.swing_ticks; ++k) {
+    const SwingOutput<double> out = drv.tick(k, false, true);
+    if (out.state == ReactionState::kExtendDescend && descend_at < 0) descend_at = k;
+  }
+  CHECK_TRUE(descend_at > 100);
+  CHECK_TRUE(descend_at < drv.swing_ticks - 20);
+}
+
+// While extending, the damping reference is the target's own speed (the
+// change of the IK target per tick), not zero.
+TEST(ReactionRules, ExtendFeedsTheTargetSpeedForward) {
+  Driver drv;
+  drv.follow = true;
+  drv.q = Eigen::Vector2d(0.2, 1.9);
+  drv.tick(0, true, false);
+  double largest = 0.0;
+  bool first = true;  // the segment's first target has no previous one: speed 0
+  for (int k = 1; k < drv.swing_ticks; ++k) {
+    const Eigen::Vector2d before = drv.q;
+    const SwingOutput<double> out = drv.tick(k, false, true);
+    if (out.state != ReactionState::kExtendAdvance) continue;
+    if (first) {
+      DOUBLES_EQUAL(0.0, out.joints[0].qd_des_radps, 0.0);
+      first = false;
+      continue;
+    }
+    // With perfect tracking q follows q_des, so qd_des is the step per tick.
+    const Eigen::Vector2d step_speed = (drv.q - before) * 1000.0;
+    DOUBLES_EQUAL(step_speed(0), out.joints[0].qd_des_radps, 1e-6 + 1e-9 * std::fabs(step_speed(0)));
+    largest = std::fmax(largest, std::fabs(out.joints[0].qd_des_radps));
+  }
+  CHECK_TRUE(largest > 0.1);
+}
+
+// Late hits count as stuck swings for the escalation: three swings running
+// with a hit in their last t_down raise ENTRAPPED.
+TEST(ReactionRules, LateHitsCountTowardEntrapped) {
+  Driver drv;
+  for (int swing = 0; swing < 3; ++swing) drv.swing(200, 270);
+  const SwingOutput<double> out = drv.tick(0, false, true, false);
+  LONGS_EQUAL(3, out.consecutive_stuck_swings);
+  CHECK_TRUE(out.entrapped);
+}
+
 // Stuck again during the advance (after min_switch): back to RETRACT.
 TEST(ReactionRules, StuckAgainDuringAdvanceRetracts) {
   int k = 0;

@@ -161,8 +161,10 @@ template <typename Model, int NLegs> class BoardCore {
     Vector qd;
     Vector tau;
     uint8_t sensor_faults = 0;
+    bool speeds_valid = true;
     for (int j = 0; j < kDof; ++j) {
       const JointReading<T> r = sensors_[i][j].update(in.joints[i][j], in.tick);
+      speeds_valid = speeds_valid && r.speed_valid;
       q(j) = r.q_rad;
       qd(j) = r.qd_radps;
       tau(j) = r.tau_Nm;
@@ -184,8 +186,14 @@ template <typename Model, int NLegs> class BoardCore {
     MomentumObserver<Model>& obs = observers_[i];
     // A sensor fault is a missing sample for the observer: it holds r and
     // re-seeds on the next good one (a period of 0 is refused by design).
-    const T elapsed = sensor_faults == 0 ? period_s_ : T(0);
-    out.observer_faults[i] = obs.step(q, qd, tau, elapsed);
+    // A speed held over a gap is not integrated either (see JointReading).
+    if (sensor_faults == 0 && !speeds_valid) {
+      obs.skip_sample();
+      out.observer_faults[i] = kObserverFaultNone;
+    } else {
+      const T elapsed = sensor_faults == 0 ? period_s_ : T(0);
+      out.observer_faults[i] = obs.step(q, qd, tau, elapsed);
+    }
     const Vector& r = obs.residual();
     bool stuck = false;
     bool free_now = true;

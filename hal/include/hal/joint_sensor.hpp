@@ -52,6 +52,11 @@ template <typename T> struct JointReading {
   T qd_radps;
   T tau_Nm;
   uint8_t faults;   ///< JointSensorFault bits of this tick
+  /// False on the first good sample after start-up or a gap: the speed then
+  /// spans an unknown time and is the last one held, not a measurement. A
+  /// momentum observer must not seed on it (M qd_stale would come back as a
+  /// false residual of K_O M dqd on the next sample).
+  bool speed_valid;
 };
 
 template <typename T> class JointSensor {
@@ -76,6 +81,7 @@ template <typename T> class JointSensor {
   JointReading<T> update(const RawJointSample& raw, uint32_t now_tick) {
     JointReading<T> out = last_;
     out.faults = kJointSensorOk;
+    out.speed_valid = false;
     if (!configured_) {
       out.faults = kJointSensorNotConfigured;
       return out;
@@ -97,6 +103,7 @@ template <typename T> class JointSensor {
       return out;  // hold the last good reading
     }
     const T q = cfg_.zero_offset_rad + static_cast<T>(raw.encoder_counts) * rad_per_count_;
+    out.speed_valid = have_previous_;
     out.qd_radps = have_previous_
                        ? static_cast<T>(raw.encoder_counts - previous_counts_) * rad_per_count_ * inverse_period_
                        : last_.qd_radps;
@@ -126,7 +133,7 @@ template <typename T> class JointSensor {
   bool configured_ = false;
   bool have_previous_ = false;
   int32_t previous_counts_ = 0;
-  JointReading<T> last_{T(0), T(0), T(0), kJointSensorOk};
+  JointReading<T> last_{T(0), T(0), T(0), kJointSensorOk, false};
 };
 
 }  // namespace untangle

@@ -200,6 +200,11 @@ template <typename Model> class MomentumObserver {
     return fault_;
   }
 
+  /// A sample that exists but must not be integrated (a speed that spans a
+  /// sensor gap): the estimate is held and the filter re-seeds on the next
+  /// sample. Not a fault.
+  void skip_sample() { seeded_ = false; }
+
   /// The estimate of tau_ext, N m, per joint.
   const Vector& residual() const { return r_; }
   /// Generalised momentum estimate p_hat (only the Euler form keeps it as

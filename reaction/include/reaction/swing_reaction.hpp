@@ -114,6 +114,7 @@ template <typename T> class SwingReaction {
     hip_back_sign_ = sign_of(d * leg.params().joints[0].axis.y());
     knee_forward_sign_ = -sign_of(d * leg.params().joints[1].axis.y());
     min_switch_ticks_ = ticks_of(p.min_switch_s);
+    inverse_period_ = T(1) / p.period_s;
     t_down_ticks_ = ticks_of(p.t_down_s);
     planar_reach_limits(leg, reach_min_m_, reach_max_m_);
     reset();
@@ -149,7 +150,12 @@ template <typename T> class SwingReaction {
       return finish(out, true);
     }
     const bool late = in.ticks_to_touchdown < t_down_ticks_;
-    if (strategy_ == SwingStrategy::kOurs && late && in.stuck) latched_ = true;
+    if (strategy_ == SwingStrategy::kOurs && in.stuck) {
+      // Any stuck decision makes this a stuck swing (escalation counts it);
+      // within the last t_down it also latches the next swing into RETRACT.
+      stuck_this_swing_ = true;
+      if (late) latched_ = true;
+    }
     step_state(in, late);
     ++ticks_in_state_;
     const bool overrides = state_ != ReactionState::kNominal;
@@ -180,7 +186,6 @@ template <typename T> class SwingReaction {
     stuck_this_swing_ = false;
     const bool retract_first =
         strategy_ == SwingStrategy::kAlwaysRetract || (strategy_ == SwingStrategy::kOurs && latched_);
-    if (strategy_ == SwingStrategy::kOurs && latched_) stuck_this_swing_ = true;
     latched_ = false;
     enter(retract_first ? ReactionState::kRetract : ReactionState::kNominal);
     if (in.ticks_to_touchdown <= 0) {
@@ -209,10 +214,7 @@ template <typename T> class SwingReaction {
     const bool dwelt = ticks_in_state_ >= min_switch_ticks_;
     switch (state_) {
       case ReactionState::kNominal:
-        if (ours && in.stuck && !late) {
-          stuck_this_swing_ = true;
-          enter(ReactionState::kRetract);
-        }
+        if (ours && in.stuck && !late) enter(ReactionState::kRetract);
         break;
       case ReactionState::kRetract:
         if (late) {
@@ -224,9 +226,12 @@ template <typename T> class SwingReaction {
         break;
       case ReactionState::kExtendAdvance:
         if (ours && in.stuck && !late && dwelt) {
-          stuck_this_swing_ = true;
           enter(ReactionState::kRetract);
-        } else if (abs_value(foot(in).x() - foothold(in).x()) <= params_.over_foothold_m) {
+        } else if (abs_value(foot(in).x() - foothold(in).x()) <= params_.over_foothold_m ||
+                   ticks_in_state_ >= segment_ticks_) {
+          // Over the foothold, or the advance's share of the time is used up
+          // (a foot that lags or is held back): descend, so the leg is down by
+          // touchdown whatever happened.
           enter_descend(in);
         }
         break;
@@ -259,6 +264,7 @@ template <typename T> class SwingReaction {
 
   void enter_advance(const SwingInput<T>& in) {
     enter(ReactionState::kExtendAdvance);
+    have_q_des_ = false;  // the tracked path starts here: no speed from an older target
     segment_start_ = foot(in);
     const int32_t left = in.ticks_to_touchdown > 1 ? in.ticks_to_touchdown : 1;
     segment_ticks_ = static_cast<int32_t>(params_.advance_share * static_cast<T>(left)) + 1;
@@ -320,7 +326,11 @@ template <typename T> class SwingReaction {
 
   void track(const Vec2<T>& target, const SwingInput<T>& in, SwingOutput<T>& out) {
     const PlanarIkResult<T> ik = planar_inverse_kinematics(*leg_, target);
+    Vec2<T> qd_des = Vec2<T>::Zero();
     if (ik.status == PlanarIkStatus::kOk) {
+      // The target's own speed as the damping reference, so kd does not
+      // brake the foot along the path it is meant to travel.
+      if (have_q_des_ && ticks_in_state_ > 0) qd_des = (ik.q - last_q_des_) * inverse_period_;
       last_q_des_ = ik.q;
       have_q_des_ = true;
     } else {
@@ -328,7 +338,7 @@ template <typename T> class SwingReaction {
       if (!have_q_des_) last_q_des_ = in.q_rad;
     }
     for (int j = 0; j < 2; ++j)
-      out.joints[j] = {last_q_des_(j), T(0), params_.extend_kp_Nm, params_.extend_kd_Nms, T(0)};
+      out.joints[j] = {last_q_des_(j), qd_des(j), params_.extend_kp_Nm, params_.extend_kd_Nms, T(0)};
   }
 
   void damped_hold(const SwingInput<T>& in, SwingOutput<T>& out) const {
@@ -351,6 +361,7 @@ template <typename T> class SwingReaction {
   T hip_back_sign_ = T(-1);
   T knee_forward_sign_ = T(-1);
   int32_t min_switch_ticks_ = 100;
+  T inverse_period_ = T(1000);
   int32_t t_down_ticks_ = 135;
   T reach_min_m_ = T(0);
   T reach_max_m_ = T(0);
