@@ -26,7 +26,7 @@ def main(sim_host):
         for png in ("fig5_reset.png", "fig7_stiffness.png"):
             with open(os.path.join(out, png), "rb") as f:
                 assert f.read(8) == b"\x89PNG\r\n\x1a\n", f"{png} is not a PNG"
-        assert len(os.listdir(os.path.join(out, "scenarios"))) == 10
+        assert len(os.listdir(os.path.join(out, "scenarios"))) == 15
         bad = subprocess.run([sim_host, "paper", "--bogus"], capture_output=True, text=True)
         assert bad.returncode == 2 and bad.stdout == "", "a bad option must exit 2 with nothing on stdout"
     print("paper smoke: 1 passed, 0 failed")

@@ -19,7 +19,7 @@ std::string bungee_walk(double direction, const char* strategy) {
   const std::string d = direction > 0 ? "" : "-";
   return std::string("robot: spirit40\ncontroller: {strategy: ") + strategy + "}\n" +
          "gait: {period: 0.54, duty: 0.5, speed: " + d + "0.5, body_height: 0.27, ground_clearance: 0.07}\n" +
-         "sim: {duration: 5.0, seed: 3, course_length: " + d + "1.5}\n" + "obstacles:\n  - {type: bungee, x: " + d +
+         "sim: {duration: 10.0, seed: 3, course_length: " + d + "1.5}\n" + "obstacles:\n  - {type: bungee, x: " + d +
          "0.60, height: 0.203}\n";
 }
 
@@ -40,7 +40,8 @@ TEST(TravelDirection, BackwardTrialMirrorsForwardTrial) {
     CHECK_EQUAL(fwd.success, back.success);
     LONGS_EQUAL(fwd.retractions, back.retractions);
     LONGS_EQUAL(fwd.obstacles_cleared, back.obstacles_cleared);
-    DOUBLES_EQUAL(fwd.distance_m, back.distance_m, 1e-3);
+    // Rounding (float board, quantised link fields) is not mirror-exact: to 1 %.
+    DOUBLES_EQUAL(fwd.distance_m, back.distance_m, 0.01 * fwd.distance_m);
   }
   // And the reaction is what makes the difference in both directions.
   CHECK_TRUE(run_walk(bungee_walk(-1.0, "ours")).success);

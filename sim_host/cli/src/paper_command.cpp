@@ -72,6 +72,17 @@ std::vector<Row> table1_rows() {
   return rows;
 }
 
+/// Free walking (no obstacles) with each strategy: the paper's P_f and v_f
+/// are "walking freely"; on the course the first cord is met about 20 ms
+/// after start-up, too short a free walk to average power over.
+std::vector<Row> free_rows() {
+  std::vector<Row> rows;
+  for (const char* s : {"default", "high_step", "knee_forward", "always_retract", "ours"})
+    rows.push_back({std::string("free_") + s,
+                    scenario_text(s, kGait, "sim: {duration: 8.0, seed: 1, course_length: 3.0}\n", "  []\n"), 3});
+  return rows;
+}
+
 std::vector<Row> table2_rows() {
   return {
       {"table2_soft", scenario_text("ours", kGait, kCourse, "  - {type: soft_bungee, x: 0.60, height: 0.203}\n"), 3},
@@ -146,20 +157,22 @@ std::string fmt(const std::optional<double>& v, const char* format) {
 
 std::string ratio(int a, int b) { return std::to_string(a) + "/" + std::to_string(b); }
 
-std::string table1_text(const std::vector<RowResult>& rows) {
+std::string table1_text(const std::vector<RowResult>& rows, const std::vector<RowResult>& free) {
   std::string t =
       "Table I: the 4-bungee course (ours, simulated | paper, hardware). Bungee positions and heights assumed\n"
-      "(DESIGN.md s.3); stiffness 250 N/m below 8 cm, 70 N/m beyond (paper).\n";
+      "(DESIGN.md s.3); stiffness 250 N/m below 8 cm, 70 N/m beyond (paper). P_f, v_f: the same strategy\n"
+      "walking freely (no obstacles, 3 trials); P_o, v_o: on the course, while in contact.\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-15s %-11s %-13s %-13s %-13s %-13s %-13s\n", "strategy", "success", "cleared",
                 "P_f W", "P_o W", "v_f m/s", "v_o m/s");
   t += line;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Aggregate& a = rows[i].total;
+    const Aggregate& f = free[i].total;
     const PaperRow& p = kPaperTable1[i];
     std::snprintf(line, sizeof line, "%-15s %-4s| %-5s %-6s| %-5s %-6s| %-5s %-6s| %-5s %-6s| %-5s %-6s| %-5s\n", p.label,
                   ratio(a.successes, a.trials).c_str(), p.success, ratio(a.cleared, a.total).c_str(), p.cleared,
-                  fmt(a.P_f_W, "%.0f").c_str(), p.P_f, fmt(a.P_o_W, "%.0f").c_str(), p.P_o, fmt(a.v_f_mps, "%.2f").c_str(),
+                  fmt(f.P_f_W, "%.0f").c_str(), p.P_f, fmt(a.P_o_W, "%.0f").c_str(), p.P_o, fmt(f.v_f_mps, "%.2f").c_str(),
                   p.v_f, fmt(a.v_o_mps, "%.2f").c_str(), p.v_o);
     t += line;
   }
@@ -237,14 +250,17 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
   // Check every scenario before anything is written.
   const std::vector<Row> t1 = table1_rows();
   const std::vector<Row> t2 = table2_rows();
+  const std::vector<Row> tf = free_rows();
+  for (const Row& r : tf) scenario_of(r);
   for (const Row& r : t1) scenario_of(r);
   for (const Row& r : t2) scenario_of(r);
   sim_runner::make_directories(dir + "/scenarios");
   sim_runner::make_directories(dir + "/logs");
-  for (const std::vector<Row>* rows : {&t1, &t2})
+  for (const std::vector<Row>* rows : {&t1, &t2, &tf})
     for (const Row& r : *rows) sim_runner::write_file_atomically(dir + "/scenarios/" + r.name + ".yaml", r.text);
 
-  std::vector<RowResult> r1, r2;
+  std::vector<RowResult> r1, r2, rf;
+  for (const Row& r : tf) rf.push_back(run_row(r, dir + "/logs", false));
   for (const Row& r : t1) r1.push_back(run_row(r, dir + "/logs", true));
   for (const Row& r : t2) r2.push_back(run_row(r, dir + "/logs", true));
 
@@ -290,21 +306,21 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
                           ratio(r1[4].total.cleared, r1[4].total.total) + ", mean distance " +
                           fmt(r1[4].total.distance_m, "%.2f") + " m (Table I)"});
   }
-  const double pf_default = value_or(r1[0].total.P_f_W, -1.0);
+  const double pf_default = value_or(rf[0].total.P_f_W, -1.0);
   {
-    const double pf_ours = value_or(r1[4].total.P_f_W, -1.0);
+    const double pf_ours = value_or(rf[4].total.P_f_W, -1.0);
     const bool holds = pf_default > 0.0 && pf_ours > 0.0 && std::fabs(pf_ours - pf_default) <= 0.05 * pf_default;
     claims.push_back({"ours' free-walking power within 5 % of default's", holds,
-                      "P_f ours " + fmt(r1[4].total.P_f_W, "%.1f") + " W, default " + fmt(r1[0].total.P_f_W, "%.1f") +
-                          " W (Table I)"});
+                      "P_f ours " + fmt(rf[4].total.P_f_W, "%.1f") + " W, default " + fmt(rf[0].total.P_f_W, "%.1f") +
+                          " W (free walks, Table I)"});
   }
   {
-    const double pf_always = value_or(r1[3].total.P_f_W, -1.0);
+    const double pf_always = value_or(rf[3].total.P_f_W, -1.0);
     const bool holds = pf_default > 0.0 && pf_always >= 1.5 * pf_default;
     claims.push_back({"always_retract's free-walking power at least 1.5 x default's", holds,
-                      "P_f always_retract " + fmt(r1[3].total.P_f_W, "%.1f") + " W = " +
+                      "P_f always_retract " + fmt(rf[3].total.P_f_W, "%.1f") + " W = " +
                           fmt(pf_default > 0.0 ? std::optional<double>(pf_always / pf_default) : std::nullopt, "%.2f") +
-                          " x default (Table I)"});
+                          " x default (free walks, Table I)"});
   }
   {
     bool holds = true;
@@ -322,7 +338,8 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
     const auto lat = [](const RowResult& r) { return r.total.latency_s; };
     const double soft = value_or(lat(r2[0]), 1e9), rope = value_or(lat(r2[1]), 1e9), rigid = value_or(lat(r2[2]), 1e9);
     const bool wire_never = wire.total.true_detections + wire.total.false_detections == 0;
-    const bool holds = lat(r2[2]).has_value() && rigid < soft && rigid < rope && wire_never;
+    const bool all_triggered = lat(r2[0]).has_value() && lat(r2[1]).has_value() && lat(r2[2]).has_value();
+    const bool holds = all_triggered && rigid < soft && rigid < rope && wire_never;
     claims.push_back({"trigger latency after first contact: rigid shortest, soft and rope later, wire never", holds,
                       "latency rigid " + fmt(lat(r2[2]), "%.3f") + " s, soft " + fmt(lat(r2[0]), "%.3f") + " s, rope " +
                           fmt(lat(r2[1]), "%.3f") + " s; wire detections " +
@@ -338,7 +355,7 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
   }
 
   // Report.
-  std::string report = table1_text(r1) + "\n" + table2_text(r2) + "\n" + claims_text(claims);
+  std::string report = table1_text(r1, rf) + "\n" + table2_text(r2) + "\n" + claims_text(claims);
   report += "\nFigures: " + dir + "/fig5_reset.png" + (fig5 == 0 ? "" : " (failed)") + ", " + dir + "/fig7_stiffness.png" +
             (fig7 == 0 ? "" : " (failed)") + "; scenarios in " + dir + "/scenarios, CSV logs in " + logs + "\n";
   report += "Escalation (level 3: on ENTRAPPED, clearance 0.12 m and 0.6 x speed, assumed) on the net: " +
@@ -367,6 +384,7 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
     w.end_object();
   };
   write_rows("table1", r1);
+  write_rows("free_walks", rf);
   write_rows("table2", r2);
   w.key("claims").begin_array();
   for (const Claim& c : claims) {

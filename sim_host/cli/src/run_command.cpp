@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <cstdlib>
 #include <ostream>
@@ -101,6 +102,19 @@ std::string table_row(const std::string& label, const std::string& seed, const s
                 cell(vf, "%.3f").c_str(), cell(vo, "%.3f").c_str(), retractions, false_det, missed,
                 cell(latency, "%.3f").c_str());
   return buf;
+}
+
+/// Trial files a previous run left in `dir` would sit beside this run's
+/// summary as if they belonged to it: remove them first.
+void remove_old_trial_files(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool trial_file = name.rfind("trial_", 0) == 0 &&
+                            (e.path().extension() == ".csv" || e.path().extension() == ".replay");
+    if (trial_file) fs::remove(e.path(), ec);
+  }
 }
 
 std::string trial_csv_path(const std::string& dir, int trial) { return dir + "/trial_" + std::to_string(trial) + ".csv"; }
@@ -263,6 +277,7 @@ int run_run(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   // Everything is checked: only now does the output directory appear.
   sim_runner::make_directories(dir);
+  remove_old_trial_files(dir);
   std::vector<TrialMetrics> results;
   for (int k = 0; k < r.trials; ++k) {
     const uint64_t seed = sim_runner::trial_seed(base_seed, k);

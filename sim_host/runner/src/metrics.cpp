@@ -52,7 +52,8 @@ void MetricsRecorder::add(const TickState& s, int obstacles_cleared, const LegRe
     const bool contact = l.obstacle_links != 0;
     legs_[k].push_back({contact, l.stuck, contact && !l.stance && (knee_opposes || hip_opposes)});
     any_contact = any_contact || contact;
-    if (last_reaction_[k] == ReactionState::kNominal && reaction[k] == ReactionState::kRetract) ++retractions_;
+    // Every entry into RETRACT, from NOMINAL or from EXTEND-ADVANCE (stuck again).
+    if (last_reaction_[k] != ReactionState::kRetract && reaction[k] == ReactionState::kRetract) ++retractions_;
   }
   // An obstacle on the torso is contact too (it is not walking free).
   any_contact = any_contact || s.torso_contact;

@@ -94,10 +94,15 @@ struct Range {
 constexpr double kHuge = 1e9;
 // The rule texts are part of the messages: "a length must be > 0" etc.
 constexpr Range kPositiveLength{0.0, kHuge, true, "m", "is negative or zero: a length must be > 0 m"};
+// A net finer than 2 cm is a sheet, not strands: its strand count would grow
+// without bound (1e-7 m took gigabytes).
+constexpr Range kNetMesh{0.02, 1.0, false, "m", "is out of range: a net's mesh must be in [0.02, 1] m"};
 constexpr Range kNonNegativeLength{0.0, kHuge, false, "m", "is negative: a length must be >= 0 m"};
 constexpr Range kPositiveStiffness{0.0, kHuge, true, "N/m", "is negative or zero: a stiffness must be > 0 N/m"};
 constexpr Range kPositiveForce{0.0, kHuge, true, "N", "is negative or zero: a force must be > 0 N"};
-constexpr Range kPositiveDensity{0.0, 1e4, true, "1/m", "is out of range: strands per metre must be in (0, 1e4]"};
+constexpr Range kPositiveDensity{0.0, 200.0, true, "1/m", "is out of range: strands per metre must be in (0, 200]"};
+// Nets and tangles are built strand by strand: bound their extent too.
+constexpr Range kObstacleExtent{0.0, 20.0, true, "m", "is out of range: an obstacle's length must be in (0, 20] m"};
 constexpr Range kAnyPosition{-1e3, 1e3, false, "m", "is out of range: must be within +-1000 m"};
 
 class Reader {
@@ -233,7 +238,8 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
               {"reset_window", in(c.reset_window_s, {0.0, 10.0, false, "s", "is out of range: must be in [0, 10] s"})},
               {"entrapped_after",
                [&](const YAML::Node& v, const std::string& p) {
-                 c.entrapped_after = static_cast<int>(r.unsigned_integer(v, p, 1, 1000));
+                 // The board counts stuck swings in 8 bits (saturating at 255).
+                 c.entrapped_after = static_cast<int>(r.unsigned_integer(v, p, 1, 255));
                }},
               {"free_on_knee_only", [&](const YAML::Node& v, const std::string& p) { c.free_on_knee_only = r.flag(v, p); }},
               {"level3", [&](const YAML::Node& v, const std::string& p) { c.level3 = r.flag(v, p); }},
@@ -335,10 +341,10 @@ void read_obstacle(Reader& r, Scenario& s, const YAML::Node& n, const std::strin
       {"type", [](const YAML::Node&, const std::string&) {}},
       {"x", [&](const YAML::Node& v, const std::string& p) { spec.x_m = r.number_in(v, p, kAnyPosition); }},
       {"height", opt(spec.height_m, kPositiveLength)},
-      {"length", opt(spec.length_m, kPositiveLength)},
+      {"length", opt(spec.length_m, kObstacleExtent)},
       {"depth", opt(spec.depth_m, kPositiveLength)},
       {"density", opt(spec.density_per_m, kPositiveDensity)},
-      {"mesh", opt(spec.mesh_m, kPositiveLength)},
+      {"mesh", opt(spec.mesh_m, kNetMesh)},
       {"slack", opt(spec.slack_m, kNonNegativeLength)},
       {"break_force", opt(spec.break_force_N, kPositiveForce)},
       {"stiffness", opt(spec.stiffness_Npm, kPositiveStiffness)}};

@@ -75,6 +75,8 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
   const double d = settings.travel_sign;
   const int64_t max_ticks = static_cast<int64_t>(std::llround(s.sim.duration_s / sim.control_period_s()));
   const int64_t stall_ticks = static_cast<int64_t>(std::llround(kStallWindow_s / sim.control_period_s()));
+  const double stall_progress_m =
+      std::min(kStallProgress_m, kStallProgressShareOfCommand * std::fabs(s.gait.speed_mps) * kStallWindow_s);
   LegReaction reaction{};
   reaction.fill(ReactionState::kNominal);
 
@@ -105,7 +107,7 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
       outcome = "success";
       break;
     }
-    if (progress_m > best_progress_m + kStallProgress_m) {
+    if (progress_m > best_progress_m + stall_progress_m) {
       best_progress_m = progress_m;
       best_tick = sim.tick();
     }

@@ -19,6 +19,9 @@ namespace sim_runner {
 /// 5 cm so that sway in place is not progress).
 constexpr double kStallWindow_s = 2.0;
 constexpr double kStallProgress_m = 0.05;
+/// ... or a quarter of what the commanded speed covers in the window, for a
+/// slow gait (0.01 m/s covers only 2 cm in 2 s).
+constexpr double kStallProgressShareOfCommand = 0.25;
 
 /// Receives every tick of a trial (the initial state first), e.g. the CSV log.
 class TickSink {
