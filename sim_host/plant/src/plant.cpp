@@ -106,6 +106,10 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
   total_mass_kg_ = body_mass_kg_;
   for (int i = 0; i < kLegCount; ++i) total_mass_kg_ += leg_mass_kg(i);
   for (int i = 0; i < kLegCount; ++i) refresh_kinematics(i);
+  // Eigen's fixed-size members are not zeroed by {}: the first board sample
+  // (before any step) reads the applied torque.
+  for (Vec2d& v : applied_) v.setZero();
+  for (Vec2d& v : ground_tau_) v.setZero();
 }
 
 double Plant::leg_mass_kg(int i) const {

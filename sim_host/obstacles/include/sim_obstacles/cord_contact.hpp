@@ -56,7 +56,7 @@ struct LegSurfaces {
 struct CordLegMemory {
   std::array<bool, kLegFeatureCount> engaged{};
   std::array<double, 2> side{};            ///< segments: +1 / -1 side of the centreline normal, 0 not yet seen
-  std::array<Vec2d, 2> sphere_direction{};  ///< knee, toe: unit vector from the centre to the contact point
+  std::array<Vec2d, 2> sphere_direction{Vec2d::Zero(), Vec2d::Zero()};  ///< knee, toe: unit vector from the centre to the contact point
   Vec2d contact_point = Vec2d::Zero();       ///< where the cord was last held (valid while any is engaged)
   double deflection_m = 0.0;               ///< |p - c| last step (0 when free)
   bool any_engaged() const { return engaged[0] || engaged[1] || engaged[2] || engaged[3]; }

@@ -172,6 +172,8 @@ class Plant;
 /// the set keeps what the plant needs (J^T F per leg, the sum on the robot)
 /// and what ground truth needs (the torque on each leg).
 struct ExternalLoadSet {
+  // Eigen's fixed-size types are not zeroed by {}: start from clear().
+  ExternalLoadSet() { clear(); }
   std::array<Vec2d, kLegCount> leg_torque_Nm{};  ///< sum of J^T F over the forces on each leg
   std::array<Vec2d, kLegCount> leg_force_N{};    ///< sum of the forces on each leg (world x, z)
   Vec2d torso_force_N = Vec2d::Zero();           ///< forces on the torso itself
