@@ -324,13 +324,25 @@ template <typename T> class SwingReaction {
     }
   }
 
-  void track(const Vec2<T>& target, const SwingInput<T>& in, SwingOutput<T>& out) {
+  // Out of line: called from both extend states, and inlining it twice costs
+  // the board image about 1 KB of its 32 KB text budget.
+  __attribute__((noinline)) void track(const Vec2<T>& target, const SwingInput<T>& in, SwingOutput<T>& out) {
     const PlanarIkResult<T> ik = planar_inverse_kinematics(*leg_, target);
     Vec2<T> qd_des = Vec2<T>::Zero();
     if (ik.status == PlanarIkStatus::kOk) {
       // The target's own speed as the damping reference, so kd does not
-      // brake the foot along the path it is meant to travel.
-      if (have_q_des_ && ticks_in_state_ > 0) qd_des = (ik.q - last_q_des_) * inverse_period_;
+      // brake the foot along the path it is meant to travel. A jump of the
+      // solution (a branch or a wrap of the angle) is not a speed: then 0;
+      // and never faster than the joint can turn.
+      if (have_q_des_ && ticks_in_state_ > 0) {
+        const Vec2<T> step = ik.q - last_q_des_;
+        if (abs_value(step(0)) < kMaxTargetStepRad && abs_value(step(1)) < kMaxTargetStepRad) {
+          for (int j = 0; j < 2; ++j) {
+            const T limit = leg_->params().joints[j].qd_max_radps;
+            qd_des(j) = clamp_value(step(j) * inverse_period_, -limit, limit);
+          }
+        }
+      }
       last_q_des_ = ik.q;
       have_q_des_ = true;
     } else {
@@ -360,6 +372,8 @@ template <typename T> class SwingReaction {
   SwingStrategy strategy_ = SwingStrategy::kDefault;
   T hip_back_sign_ = T(-1);
   T knee_forward_sign_ = T(-1);
+  /// Larger changes of the IK target in one tick are jumps, not motion.
+  static constexpr T kMaxTargetStepRad = T(0.2);
   int32_t min_switch_ticks_ = 100;
   T inverse_period_ = T(1000);
   int32_t t_down_ticks_ = 135;
