@@ -233,6 +233,8 @@ TEST(ReactionRules, ExtendFeedsTheTargetSpeedForward) {
     const Eigen::Vector2d step_speed = (drv.q - before) * 1000.0;
     DOUBLES_EQUAL(step_speed(0), out.joints[0].qd_des_radps, 1e-6 + 1e-9 * std::fabs(step_speed(0)));
     largest = std::fmax(largest, std::fabs(out.joints[0].qd_des_radps));
+    for (int j = 0; j < 2; ++j)
+      CHECK_TRUE(std::fabs(out.joints[j].qd_des_radps) <= drv.leg.params().joints[j].qd_max_radps);
   }
   CHECK_TRUE(largest > 0.1);
 }
