@@ -176,27 +176,10 @@ template <typename T> void BM_SinCos(benchmark::State& state) {
 }
 
 // ------------------------------------------------------------ KDL
-kdl_ref::ChainSpec chain_spec(const untangle::LegParams<double, 3>& p) {
+template <int N> kdl_ref::ChainSpec chain_spec(const untangle::LegParams<double, N>& p) {
   kdl_ref::ChainSpec s;
-  s.dof = 3;
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      s.origin[i][k] = p.joints[i].origin_m(k);
-      s.axis[i][k] = p.joints[i].axis(k);
-      s.com[i][k] = p.links[i].com_m(k);
-      s.inertia[i][k] = p.links[i].inertia_diag_kgm2(k);
-      s.gravity[k] = p.gravity_mps2(k);
-    }
-    s.rotor_inertia[i] = p.joints[i].rotor_inertia_kgm2;
-    s.mass[i] = p.links[i].mass_kg;
-  }
-  return s;
-}
-
-kdl_ref::ChainSpec chain_spec(const untangle::LegParams<double, 2>& p) {
-  kdl_ref::ChainSpec s;
-  s.dof = 2;
-  for (int i = 0; i < 2; ++i) {
+  s.dof = N;
+  for (int i = 0; i < N; ++i) {
     for (int k = 0; k < 3; ++k) {
       s.origin[i][k] = p.joints[i].origin_m(k);
       s.axis[i][k] = p.joints[i].axis(k);

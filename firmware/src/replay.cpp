@@ -487,6 +487,22 @@ template <typename Model> constexpr ModelKind kind_of() {
   return Model::kDof == 2 ? ModelKind::kPlanar : ModelKind::kSpirit3;
 }
 
+/// The observer settings between the board's N-joint configuration and the
+/// header's kMaxDof one; gains beyond the smaller count are 0.
+template <int From, int To>
+void copy_observer_config(const ObserverConfig<float, From>& from, ObserverConfig<float, To>& to) {
+  to.period_s = from.period_s;
+  for (int j = 0; j < To; ++j) to.gain_per_s[j] = j < From ? from.gain_per_s[j] : 0.0f;
+  to.discretisation = from.discretisation;
+  to.reset_mode = from.reset_mode;
+  to.reset_window_s = from.reset_window_s;
+  to.friction_compensation = from.friction_compensation;
+  to.torque_sampling = from.torque_sampling;
+  to.position_margin_rad = from.position_margin_rad;
+  to.velocity_bound_factor = from.velocity_bound_factor;
+  to.torque_bound_factor = from.torque_bound_factor;
+}
+
 template <typename Model, int NLegs>
 ReplayHeader make_header(const BoardConfig<Model, NLegs>& cfg, uint32_t tick_rate_hz) {
   constexpr int kDof = Model::kDof;
@@ -512,16 +528,7 @@ ReplayHeader make_header(const BoardConfig<Model, NLegs>& cfg, uint32_t tick_rat
   h.tick_count = 0;
   h.travel = cfg.travel;
   h.link_timeout_ticks = cfg.link_timeout_ticks;
-  h.observer.period_s = cfg.observer.period_s;
-  for (int j = 0; j < kMaxDof; ++j) h.observer.gain_per_s[j] = j < kDof ? cfg.observer.gain_per_s[j] : 0.0f;
-  h.observer.discretisation = cfg.observer.discretisation;
-  h.observer.reset_mode = cfg.observer.reset_mode;
-  h.observer.reset_window_s = cfg.observer.reset_window_s;
-  h.observer.friction_compensation = cfg.observer.friction_compensation;
-  h.observer.torque_sampling = cfg.observer.torque_sampling;
-  h.observer.position_margin_rad = cfg.observer.position_margin_rad;
-  h.observer.velocity_bound_factor = cfg.observer.velocity_bound_factor;
-  h.observer.torque_bound_factor = cfg.observer.torque_bound_factor;
+  copy_observer_config(cfg.observer, h.observer);
   h.detector = cfg.detector;
   h.reaction = cfg.reaction;
   h.strategy = cfg.strategy;
@@ -557,16 +564,7 @@ ReplayStatus make_board_config(const ReplayHeader& h, BoardConfig<Model, NLegs>&
       return ReplayStatus::kBadField;
     }
   }
-  cfg.observer.period_s = h.observer.period_s;
-  for (int j = 0; j < kDof; ++j) cfg.observer.gain_per_s[j] = h.observer.gain_per_s[j];
-  cfg.observer.discretisation = h.observer.discretisation;
-  cfg.observer.reset_mode = h.observer.reset_mode;
-  cfg.observer.reset_window_s = h.observer.reset_window_s;
-  cfg.observer.friction_compensation = h.observer.friction_compensation;
-  cfg.observer.torque_sampling = h.observer.torque_sampling;
-  cfg.observer.position_margin_rad = h.observer.position_margin_rad;
-  cfg.observer.velocity_bound_factor = h.observer.velocity_bound_factor;
-  cfg.observer.torque_bound_factor = h.observer.torque_bound_factor;
+  copy_observer_config(h.observer, cfg.observer);
   cfg.detector = h.detector;
   cfg.reaction = h.reaction;
   cfg.strategy = h.strategy;
