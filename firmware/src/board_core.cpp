@@ -8,6 +8,18 @@
 
 namespace untangle {
 
+const char* to_string(BoardConfigStatus s) {
+  switch (s) {
+    case BoardConfigStatus::kOk: return "ok";
+    case BoardConfigStatus::kBadLegParams: return "leg parameters refused";
+    case BoardConfigStatus::kBadObserverConfig: return "observer configuration refused";
+    case BoardConfigStatus::kBadDetectorConfig: return "detector configuration refused";
+    case BoardConfigStatus::kBadSensorConfig: return "joint sensor configuration refused";
+    case BoardConfigStatus::kBadReactionConfig: return "reaction parameters refused";
+  }
+  return "unknown status";
+}
+
 template class BoardCore<PlanarLeg<float>, 4>;
 template class BoardCore<Spirit3Leg<float>, 4>;
 

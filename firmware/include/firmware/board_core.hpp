@@ -65,6 +65,8 @@ enum class BoardConfigStatus : uint8_t {
   kBadReactionConfig,
 };
 
+const char* to_string(BoardConfigStatus s);
+
 template <typename Model, int NLegs> struct BoardConfig {
   using T = typename Model::Scalar;
   static constexpr int kDof = Model::kDof;
@@ -115,6 +117,7 @@ template <typename Model, int NLegs> class BoardCore {
     }
     receiver_ = link::LinkReceiver<link::PlannerCommand>(cfg.link_timeout_ticks);
     period_s_ = cfg.observer.period_s;
+    ticks_per_ms_ = T(0.001) / period_s_;
     configured_ = true;
     return BoardConfigStatus::kOk;
   }
@@ -179,8 +182,7 @@ template <typename Model, int NLegs> class BoardCore {
       detectors_[i].start_swing();
       ticks_since_liftoff_[i] = 0;
       // Planned swing length in ticks, from the planner's milliseconds.
-      const T ms = static_cast<T>(cmd.legs[i].swing_duration_ms);
-      swing_ticks_[i] = static_cast<int32_t>(ms * T(0.001) / period_s_ + T(0.5));
+      swing_ticks_[i] = rounded_count(ticks_per_ms_, cmd.legs[i].swing_duration_ms);
     }
     was_swing_[i] = swing;
     MomentumObserver<Model>& obs = observers_[i];
@@ -254,6 +256,7 @@ template <typename Model, int NLegs> class BoardCore {
   link::LinkReceiver<link::PlannerCommand> receiver_;
   bool was_swing_[NLegs] = {};
   T period_s_ = T(0.001);
+  T ticks_per_ms_ = T(1);
   bool configured_ = false;
 };
 

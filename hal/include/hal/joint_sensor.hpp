@@ -64,14 +64,16 @@ template <typename T> class JointSensor {
   /// False (and nothing changed) when the configuration is out of range.
   bool configure(const JointSensorConfig<T>& cfg) {
     if (cfg.counts_per_rev < 16 || !in_range(cfg.period_s, T(1e-5), T(0.1)) ||
-        !in_range(cfg.current_lsb_A, T(1e-7), T(10)) || !in_range(cfg.torque_constant_NmpA, T(1e-4), T(100)) ||
+        !in_range(cfg.current_lsb_A, T(1e-7), T(10)) || !(cfg.current_lsb_A > T(0)) || !in_range(cfg.torque_constant_NmpA, T(1e-4), T(100)) ||
         !in_range(cfg.max_speed_radps, T(1), T(1000)) || !in_range(cfg.zero_offset_rad, T(-8), T(8)) ||
         cfg.current_rail_counts < 16)
       return false;
     cfg_ = cfg;
-    rad_per_count_ = T(6.283185307179586) / static_cast<T>(cfg.counts_per_rev);
+    rad_per_count_ = divided_by_count(T(6.283185307179586), cfg.counts_per_rev);
     inverse_period_ = T(1) / cfg.period_s;
-    max_step_counts_ = static_cast<int32_t>(cfg.max_speed_radps * cfg.period_s / rad_per_count_) + 1;
+    // Turns per period at the speed limit, times counts per turn (not divided
+    // by the per-count angle, which is coarse in fixed point).
+    max_step_counts_ = truncated_count(cfg.max_speed_radps * cfg.period_s / T(6.283185307179586), cfg.counts_per_rev) + 1;
     configured_ = true;
     have_previous_ = false;
     return true;
@@ -102,13 +104,14 @@ template <typename T> class JointSensor {
       have_previous_ = false;
       return out;  // hold the last good reading
     }
-    const T q = cfg_.zero_offset_rad + static_cast<T>(raw.encoder_counts) * rad_per_count_;
+    const T q = cfg_.zero_offset_rad + angle_of_counts(raw.encoder_counts, cfg_.counts_per_rev, rad_per_count_);
     out.speed_valid = have_previous_;
     out.qd_radps = have_previous_
-                       ? static_cast<T>(raw.encoder_counts - previous_counts_) * rad_per_count_ * inverse_period_
+                       ? angle_of_counts(raw.encoder_counts - previous_counts_, cfg_.counts_per_rev, rad_per_count_) *
+                             inverse_period_
                        : last_.qd_radps;
     out.q_rad = q;
-    out.tau_Nm = cfg_.torque_constant_NmpA * cfg_.current_lsb_A * static_cast<T>(raw.current_counts);
+    out.tau_Nm = torque_of_counts(raw.current_counts);
     previous_counts_ = raw.encoder_counts;
     have_previous_ = true;
     last_ = out;
@@ -126,6 +129,16 @@ template <typename T> class JointSensor {
   }
 
  private:
+  T torque_of_counts(int32_t counts) const {
+    if constexpr (is_fixed_point<T>::value) {
+      // Amperes first, then N m: the product torque_constant * lsb (0.0055
+      // N m per count) would keep only 12 significant bits in Q20.
+      return cfg_.torque_constant_NmpA * scaled_count(cfg_.current_lsb_A, counts);
+    } else {
+      return scaled_count(cfg_.torque_constant_NmpA * cfg_.current_lsb_A, counts);
+    }
+  }
+
   JointSensorConfig<T> cfg_{};
   T rad_per_count_ = T(0);
   T inverse_period_ = T(1000);

@@ -10,8 +10,14 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 namespace untangle {
+
+/// True for the fixed-point scalar (leg_model/fixed_point.hpp), false for
+/// float and double. For the few places where a fixed-point type needs
+/// another order of operations to keep its precision.
+template <typename T> struct is_fixed_point : std::false_type {};
 
 // ----------------------------------------------------------------- basics
 template <typename T> constexpr T abs_value(T x) { return x < T(0) ? -x : x; }
@@ -141,15 +147,26 @@ inline double sqrt_value(double x) { return x > 0.0 ? __builtin_sqrt(x) : 0.0; }
 
 namespace detail {
 
+/// Coefficients (-1)^n / (2n+1) of atan's series, rounded once to T at
+/// compile time (a loop that converted them at run time would be double
+/// arithmetic on a board without a double FPU).
+template <typename T, int Terms> struct AtanTable {
+  T c[Terms];
+  constexpr AtanTable() : c() {
+    for (int n = 0; n < Terms; ++n) c[n] = static_cast<T>(((n % 2) ? -1.0 : 1.0) / static_cast<double>(2 * n + 1));
+  }
+};
+template <typename T> struct AtanTerms {
+  static constexpr int kTerms = sizeof(T) >= 8 ? 12 : 6;  // 0.2^(2n+1)/(2n+1) below the type's epsilon
+  static constexpr AtanTable<T, kTerms> table{};
+};
+
 /// atan(t) for |t| <= tan(pi/16) ~ 0.199 by its Taylor series.
 template <typename T> T atan_small(T t) {
   const T t2 = t * t;
-  constexpr int kTerms = sizeof(T) >= 8 ? 12 : 6;  // 0.2^(2n+1)/(2n+1) below the type's epsilon
+  constexpr int kTerms = AtanTerms<T>::kTerms;
   T acc = T(0);
-  for (int n = kTerms - 1; n >= 1; --n) {
-    const T c = static_cast<T>(((n % 2) ? -1.0 : 1.0) / static_cast<double>(2 * n + 1));
-    acc = (acc + c) * t2;
-  }
+  for (int n = kTerms - 1; n >= 1; --n) acc = (acc + AtanTerms<T>::table.c[n]) * t2;
   return t + t * acc;
 }
 
@@ -172,6 +189,21 @@ template <typename T> T atan2_value(T y, T x) {
 }
 
 // ----------------------------------------------------------------- exp
+namespace detail {
+
+/// 1 / n for n = 1..12, rounded once to T at compile time.
+template <typename T> struct ExpTable {
+  T inverse[13];
+  constexpr ExpTable() : inverse() {
+    for (int n = 1; n <= 12; ++n) inverse[n] = static_cast<T>(1.0 / static_cast<double>(n));
+  }
+};
+template <typename T> struct ExpTerms {
+  static constexpr ExpTable<T> table{};
+};
+
+}  // namespace detail
+
 /// e^{-a} for 0 <= a <= 1 (clamped to that range). Used at configuration time
 /// for the observer's exact discretisation, e^{-K_O T}, where K_O T < 1 is
 /// enforced. Taylor series of e^{-a/16}, then squared four times.
@@ -180,11 +212,36 @@ T exp_neg_unit(T a) {
   a = clamp_value(a, T(0), T(1));
   const T x = a * T(0.0625);
   T acc = T(1);
-  for (int n = 12; n >= 1; --n) {
-    acc = T(1) - x * acc * static_cast<T>(1.0 / static_cast<double>(n));
-  }
+  for (int n = 12; n >= 1; --n) acc = T(1) - x * acc * detail::ExpTerms<T>::table.inverse[n];
   for (int i = 0; i < 4; ++i) acc = acc * acc;
   return acc;
+}
+
+// ----------------------------------------------------------------- counts
+// Integer counts (encoder and ADC counts, ticks) meet scalars here. A float
+// forms the count as a float; the fixed-point type overloads each of these
+// (fixed_point.hpp) because a count as large as 60000 does not fit its range
+// and a small per-count scale would lose its relative precision.
+
+/// A joint angle from an encoder count: counts times the per-count scale.
+template <typename T> T angle_of_counts(int32_t counts, int32_t /*counts_per_rev*/, T rad_per_count) {
+  return static_cast<T>(counts) * rad_per_count;
+}
+/// per_count * count, e.g. amperes from ADC counts.
+template <typename T> T scaled_count(T per_count, int32_t count) { return per_count * static_cast<T>(count); }
+/// per_count * count truncated toward zero to an integer (a share of a tick count).
+template <typename T> int32_t truncated_count(T per_count, int32_t count) {
+  return static_cast<int32_t>(per_count * static_cast<T>(count));
+}
+/// per_count * count rounded to the nearest integer, for count >= 0 (ticks from milliseconds).
+template <typename T> int32_t rounded_count(T per_count, int32_t count) {
+  return static_cast<int32_t>(per_count * static_cast<T>(count) + T(0.5));
+}
+/// x / count, count > 0 (a per-count scale from a whole-turn one).
+template <typename T> T divided_by_count(T x, int32_t count) { return x / static_cast<T>(count); }
+/// num / den as a scalar, den > 0 (progress through a segment of ticks).
+template <typename T> T ratio_of_counts(int32_t num, int32_t den, T /*type tag*/) {
+  return static_cast<T>(num) / static_cast<T>(den);
 }
 
 }  // namespace untangle

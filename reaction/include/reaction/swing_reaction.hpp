@@ -267,7 +267,7 @@ template <typename T> class SwingReaction {
     have_q_des_ = false;  // the tracked path starts here: no speed from an older target
     segment_start_ = foot(in);
     const int32_t left = in.ticks_to_touchdown > 1 ? in.ticks_to_touchdown : 1;
-    segment_ticks_ = static_cast<int32_t>(params_.advance_share * static_cast<T>(left)) + 1;
+    segment_ticks_ = truncated_count(params_.advance_share, left) + 1;
   }
 
   void enter_descend(const SwingInput<T>& in) {
@@ -278,7 +278,7 @@ template <typename T> class SwingReaction {
 
   /// Smooth 0 -> 1 over the segment (zero speed at both ends).
   T segment_progress() const {
-    const T s = clamp_value(static_cast<T>(ticks_in_state_) / static_cast<T>(segment_ticks_), T(0), T(1));
+    const T s = clamp_value(ratio_of_counts(ticks_in_state_, segment_ticks_, T(0)), T(0), T(1));
     return s * s * (T(3) - T(2) * s);
   }
 

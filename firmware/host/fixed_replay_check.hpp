@@ -1,0 +1,29 @@
+// Host-only: replays a recorded run (firmware/REPLAY_FORMAT.md) through the
+// double-precision build of the board core (the reference) and the
+// fixed-point build (Q20), on the recorded HAL inputs, and compares them by
+// the rule of firmware/include/firmware/decision_compare.hpp. Also measures
+// how far the recorded float outputs are from double, which is what makes
+// the float recording a valid reference for the FPU-less image's own check.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "firmware/decision_compare.hpp"
+
+namespace untangle {
+namespace replay {
+
+struct FixedCheckResult {
+  bool ok = false;             ///< the file was read and replayed (not: the comparison passed)
+  std::string error;           ///< why not, naming the file and what is wrong
+  DecisionSummary<double> fixed_vs_double;  ///< Q20 against the double reference
+  double max_float_vs_double_residual_Nm = 0.0;  ///< the recording's r against double
+  uint32_t float_decision_differing_ticks = 0;   ///< the recording's decisions against double
+};
+
+/// Runs the check over one replay file (planar or spirit3, 4 legs).
+FixedCheckResult check_fixed_against_double(const std::string& path, const DecisionLimits<double>& limits);
+
+}  // namespace replay
+}  // namespace untangle

@@ -1,0 +1,409 @@
+// A fixed-point scalar for motor boards without an FPU: the core's templates
+// (leg model, observer, detector, reaction, board core) instantiate with it
+// as they do with float and double, Eigen included.
+//
+//   Fixed<F>: a value v held as raw = round(v * 2^F) in an int32.
+//
+// Arithmetic rules, the same on every target:
+//   - every result saturates at +-(2^31 - 1) LSB; the range is symmetric, so
+//     negation and abs never overflow and INT32_MIN is never produced;
+//   - + and - are exact (then saturated);
+//   - * and / keep the full 64-bit intermediate and round to nearest, halves
+//     away from zero (so (-a) * b == -(a * b): odd functions stay odd);
+//   - x / 0 is the saturated value of x's sign (0 / 0 is 0): defined, never a
+//     trap. The caller's range checks are what catch it;
+//   - no signed overflow, no shift of a negative number, no float: the only
+//     library calls the compiler may emit are 64-bit integer divisions.
+// Conversions:
+//   - from an integer: exact, saturating;
+//   - from double: constexpr, round half away from zero, saturating, NaN -> 0
+//     (for constants: T(0.5) in the core folds at compile time);
+//   - from and to float: through the IEEE-754 bit pattern with integer
+//     operations only, so a board without an FPU converts the planner's float
+//     fields without a soft-float library (from float: halves away from zero,
+//     as from double; to float: nearest, ties to even, as a hardware conversion);
+//   - to int32: truncation toward zero, as a float-to-int conversion.
+//
+// The format the board uses is Q20 (Fixed<20>: 11 integer bits, 20 fractional,
+// range +-2048, resolution 9.5e-7). Why: see fixed_point_format.md beside
+// this file (the ranges of the Spirit-40 leg, per quantity).
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+#include <Eigen/Core>
+
+#include "leg_model/scalar_math.hpp"
+
+namespace untangle {
+
+template <int FracBits> class Fixed {
+  static_assert(FracBits >= 8 && FracBits <= 28, "Fixed<F>: 8 <= F <= 28");
+
+ public:
+  static constexpr int kFracBits = FracBits;
+  static constexpr int32_t kRawMax = 2147483647;
+  static constexpr int32_t kRawMin = -2147483647;  ///< symmetric with kRawMax
+  static constexpr int64_t kOne = int64_t{1} << FracBits;
+
+  constexpr Fixed() = default;
+
+  /// From an integer: exact, saturated to the range (+-2^(31-F)).
+  template <typename I, typename std::enable_if<std::is_integral<I>::value && !std::is_same<I, bool>::value, int>::type = 0>
+  constexpr explicit Fixed(I v) : raw_(from_integer(v)) {}
+
+  /// From double (constants, host-side conversions): round half away from
+  /// zero, saturated, NaN -> 0.
+  constexpr explicit Fixed(double v) : raw_(from_double(v)) {}
+
+  /// From float, with integer operations on its bit pattern (no FPU, no
+  /// soft-float calls): the same value as Fixed(double(v)).
+  explicit Fixed(float v) : raw_(raw_from_float_bits(bits_of(v))) {}
+
+  static constexpr Fixed from_raw(int32_t raw) {
+    Fixed f;
+    f.raw_ = raw < kRawMin ? kRawMin : raw;
+    return f;
+  }
+  /// From IEEE-754 single bits (what a replay file or a link frame holds).
+  static constexpr Fixed from_float_bits(uint32_t bits) { return from_raw(raw_from_float_bits(bits)); }
+
+  constexpr int32_t raw() const { return raw_; }
+
+  /// raw * count exactly (64-bit), then saturated: a count (encoder, ADC)
+  /// times a per-count scale without forming the count as a Fixed (which
+  /// would saturate at 2^(31-F)).
+  constexpr Fixed times_count(int32_t count) const { return from_raw(saturate(int64_t{raw_} * count)); }
+
+  /// round(this * count) as an int64, halves away from zero: a tick count from
+  /// a per-count rate and a count too large for the format.
+  constexpr int64_t round_times_count(int32_t count) const { return round_shift(int64_t{raw_} * count); }
+
+  /// num / den * this, with one rounding: (raw * num) / den in 64 bits.
+  /// |raw * num| must stay below 2^62 (|num| < 2^31 guarantees it).
+  constexpr Fixed times_ratio(int32_t num, int32_t den) const {
+    if (den == 0) return *this * Fixed(num) / Fixed();  // the division rule's x / 0
+    return from_raw(saturate(divide_rounded(int64_t{raw_} * num, den)));
+  }
+
+  explicit constexpr operator double() const { return static_cast<double>(raw_) / static_cast<double>(kOne); }
+  /// Nearest float, ties to even, with integer operations only.
+  explicit operator float() const {
+    const uint32_t b = float_bits_from_raw(raw_);
+    float f;
+    std::memcpy(&f, &b, sizeof f);
+    return f;
+  }
+  /// IEEE-754 single bits of the nearest float (ties to even).
+  constexpr uint32_t to_float_bits() const { return float_bits_from_raw(raw_); }
+  /// Truncation toward zero (as a float-to-int conversion).
+  explicit constexpr operator int32_t() const {
+    return raw_ >= 0 ? static_cast<int32_t>(raw_ / kOne) : -static_cast<int32_t>((-int64_t{raw_}) / kOne);
+  }
+
+  // ------------------------------------------------------------ arithmetic
+  friend constexpr Fixed operator+(Fixed a, Fixed b) { return from_raw(saturate(int64_t{a.raw_} + b.raw_)); }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) { return from_raw(saturate(int64_t{a.raw_} - b.raw_)); }
+  friend constexpr Fixed operator-(Fixed a) { return from_raw(-a.raw_); }
+  friend constexpr Fixed operator+(Fixed a) { return a; }
+  friend constexpr Fixed operator*(Fixed a, Fixed b) { return from_raw(saturate(round_shift(int64_t{a.raw_} * b.raw_))); }
+  friend constexpr Fixed operator/(Fixed a, Fixed b) {
+    if (b.raw_ == 0) return from_raw(a.raw_ > 0 ? kRawMax : (a.raw_ < 0 ? kRawMin : 0));
+    return from_raw(saturate(divide_rounded(int64_t{a.raw_} * kOne, b.raw_)));
+  }
+  constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
+  constexpr Fixed& operator-=(Fixed b) { return *this = *this - b; }
+  constexpr Fixed& operator*=(Fixed b) { return *this = *this * b; }
+  constexpr Fixed& operator/=(Fixed b) { return *this = *this / b; }
+
+  friend constexpr bool operator==(Fixed a, Fixed b) { return a.raw_ == b.raw_; }
+  friend constexpr bool operator!=(Fixed a, Fixed b) { return a.raw_ != b.raw_; }
+  friend constexpr bool operator<(Fixed a, Fixed b) { return a.raw_ < b.raw_; }
+  friend constexpr bool operator<=(Fixed a, Fixed b) { return a.raw_ <= b.raw_; }
+  friend constexpr bool operator>(Fixed a, Fixed b) { return a.raw_ > b.raw_; }
+  friend constexpr bool operator>=(Fixed a, Fixed b) { return a.raw_ >= b.raw_; }
+
+  // For Eigen (found by argument-dependent lookup from numext::abs / sqrt).
+  friend constexpr Fixed abs(Fixed a) { return from_raw(a.raw_ < 0 ? -a.raw_ : a.raw_); }
+  friend Fixed sqrt(Fixed a) { return sqrt_value(a); }
+
+  // ------------------------------------------------------------ helpers
+  static constexpr int32_t saturate(int64_t v) {
+    return v > kRawMax ? kRawMax : (v < kRawMin ? kRawMin : static_cast<int32_t>(v));
+  }
+  /// v / 2^F, rounded to nearest with halves away from zero, on the magnitude
+  /// (so no shift ever sees a negative number). |v| < 2^63.
+  static constexpr int64_t round_shift(int64_t v) {
+    const uint64_t mag = v < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(v) : static_cast<uint64_t>(v);
+    const uint64_t q = (mag + (static_cast<uint64_t>(kOne) >> 1)) >> FracBits;
+    return v < 0 ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
+  }
+  /// num / den rounded to nearest, halves away from zero; den != 0.
+  static constexpr int64_t divide_rounded(int64_t num, int64_t den) {
+    const bool negative = (num < 0) != (den < 0);
+    const uint64_t n = num < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(num) : static_cast<uint64_t>(num);
+    const uint64_t d = den < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(den) : static_cast<uint64_t>(den);
+    const uint64_t q = (n + d / 2u) / d;
+    return negative ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
+  }
+
+ private:
+  template <typename I> static constexpr int32_t from_integer(I v) {
+    constexpr int64_t kLimit = (int64_t{1} << (31 - FracBits));  // |v| >= this saturates
+    if constexpr (std::is_signed<I>::value) {
+      const int64_t w = static_cast<int64_t>(v);
+      if (w >= kLimit) return kRawMax;
+      if (w <= -kLimit) return kRawMin;
+      return static_cast<int32_t>(w * kOne);
+    } else {
+      if (static_cast<uint64_t>(v) >= static_cast<uint64_t>(kLimit)) return kRawMax;
+      return static_cast<int32_t>(static_cast<int64_t>(v) * kOne);
+    }
+  }
+
+  static constexpr int32_t from_double(double v) {
+    if (!(v == v)) return 0;  // NaN
+    const double scaled = v * static_cast<double>(kOne);  // exact: a power of two
+    if (scaled >= 2147483647.0) return kRawMax;
+    if (scaled <= -2147483647.0) return kRawMin;
+    // Truncate, then round on the exact fraction (never forms scaled + 0.5,
+    // which can round up a value just below a half).
+    const int64_t whole = static_cast<int64_t>(scaled);
+    const double fraction = scaled - static_cast<double>(whole);
+    if (fraction >= 0.5) return saturate(whole + 1);
+    if (fraction <= -0.5) return saturate(whole - 1);
+    return static_cast<int32_t>(whole);
+  }
+
+  static uint32_t bits_of(float v) {
+    uint32_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  }
+
+  /// raw = round(value * 2^F), halves away from zero, saturated; NaN -> 0.
+  static constexpr int32_t raw_from_float_bits(uint32_t bits) {
+    const bool negative = (bits >> 31) != 0u;
+    const int32_t biased = static_cast<int32_t>((bits >> 23) & 0xFFu);
+    const uint32_t fraction = bits & 0x7FFFFFu;
+    if (biased == 0xFF) {
+      if (fraction != 0u) return 0;  // NaN
+      return negative ? kRawMin : kRawMax;
+    }
+    // value = significand * 2^(exponent), significand an integer < 2^24.
+    const uint64_t significand = biased == 0 ? fraction : (fraction | 0x800000u);
+    const int32_t exponent = (biased == 0 ? 1 : biased) - 150;
+    const int32_t shift = exponent + FracBits;  // raw = significand * 2^shift
+    uint64_t mag = 0;
+    if (shift >= 0) {
+      if (significand != 0u && shift > 40) return negative ? kRawMin : kRawMax;
+      mag = significand << shift;  // < 2^64: significand < 2^24, shift <= 40
+    } else if (shift > -40) {
+      const int32_t s = -shift;
+      mag = (significand + (uint64_t{1} << (s - 1))) >> s;  // halves away from zero
+    }
+    if (mag > static_cast<uint64_t>(kRawMax)) return negative ? kRawMin : kRawMax;
+    return negative ? -static_cast<int32_t>(mag) : static_cast<int32_t>(mag);
+  }
+
+  /// The float nearest raw * 2^-F (ties to even), as bits.
+  static constexpr uint32_t float_bits_from_raw(int32_t raw) {
+    if (raw == 0) return 0u;
+    const uint32_t sign = raw < 0 ? 0x80000000u : 0u;
+    uint32_t mag = raw < 0 ? static_cast<uint32_t>(-static_cast<int64_t>(raw)) : static_cast<uint32_t>(raw);
+    int32_t msb = 31;
+    while ((mag >> msb) == 0u) --msb;  // bounded: mag != 0
+    int32_t exponent = msb - FracBits;  // value = mag * 2^-F, leading bit at 2^exponent
+    uint32_t significand;
+    if (msb <= 23) {
+      significand = mag << (23 - msb);
+    } else {
+      const int32_t s = msb - 23;
+      significand = mag >> s;
+      const uint32_t rest = mag & ((1u << s) - 1u);
+      const uint32_t half = 1u << (s - 1);
+      if (rest > half || (rest == half && (significand & 1u) != 0u)) ++significand;
+      if (significand == (1u << 24)) {  // rounded up to the next power of two
+        significand >>= 1;
+        ++exponent;
+      }
+    }
+    // |value| is within [2^-F, 2^(31-F)]: always a normal float.
+    const uint32_t biased = static_cast<uint32_t>(exponent + 127);
+    return sign | (biased << 23) | (significand & 0x7FFFFFu);
+  }
+
+  int32_t raw_ = 0;
+};
+
+/// The board's format: Q20 (see the header comment).
+using Q20 = Fixed<20>;
+
+// ---------------------------------------------------------------- traits
+template <int F> struct is_fixed_point<Fixed<F>> : std::true_type {};
+
+// ---------------------------------------------------------------- functions
+/// Square root, rounded to nearest: the integer square root of raw * 2^F
+/// (bit by bit, 32 bounded steps). Negative input gives 0.
+template <int F> Fixed<F> sqrt_value(Fixed<F> x) {
+  if (x.raw() <= 0) return Fixed<F>();
+  const uint64_t n = static_cast<uint64_t>(x.raw()) << F;  // < 2^59
+  uint64_t root = 0;
+  uint64_t rem = n;
+  uint64_t bit = uint64_t{1} << 62;
+  while (bit > rem) bit >>= 2;
+  while (bit != 0u) {
+    if (rem >= root + bit) {
+      rem -= root + bit;
+      root = (root >> 1) + bit;
+    } else {
+      root >>= 1;
+    }
+    bit >>= 2;
+  }
+  if (rem > root) ++root;  // n - root^2 > root: nearer to root + 1
+  return Fixed<F>::from_raw(static_cast<int32_t>(root));
+}
+
+namespace detail {
+
+/// Q30 arithmetic for the trigonometric kernels: 2 bits of headroom for |r| < 2.
+constexpr int kTrigFracBits = 30;
+constexpr int64_t kTrigOne = int64_t{1} << kTrigFracBits;
+
+constexpr int64_t q30_mul(int64_t a, int64_t b) {
+  // |a|, |b| < 2^31: the product < 2^62.
+  const int64_t p = a * b;
+  const uint64_t mag = p < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(p) : static_cast<uint64_t>(p);
+  const uint64_t q = (mag + (uint64_t{1} << (kTrigFracBits - 1))) >> kTrigFracBits;
+  return p < 0 ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
+}
+
+constexpr int64_t q30_const(double v) {
+  const double scaled = v * static_cast<double>(kTrigOne);
+  return static_cast<int64_t>(scaled < 0 ? scaled - 0.5 : scaled + 0.5);
+}
+
+/// Taylor coefficients (-1)^n / (2n+1)! and (-1)^n / (2n)! in Q30. Seven sine
+/// terms (to r^13) and seven cosine terms (to r^12): on |r| <= pi/4 the first
+/// omitted terms are below 3e-12 and 2e-10, far under the Q30 step (9e-10).
+struct FixedTrigTable {
+  int64_t sin[7];
+  int64_t cos[7];
+  constexpr FixedTrigTable() : sin(), cos() {
+    for (int n = 0; n < 7; ++n) sin[n] = q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n + 1));
+    for (int n = 0; n < 7; ++n) cos[n] = q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n));
+  }
+};
+constexpr FixedTrigTable kFixedTrig{};
+
+}  // namespace detail
+
+/// sin and cos of a Fixed angle (rad, clamped to +-kMaxTrigArgRad), integer
+/// only: the quadrant k = round(2x / pi) from a Q30 constant, the reduced
+/// angle r = x - k pi/2 with pi/2 in Q40 (exact to 5e-13 per quadrant), the
+/// Taylor polynomials in Q30, then one rounding to Fixed<F>. Error: within one
+/// LSB of Fixed<F> over the joint ranges (tests/leg_model/test_fixed_point).
+template <int F> SinCos<Fixed<F>> sin_cos(Fixed<F> x) {
+  using Fx = Fixed<F>;
+  using namespace detail;
+  const Fx bound = Fx(kMaxTrigArgRad);
+  x = clamp_value(x, -bound, bound);
+  const int64_t raw = x.raw();
+  // k = round(x * 2/pi): x (Q_F) times 2/pi (Q30) is Q(F+30), |.| < 2^61.
+  constexpr int64_t kTwoOverPiQ30 = q30_const(0.63661977236758134308);
+  const int64_t scaled = raw * kTwoOverPiQ30;
+  const uint64_t mag = scaled < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(scaled) : static_cast<uint64_t>(scaled);
+  const int64_t k_mag = static_cast<int64_t>((mag + (uint64_t{1} << (F + 29))) >> (F + 30));
+  const int64_t k = scaled < 0 ? -k_mag : k_mag;
+  // r = x - k pi/2 in Q40 (|x| <= 2^10 so x in Q40 < 2^51), then Q30.
+  constexpr int64_t kPio2Q40 = 1727108826179LL;  // round(pi/2 * 2^40)
+  const int64_t r40 = raw * (int64_t{1} << (40 - F)) - k * kPio2Q40;
+  const int64_t r = r40 < 0 ? -((-r40 + (int64_t{1} << 9)) >> 10) : ((r40 + (int64_t{1} << 9)) >> 10);
+  const int64_t r2 = q30_mul(r, r);
+  int64_t s = kFixedTrig.sin[6];
+  for (int n = 5; n >= 0; --n) s = q30_mul(s, r2) + kFixedTrig.sin[n];
+  s = q30_mul(s, r);
+  int64_t c = kFixedTrig.cos[6];
+  for (int n = 5; n >= 0; --n) c = q30_mul(c, r2) + kFixedTrig.cos[n];
+  // Q30 -> Q_F, halves away from zero.
+  const auto to_fixed = [](int64_t q30) {
+    constexpr int kDrop = kTrigFracBits - F;
+    const uint64_t m = q30 < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(q30) : static_cast<uint64_t>(q30);
+    const int64_t v = static_cast<int64_t>((m + (uint64_t{1} << (kDrop - 1))) >> kDrop);
+    return Fx::from_raw(static_cast<int32_t>(q30 < 0 ? -v : v));
+  };
+  const Fx sf = to_fixed(s);
+  const Fx cf = to_fixed(c);
+  switch (static_cast<uint32_t>(k) & 3u) {
+    case 0u: return {sf, cf};
+    case 1u: return {cf, -sf};
+    case 2u: return {-sf, -cf};
+    default: return {-cf, sf};
+  }
+}
+
+/// A joint angle from an encoder count, within 0.51 LSB:
+/// counts * 2 pi / counts_per_rev in 64-bit steps (the per-count scale
+/// alone, 2 pi / 2^16 = 100.5 LSB in Q20, would be 0.5 % off). Whole turns
+/// and the remainder are scaled separately so no product passes 2^62.
+template <int F> Fixed<F> angle_of_counts(int32_t counts, int32_t counts_per_rev, Fixed<F> /*rad_per_count*/) {
+  static_assert(F <= 28, "2 pi is held in Q28");
+  using Fx = Fixed<F>;
+  constexpr int64_t kTwoPiQ28 = 1686629713LL;  // round(2 pi * 2^28)
+  const int32_t turns = counts / counts_per_rev;
+  const int32_t rest = counts - turns * counts_per_rev;  // |rest| < counts_per_rev
+  const int64_t rest_q28 = Fx::divide_rounded(int64_t{rest} * kTwoPiQ28, counts_per_rev);
+  const int64_t total_q28 = int64_t{turns} * kTwoPiQ28 + rest_q28;
+  return Fx::from_raw(Fx::saturate(Fx::divide_rounded(total_q28, int64_t{1} << (28 - F))));
+}
+
+template <int F> Fixed<F> scaled_count(Fixed<F> per_count, int32_t count) { return per_count.times_count(count); }
+
+template <int F> int32_t truncated_count(Fixed<F> per_count, int32_t count) {
+  const int64_t p = int64_t{per_count.raw()} * count;
+  const int64_t whole = p < 0 ? -((-p) >> F) : (p >> F);  // toward zero, on the magnitude
+  return whole > INT32_MAX ? INT32_MAX : (whole < -INT32_MAX ? -INT32_MAX : static_cast<int32_t>(whole));
+}
+
+template <int F> int32_t rounded_count(Fixed<F> per_count, int32_t count) {
+  const int64_t v = Fixed<F>::round_shift(int64_t{per_count.raw()} * count);
+  return v > INT32_MAX ? INT32_MAX : (v < -INT32_MAX ? -INT32_MAX : static_cast<int32_t>(v));
+}
+
+template <int F> Fixed<F> divided_by_count(Fixed<F> x, int32_t count) { return x.times_ratio(1, count); }
+
+template <int F> Fixed<F> ratio_of_counts(int32_t num, int32_t den, Fixed<F> /*type tag*/) {
+  if (den == 0) return Fixed<F>() / Fixed<F>();  // the division rule's 0 / 0, never reached by callers
+  return Fixed<F>::from_raw(Fixed<F>::saturate(Fixed<F>::divide_rounded(int64_t{num} * Fixed<F>::kOne, den)));
+}
+
+}  // namespace untangle
+
+namespace Eigen {
+
+template <int F> struct NumTraits<untangle::Fixed<F>> : GenericNumTraits<untangle::Fixed<F>> {
+  using Real = untangle::Fixed<F>;
+  using NonInteger = untangle::Fixed<F>;
+  using Literal = untangle::Fixed<F>;
+  using Nested = untangle::Fixed<F>;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1,
+    AddCost = 1,
+    MulCost = 3,
+  };
+  static constexpr Real epsilon() { return Real::from_raw(1); }
+  static constexpr Real dummy_precision() { return Real::from_raw(64); }
+  static constexpr Real highest() { return Real::from_raw(Real::kRawMax); }
+  static constexpr Real lowest() { return Real::from_raw(Real::kRawMin); }
+  static constexpr int digits10() { return (F * 3) / 10; }
+  static constexpr int digits() { return 31; }
+};
+
+}  // namespace Eigen
