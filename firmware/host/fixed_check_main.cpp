@@ -50,9 +50,9 @@ int main(int argc, char** argv) {
   }
   if (files.empty()) return usage("no replay file given");
 
-  std::printf("%-44s %7s %10s %10s %10s %9s %6s %6s %5s %4s\n", "file", "ticks", "max|dr|", "swing|dr|",
-              "float|dr|", "differ%", "trans", "moved", "max", "viol");
-  uint64_t ticks = 0, differing = 0, transitions = 0, moved = 0, violations = 0;
+  std::printf("%-44s %7s %10s %10s %10s %9s %6s %6s %5s %5s %4s\n", "file", "ticks", "max|dr|", "swing|dr|",
+              "float|dr|", "differ%", "trans", "moved", "max", "blips", "viol");
+  uint64_t ticks = 0, differing = 0, transitions = 0, moved = 0, violations = 0, blips = 0;
   double worst = 0.0, worst_swing = 0.0, worst_float = 0.0;
   int worst_shift = 0;
   bool all_pass = true;
@@ -64,10 +64,10 @@ int main(int argc, char** argv) {
     }
     const auto& s = r.fixed_vs_double;
     std::string name = f.size() > 44 ? "..." + f.substr(f.size() - 41) : f;
-    std::printf("%-44s %7u %10.2e %10.2e %10.2e %9.4f %6u %6u %5d %4u\n", name.c_str(), s.ticks,
+    std::printf("%-44s %7u %10.2e %10.2e %10.2e %9.4f %6u %6u %5d %5u %4u\n", name.c_str(), s.ticks,
                 s.max_residual_error_Nm, s.max_swing_residual_error_Nm, r.max_float_vs_double_residual_Nm,
                 100.0 * s.differing_ticks / (s.ticks ? s.ticks : 1), s.transitions, s.shifted, s.max_shift_ticks,
-                s.violations);
+                s.blips, s.violations);
     if (!s.pass()) {
       all_pass = false;
       std::printf("  first violation: tick %u leg %d %s: %s\n", s.first_tick, s.first_leg, untangle::to_string(s.first_signal),
@@ -77,16 +77,18 @@ int main(int argc, char** argv) {
     differing += s.differing_ticks;
     transitions += s.transitions;
     moved += s.shifted;
+    blips += s.blips;
     violations += s.violations;
     worst = worst > s.max_residual_error_Nm ? worst : s.max_residual_error_Nm;
     worst_swing = worst_swing > s.max_swing_residual_error_Nm ? worst_swing : s.max_swing_residual_error_Nm;
     worst_float = worst_float > r.max_float_vs_double_residual_Nm ? worst_float : r.max_float_vs_double_residual_Nm;
     worst_shift = worst_shift > s.max_shift_ticks ? worst_shift : s.max_shift_ticks;
   }
-  std::printf("%-44s %7llu %10.2e %10.2e %10.2e %9.4f %6llu %6llu %5d %4llu\n", "total", static_cast<unsigned long long>(ticks),
-              worst, worst_swing, worst_float, 100.0 * static_cast<double>(differing) / static_cast<double>(ticks ? ticks : 1),
+  std::printf("%-44s %7llu %10.2e %10.2e %10.2e %9.4f %6llu %6llu %5d %5llu %4llu\n", "total",
+              static_cast<unsigned long long>(ticks), worst, worst_swing, worst_float,
+              100.0 * static_cast<double>(differing) / static_cast<double>(ticks ? ticks : 1),
               static_cast<unsigned long long>(transitions), static_cast<unsigned long long>(moved), worst_shift,
-              static_cast<unsigned long long>(violations));
+              static_cast<unsigned long long>(blips), static_cast<unsigned long long>(violations));
   std::printf("epsilon %.3g N m, thresholds %.3g N m: %s\n", limits.epsilon_Nm, limits.tau_start_Nm,
               all_pass ? "PASS (every file within the rule)" : "FAIL");
   return all_pass ? 0 : 1;

@@ -9,7 +9,10 @@
 //     epsilon / |d(s r)/dt| + 1 ticks (the time the epsilon band takes to
 //     cross), the slope taken where the reference was in the band. A
 //     transition that follows from an earlier one by a timer (min_switch,
-//     t_up) inherits that allowance within the same swing;
+//     t_up) inherits that allowance within the same swing. A blip (one build
+//     leaves a value and comes back while the other stays) is the limit of
+//     two such moves meeting: allowed when the reference is in the band and
+//     the blip is no longer than the allowance;
 //   - inputs the builds share exactly (swing phase, link timeout, sensor
 //     faults) must agree on every tick.
 // Core code: fixed-size, no heap, the same arithmetic in S on every target
@@ -57,6 +60,8 @@ template <typename S> struct DecisionSummary {
   uint32_t transitions = 0;            ///< reference transitions, all signals and legs
   uint32_t shifted = 0;                ///< paired transitions that moved
   int32_t max_shift_ticks = 0;         ///< largest |move|
+  uint32_t blips = 0;                  ///< there-and-back transitions in one build only, inside the band
+  int32_t max_blip_ticks = 0;
   uint32_t violations = 0;
   DecisionViolation first = DecisionViolation::kNone;
   uint32_t first_tick = 0;
@@ -94,12 +99,12 @@ template <typename S, int NLegs, int Dof> class DecisionComparator {
           ls.cand_value = cv[s];
         }
         if (rv[s] != ls.ref_value) {
-          push(ls.ref, Event{tick, rv[s]}, tick, i, s);
+          push(ls.ref, ls.cand, Event{tick, rv[s], ls.ref_value}, i, s);
           ++summary_.transitions;
           ls.ref_value = rv[s];
         }
         if (cv[s] != ls.cand_value) {
-          push(ls.cand, Event{tick, cv[s]}, tick, i, s);
+          push(ls.cand, ls.ref, Event{tick, cv[s], ls.cand_value}, i, s);
           ls.cand_value = cv[s];
         }
         pair_events(tick, i, s);
@@ -133,7 +138,8 @@ template <typename S, int NLegs, int Dof> class DecisionComparator {
 
   struct Event {
     uint32_t tick;
-    uint8_t value;
+    uint8_t value;  ///< the value from this tick on
+    uint8_t from;   ///< the value before
   };
   struct Queue {
     Event events[kQueue];
@@ -208,13 +214,26 @@ template <typename S, int NLegs, int Dof> class DecisionComparator {
     leg.was_swing = swing;
   }
 
-  void push(Queue& q, const Event& e, uint32_t tick, int leg, int s) {
+  /// Queues a transition of one build; `other` is the other build's queue.
+  void push(Queue& q, const Queue& other, const Event& e, int leg, int s) {
+    if (q.count > 0 && other.count < q.count) {
+      // Back to the value before this build's last unpaired transition while
+      // the other build has no partner for it: a blip.
+      Event& last = q.events[(q.head + q.count - 1) % kQueue];
+      const int32_t length = static_cast<int32_t>(e.tick - last.tick);
+      const Leg& l = legs_[leg];
+      if (e.value == last.from && l.band_seen && length <= l.band_bound_ticks) {
+        --q.count;
+        ++summary_.blips;
+        if (length > summary_.max_blip_ticks) summary_.max_blip_ticks = length;
+        return;
+      }
+    }
     if (q.count == kQueue) {  // one build far ahead of the other: the oldest cannot pair in order
       violate(DecisionViolation::kUnpaired, pop(q).tick, static_cast<int8_t>(leg), signal(s));
     }
     q.events[(q.head + q.count) % kQueue] = e;
     ++q.count;
-    (void)tick;
   }
 
   static Event pop(Queue& q) {
