@@ -6,6 +6,10 @@
 //
 // NaN is never relied on: values are tested with comparisons that NaN fails,
 // and a NaN maps to a defined value and is reported.
+//
+// The implementation uses integer arithmetic only (hal/link/float_bits_math.hpp:
+// no FPU instruction, no soft-float call, for the Cortex-M3 build), and gives
+// bit for bit the results of the float expressions stated below.
 #pragma once
 
 #include <cstdint>
@@ -32,18 +36,26 @@ struct Quantised {
   QuantStatus status;
 };
 
-/// Rounds to the nearest integer, halves away from zero, for |x| < 2^31.
-/// Exact for every float: it never forms x + 0.5 (which rounds 0.49999997f up).
+/// Rounds to the nearest integer, halves away from zero, for |x| < 2^31 (and
+/// x = -2^31). Exact for every float: it never forms x + 0.5 (which rounds
+/// 0.49999997f up). Outside that domain: saturates at INT32_MIN / INT32_MAX
+/// (infinities too), and NaN gives 0.
 int32_t round_half_away(float x);
 
-/// Clamps then rounds `value` into `spec`'s range.
+/// Clamps then rounds `value` into `spec`'s range, as the float code
+/// `scaled = value * counts_per_unit` (single precision, so the product is
+/// rounded to a float before the range test and round_half_away), compared
+/// with float(raw_min) and float(raw_max).
 Quantised quantise(float value, const FieldSpec& spec);
 
 /// Clamps an integer into `spec`'s raw range (for fields already in counts).
 Quantised clamp_raw(int64_t value, const FieldSpec& spec);
 
-/// The engineering value of a raw count. Division, not multiplication by the
-/// resolution, so the result is the correctly rounded float of raw / counts.
+/// The engineering value of a raw count: float(raw) / counts_per_unit.
+/// Division, not multiplication by the resolution, so for |raw| <= 2^24 the
+/// result is the correctly rounded float of raw / counts. Larger counts (the
+/// parameter field) are rounded to a float first, so there are two roundings
+/// and the result can be one ulp off the correctly rounded quotient.
 float dequantise(int32_t raw, const FieldSpec& spec);
 
 /// True when a received raw count is inside the field's range.
