@@ -158,6 +158,7 @@ template <typename S, int NLegs, int Dof> class DecisionComparator {
     bool was_swing = false;
     uint32_t swing_start_tick = 0;
     bool band_seen = false;           ///< the reference was within epsilon of a threshold in this swing
+    uint32_t last_band_tick = 0;      ///< the last tick it was
     int32_t band_bound_ticks = 0;     ///< the largest epsilon / |rdot| + 1 seen in the band this swing
   };
 
@@ -206,6 +207,7 @@ template <typename S, int NLegs, int Dof> class DecisionComparator {
           const S ticks = rate > limits_.epsilon_Nm / cap ? limits_.epsilon_Nm / rate : cap;
           const int32_t bound = static_cast<int32_t>(ticks) + 1;
           leg.band_seen = true;
+          leg.last_band_tick = tick;
           leg.band_bound_ticks = bound > leg.band_bound_ticks ? bound : leg.band_bound_ticks;
         }
       }
@@ -218,11 +220,13 @@ template <typename S, int NLegs, int Dof> class DecisionComparator {
   void push(Queue& q, const Queue& other, const Event& e, int leg, int s) {
     if (q.count > 0 && other.count < q.count) {
       // Back to the value before this build's last unpaired transition while
-      // the other build has no partner for it: a blip.
+      // the other build has no partner for it: a blip. It counts as two moves
+      // meeting only if the reference was in the band while it lasted.
       Event& last = q.events[(q.head + q.count - 1) % kQueue];
       const int32_t length = static_cast<int32_t>(e.tick - last.tick);
       const Leg& l = legs_[leg];
-      if (e.value == last.from && l.band_seen && length <= l.band_bound_ticks) {
+      const bool in_band_meanwhile = l.band_seen && l.last_band_tick + 1 >= last.tick;
+      if (e.value == last.from && in_band_meanwhile && length <= l.band_bound_ticks) {
         --q.count;
         ++summary_.blips;
         if (length > summary_.max_blip_ticks) summary_.max_blip_ticks = length;

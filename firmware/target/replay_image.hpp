@@ -1,0 +1,90 @@
+// What the two replay-check images share (main_replay.cpp: float, bit for
+// bit, Cortex-M4F; main_replay_fixed.cpp: Q20 against the recorded float by
+// the decision rule, Cortex-M3): the command line, reading the header and
+// the records over semihosting, and the failure path. Used before the loop
+// and between ticks, never inside a tick's computation.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/replay.hpp"
+#include "hal/ports.hpp"
+
+namespace untangle {
+namespace replay_image {
+
+inline void log_line(const char* a, const char* b = "") {
+  char text[160];
+  std::size_t n = semihost::append_str(text, sizeof text, 0, a);
+  semihost::append_str(text, sizeof text, n, b);
+  port::Log::line(text);
+}
+
+[[noreturn]] inline void fail(const char* what, const char* detail) {
+  log_line(what, detail);
+  semihost::exit(2);
+}
+
+/// The last whitespace-separated token of the command line that is not a
+/// flag; `flag_seen` is set if `flag` appears.
+inline void parse_command_line(char* cmd, const char*& path, const char* flag, bool& flag_seen) {
+  path = "replay.bin";
+  flag_seen = false;
+  bool first = true;
+  char* p = cmd;
+  while (*p != '\0') {
+    while (*p == ' ') ++p;
+    if (*p == '\0') break;
+    char* token = p;
+    while (*p != '\0' && *p != ' ') ++p;
+    if (*p == ' ') *p++ = '\0';
+    if (first) {  // argv[0]
+      first = false;
+      continue;
+    }
+    const char* a = token;
+    const char* b = flag;
+    while (*a != '\0' && *a == *b) ++a, ++b;
+    if (*a == '\0' && *b == '\0') flag_seen = true;
+    else if (token[0] != '-') path = token;
+  }
+}
+
+/// Reads and decodes the header of an image of `legs` x `dof` into `header`;
+/// `bytes` (the caller's frame) must hold replay::header_size(legs, dof).
+inline void read_header(int32_t fd, uint8_t* bytes, std::size_t capacity, replay::ReplayHeader& header) {
+  if (!semihost::read_exact(fd, bytes, 8)) fail("replay: ", "cannot read the header");
+  std::size_t size = 0;
+  replay::ReplayStatus s = replay::peek_header_size(bytes, 8, size);
+  if (s != replay::ReplayStatus::kOk) fail("replay: bad header: ", replay::to_string(s));
+  if (size > capacity) fail("replay: header does not fit this image: ", "more legs or joints than 4 x 2");
+  if (!semihost::read_exact(fd, bytes + 8, size - 8)) fail("replay: ", "truncated header");
+  std::size_t used = 0;
+  s = replay::decode_header(bytes, size, header, used);
+  if (s != replay::ReplayStatus::kOk) fail("replay: bad header: ", replay::to_string(s));
+}
+
+/// The next record into `input` and `expected`; false at the end of the file.
+template <int NLegs, int Dof>
+bool read_record(int32_t fd, uint8_t* buffer, BoardTickInput<NLegs, Dof>& input,
+                 BoardTickOutput<float, NLegs, Dof>& expected) {
+  if (!semihost::read_exact(fd, buffer, 2)) return false;
+  std::size_t size = 0;
+  replay::ReplayStatus s = replay::peek_record_size(buffer, 2, size);
+  if (s != replay::ReplayStatus::kOk) fail("replay: bad record: ", replay::to_string(s));
+  if (!semihost::read_exact(fd, buffer + 2, size - 2)) fail("replay: ", "truncated record");
+  std::size_t used = 0;
+  s = replay::decode_tick(buffer, size, input, expected, used);
+  if (s != replay::ReplayStatus::kOk) fail("replay: bad record: ", replay::to_string(s));
+  return true;
+}
+
+/// "name=value" appended to a summary line.
+inline std::size_t append_field(char* line, std::size_t cap, std::size_t n, const char* name, uint32_t value) {
+  n = semihost::append_str(line, cap, n, name);
+  return semihost::append_u32(line, cap, n, value);
+}
+
+}  // namespace replay_image
+}  // namespace untangle
