@@ -46,10 +46,15 @@ const char* kGait = "gait: {period: 0.54, duty: 0.5, speed: 0.5, body_height: 0.
 const char* kNetGait = "gait: {period: 0.54, duty: 0.5, speed: 0.4, body_height: 0.35, ground_clearance: 0.07}\n";
 const char* kSensors = "sensors: {encoder_bits: 16, current_noise: 0.05}\n";
 
+// The board build every scenario of this run names (`--board`): empty for the
+// default float board, ", board: q20" for the fixed-point one. Set once by
+// run_paper before any scenario is formed.
+std::string g_board_key;
+
 std::string scenario_text(const std::string& strategy, const std::string& gait, const std::string& sim,
                           const std::string& obstacles, const std::string& extra_controller = "") {
-  return "robot: spirit40\ncontroller: {strategy: " + strategy + extra_controller + "}\n" + gait + kSensors + sim +
-         "obstacles:\n" + obstacles;
+  return "robot: spirit40\ncontroller: {strategy: " + strategy + extra_controller + g_board_key + "}\n" + gait +
+         kSensors + sim + "obstacles:\n" + obstacles;
 }
 
 const char* kFourBungees =
@@ -226,11 +231,12 @@ int run_plot(const std::string& args, std::ostream& err) {
 }  // namespace
 
 const char* paper_usage() {
-  return "usage: sim_host paper [--out DIR]\n"
+  return "usage: sim_host paper [--out DIR] [--board float|q20]\n"
          "  Runs Table I (4-bungee course, 5 strategies x 3 trials) and Table II (soft, rope,\n"
          "  rigid, mixed x 3; net x 4), writes DIR/paper.json, DIR/scenarios/*.yaml, the CSV logs\n"
          "  behind the figures and DIR/fig5_reset.png, DIR/fig7_stiffness.png (default DIR: out/paper),\n"
-         "  and prints both tables beside the paper's numbers and each claim as HOLDS or DEVIATES.\n";
+         "  and prints both tables beside the paper's numbers and each claim as HOLDS or DEVIATES.\n"
+         "  --board q20 runs every trial with the fixed-point (Q20) board core in the loop.\n";
 }
 
 int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -243,6 +249,11 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
     if (args[i] == "--out") {
       if (i + 1 >= args.size() || args[i + 1].empty()) throw UsageError("--out: missing value");
       dir = args[++i];
+    } else if (args[i] == "--board") {
+      if (i + 1 >= args.size()) throw UsageError("--board: missing value (float or q20)");
+      const std::string build = args[++i];
+      if (build != "float" && build != "q20") throw UsageError("--board: unknown board build \"" + build + "\" (float, q20)");
+      g_board_key = build == "q20" ? ", board: q20" : "";
     } else {
       throw UsageError("unexpected argument \"" + args[i] + "\"");
     }

@@ -4,26 +4,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "firmware/board_config_cast.hpp"
 #include "leg_model/spirit40_params.hpp"
 
 namespace untangle {
 namespace sim {
 
-namespace {
-
-const char* to_string(BoardConfigStatus s) {
-  switch (s) {
-    case BoardConfigStatus::kOk: return "ok";
-    case BoardConfigStatus::kBadLegParams: return "leg parameters refused";
-    case BoardConfigStatus::kBadObserverConfig: return "observer configuration refused";
-    case BoardConfigStatus::kBadDetectorConfig: return "detector configuration refused";
-    case BoardConfigStatus::kBadSensorConfig: return "sensor configuration refused";
-    case BoardConfigStatus::kBadReactionConfig: return "reaction configuration refused";
-  }
-  return "unknown";
-}
-
-}  // namespace
 
 SimBoard::SimBoard(const BoardSettings& settings, const Plant& plant, double control_period_s)
     : settings_(settings), rng_(settings.sensors.seed) {
@@ -55,6 +41,14 @@ SimBoard::SimBoard(const BoardSettings& settings, const Plant& plant, double con
   }
   const BoardConfigStatus status = core_.configure(core_config_);
   if (status != BoardConfigStatus::kOk) throw std::invalid_argument(std::string("board: ") + to_string(status));
+  if (settings.scalar == BoardScalar::kQ20) {
+    // The same configuration, through the fixed-point build's own conversion
+    // (what the FPU-less image does with a replay header).
+    fixed_core_ = std::make_unique<SimFixedBoardCore>();
+    fixed_output_ = std::make_unique<SimFixedBoardCore::Output>();
+    const BoardConfigStatus q = fixed_core_->configure(cast_board_config<PlanarLeg<Q20>>(core_config_));
+    if (q != BoardConfigStatus::kOk) throw std::invalid_argument(std::string("board (q20): ") + to_string(q));
+  }
 }
 
 void SimBoard::sample_joints(const Plant& plant, uint32_t tick) {
@@ -115,7 +109,12 @@ void SimBoard::tick(const Plant& plant, const GaitScheduler& gait, int64_t tick,
   input_.tick = board_tick;
   sample_joints(plant, board_tick);
   send_planner_frame(gait, tick, foothold_from_hip_m);
-  core_.tick(input_, output_);
+  if (fixed_core_) {
+    fixed_core_->tick(input_, *fixed_output_);
+    cast_tick_output(*fixed_output_, output_);
+  } else {
+    core_.tick(input_, output_);
+  }
 }
 
 }  // namespace sim

@@ -242,6 +242,13 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
                  c.entrapped_after = static_cast<int>(r.unsigned_integer(v, p, 1, 255));
                }},
               {"free_on_knee_only", [&](const YAML::Node& v, const std::string& p) { c.free_on_knee_only = r.flag(v, p); }},
+              {"board",
+               [&](const YAML::Node& v, const std::string& p) {
+                 const std::string name = r.name(v, p);
+                 if (name != "float" && name != "q20")
+                   r.fail(v, p, "unknown board build '" + name + "' (float, q20)");
+                 c.fixed_point_board = name == "q20";
+               }},
               {"level3", [&](const YAML::Node& v, const std::string& p) { c.level3 = r.flag(v, p); }},
               {"level3_clearance", in(c.level3_clearance_m, {0.0, 0.3, true, "m", "is out of range: must be in (0, 0.3] m"})},
               {"level3_speed_factor", in(c.level3_speed_factor, {0.0, 1.0, true, "", "is out of range: must be in (0, 1]"})}});

@@ -6,7 +6,10 @@
 // leg modes into a link frame, and the very BoardCore that the firmware image
 // runs (float, as on the Cortex-M4F) turns them into estimates and decisions.
 // The inputs and outputs of every tick are kept so a replay file can record
-// them byte for byte.
+// them byte for byte. The board may instead be the fixed-point build (Q20,
+// the FPU-less motor board's): the same inputs go to a BoardCore<PlanarLeg<Q20>>,
+// whose outputs, as float, drive the simulation, so the whole closed loop
+// runs on fixed-point decisions.
 //
 // Sensor model (stated assumptions):
 //   - encoder: absolute joint-side count, 2^encoder_bits per joint turn,
@@ -20,10 +23,12 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <random>
 
 #include "firmware/board_core.hpp"
 #include "hal/link/link_codec.hpp"
+#include "leg_model/fixed_point.hpp"
 #include "leg_model/planar_leg.hpp"
 #include "sim_plant/gait.hpp"
 #include "sim_plant/plant.hpp"
@@ -34,6 +39,13 @@ namespace sim {
 using SimBoardCore = BoardCore<PlanarLeg<float>, kLegCount>;
 using SimBoardInput = SimBoardCore::Input;
 using SimBoardOutput = SimBoardCore::Output;
+using SimFixedBoardCore = BoardCore<PlanarLeg<Q20>, kLegCount>;
+
+/// Which build of the board core runs in the loop.
+enum class BoardScalar : uint8_t {
+  kFloat = 0,  ///< as on the Cortex-M4F (the default)
+  kQ20 = 1,    ///< fixed point, as on the FPU-less Cortex-M3
+};
 
 struct SensorSettings {
   int encoder_bits = 16;          ///< counts per joint revolution = 2^bits
@@ -50,6 +62,7 @@ struct BoardSettings {
   TravelDirection travel = TravelDirection::kForward;
   SensorSettings sensors{};
   uint32_t link_timeout_ticks = 100;
+  BoardScalar scalar = BoardScalar::kFloat;
 };
 
 class SimBoard {
@@ -78,6 +91,8 @@ class SimBoard {
   BoardSettings settings_;
   SimBoardCore::Config core_config_{};
   SimBoardCore core_;
+  std::unique_ptr<SimFixedBoardCore> fixed_core_;  ///< BoardScalar::kQ20 only
+  std::unique_ptr<SimFixedBoardCore::Output> fixed_output_;
   std::array<std::array<JointSensor<float>, kLegJoints>, kLegCount> encoders_{};
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};

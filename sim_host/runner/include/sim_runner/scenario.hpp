@@ -50,6 +50,7 @@ struct ControllerSettings {
   double reset_window_s = 0.03;       ///< swing-start re-initialisation window
   int entrapped_after = 3;            ///< consecutive stuck swings before ENTRAPPED (assumed)
   bool free_on_knee_only = false;     ///< the reference's release rule (knee alone below tau_contact_end)
+  bool fixed_point_board = false;     ///< `board: q20`: the FPU-less board's Q20 build in the loop (default `float`)
   bool level3 = false;                ///< escalation: on ENTRAPPED, higher clearance and slower body
   double level3_clearance_m = 0.12;   ///< (assumed)
   double level3_speed_factor = 0.6;   ///< (assumed)
