@@ -9,6 +9,7 @@ untangle_add_suite(sim_runner_tests
     test_metrics.cpp
     test_outputs.cpp
     test_warmup.cpp
+    test_fixed_point_board.cpp
   LIBS sim_runner sim_cli)
 target_compile_definitions(sim_runner_tests PRIVATE
   SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
