@@ -1,17 +1,19 @@
-// Quantisation in integer arithmetic only: the Cortex-M3 build has no FPU and
-// the control loop may not call soft-float helpers, so every float operation
-// of the original float code is emulated on the IEEE-754 bit pattern
-// (hal/link/float_bits_math.hpp), step by step and with the same roundings.
-// The results are bit-identical to the float code they replace, which
-// tests/hal/test_quantise.cpp keeps as its reference.
+// Quantisation, in two bit-identical implementations:
+//   float_ops::  the float code, for targets with an FPU (the host, the
+//                Cortex-M4F): a few instructions;
+//   integer_ops:: the same steps emulated on the IEEE-754 bit pattern
+//                (hal/link/float_bits_math.hpp) with the same roundings, for
+//                the FPU-less Cortex-M3, whose control loop may not call
+//                soft-float helpers (2.4 KB of code, which the M4F's text
+//                budget has no room for).
+// quantise() and dequantise() are the one the target needs. tests/hal/test_quantise.cpp checks the two against each other over
+// some 139 million values.
 #include "hal/link/quantise.hpp"
 
 #include "hal/link/float_bits_math.hpp"
 
 namespace untangle {
 namespace link {
-
-int32_t round_half_away(float x) { return fbits::round_half_away(fbits::to_bits(x)); }
 
 namespace {
 
@@ -22,6 +24,43 @@ int32_t nearest_to_zero(const FieldSpec& spec) {
 }
 
 }  // namespace
+
+namespace float_ops {
+
+int32_t round_half_away(float x) {
+  // Truncation toward zero is exact and so is x - trunc(x) (both share x's
+  // exponent grid), so the fraction test sees the true fraction.
+  const int32_t whole = static_cast<int32_t>(x);
+  const float fraction = x - static_cast<float>(whole);
+  if (fraction >= 0.5f) return whole + 1;
+  if (fraction <= -0.5f) return whole - 1;
+  return whole;
+}
+
+Quantised quantise(float value, const FieldSpec& spec) {
+  // Scale first; an overflow goes to +-infinity, which still compares correctly.
+  const float scaled = value * spec.counts_per_unit;
+  const float lo = static_cast<float>(spec.raw_min);
+  const float hi = static_cast<float>(spec.raw_max);
+  if (scaled >= lo && scaled <= hi) {
+    // float(raw_max) may round up for limits that are not exact floats: clamp again.
+    const int32_t r = round_half_away(scaled);
+    if (r > spec.raw_max) return Quantised{spec.raw_max, QuantStatus::kExact};
+    if (r < spec.raw_min) return Quantised{spec.raw_min, QuantStatus::kExact};
+    return Quantised{r, QuantStatus::kExact};
+  }
+  if (scaled > hi) return Quantised{spec.raw_max, QuantStatus::kClamped};
+  if (scaled < lo) return Quantised{spec.raw_min, QuantStatus::kClamped};
+  return Quantised{nearest_to_zero(spec), QuantStatus::kNotANumber};  // every comparison failed: NaN
+}
+
+float dequantise(int32_t raw, const FieldSpec& spec) { return static_cast<float>(raw) / spec.counts_per_unit; }
+
+}  // namespace float_ops
+
+namespace integer_ops {
+
+int32_t round_half_away(float x) { return fbits::round_half_away(fbits::to_bits(x)); }
 
 Quantised quantise(float value, const FieldSpec& spec) {
   // Scale first, rounded to single precision like a float multiply: an
@@ -44,11 +83,15 @@ Quantised quantise(float value, const FieldSpec& spec) {
   return Quantised{nearest_to_zero(spec), QuantStatus::kNotANumber};  // every comparison failed: NaN
 }
 
+}  // namespace integer_ops
+
 Quantised clamp_raw(int64_t value, const FieldSpec& spec) {
   if (value > spec.raw_max) return Quantised{spec.raw_max, QuantStatus::kClamped};
   if (value < spec.raw_min) return Quantised{spec.raw_min, QuantStatus::kClamped};
   return Quantised{static_cast<int32_t>(value), QuantStatus::kExact};
 }
+
+namespace integer_ops {
 
 float dequantise(int32_t raw, const FieldSpec& spec) {
   // Two roundings, as in static_cast<float>(raw) / counts_per_unit: the count
@@ -57,6 +100,20 @@ float dequantise(int32_t raw, const FieldSpec& spec) {
   const uint32_t raw_as_float = fbits::from_int32(raw);
   return fbits::from_bits(fbits::div(raw_as_float, fbits::to_bits(spec.counts_per_unit)));
 }
+
+}  // namespace integer_ops
+
+#if UNTANGLE_LINK_INTEGER_FLOAT_OPS
+namespace ops = integer_ops;
+#else
+namespace ops = float_ops;
+#endif
+
+// Defined for every float in both implementations' domain; the integer one
+// also saturates outside it, so it is the public one everywhere.
+int32_t round_half_away(float x) { return integer_ops::round_half_away(x); }
+Quantised quantise(float value, const FieldSpec& spec) { return ops::quantise(value, spec); }
+float dequantise(int32_t raw, const FieldSpec& spec) { return ops::dequantise(raw, spec); }
 
 }  // namespace link
 }  // namespace untangle

@@ -154,40 +154,9 @@ namespace {
 // The float implementation the integer code replaced, verbatim, computed by
 // the host FPU (SSE: single precision, round to nearest even, no flush to
 // zero). The integer code must agree with it bit for bit.
-namespace reference {
-
-int32_t round_half_away(float x) {
-  const int32_t whole = static_cast<int32_t>(x);
-  const float fraction = x - static_cast<float>(whole);
-  if (fraction >= 0.5f) return whole + 1;
-  if (fraction <= -0.5f) return whole - 1;
-  return whole;
-}
-
-int32_t nearest_to_zero(const FieldSpec& spec) {
-  if (spec.raw_min > 0) return spec.raw_min;
-  if (spec.raw_max < 0) return spec.raw_max;
-  return 0;
-}
-
-Quantised quantise(float value, const FieldSpec& spec) {
-  const float scaled = value * spec.counts_per_unit;
-  const float lo = static_cast<float>(spec.raw_min);
-  const float hi = static_cast<float>(spec.raw_max);
-  if (scaled >= lo && scaled <= hi) {
-    const int32_t r = round_half_away(scaled);
-    if (r > spec.raw_max) return Quantised{spec.raw_max, QuantStatus::kExact};
-    if (r < spec.raw_min) return Quantised{spec.raw_min, QuantStatus::kExact};
-    return Quantised{r, QuantStatus::kExact};
-  }
-  if (scaled > hi) return Quantised{spec.raw_max, QuantStatus::kClamped};
-  if (scaled < lo) return Quantised{spec.raw_min, QuantStatus::kClamped};
-  return Quantised{nearest_to_zero(spec), QuantStatus::kNotANumber};
-}
-
-float dequantise(int32_t raw, const FieldSpec& spec) { return static_cast<float>(raw) / spec.counts_per_unit; }
-
-}  // namespace reference
+// The oracle: the float implementation, i.e. the host FPU's IEEE-754 single
+// arithmetic (what the code was before the integer version existed).
+namespace reference = untangle::link::float_ops;
 
 using fbits::from_bits;
 using fbits::to_bits;
@@ -245,14 +214,14 @@ void fail_quantise(float value, const NamedSpec& s, const Quantised& got, const 
 // Quantises with both implementations and requires the same raw and status.
 // Returns the reference result.
 Quantised expect_quantise_matches(float value, const NamedSpec& s) {
-  const Quantised got = quantise(value, s.spec);
+  const Quantised got = integer_ops::quantise(value, s.spec);
   const Quantised want = reference::quantise(value, s.spec);
   if (got.raw != want.raw || got.status != want.status) fail_quantise(value, s, got, want);
   return want;
 }
 
 void expect_dequantise_matches(int32_t raw, const NamedSpec& s) {
-  const uint32_t got = to_bits(dequantise(raw, s.spec));
+  const uint32_t got = to_bits(integer_ops::dequantise(raw, s.spec));
   const uint32_t want = to_bits(reference::dequantise(raw, s.spec));
   // Bits, not values: -0 and +0 must not pass for each other. (No NaN can
   // arise: raw is finite and every scale here is finite and nonzero.)
@@ -264,7 +233,7 @@ void expect_dequantise_matches(int32_t raw, const NamedSpec& s) {
 }
 
 void expect_round_matches(float x) {
-  const int32_t got = round_half_away(x);
+  const int32_t got = integer_ops::round_half_away(x);
   const int32_t want = reference::round_half_away(x);
   if (got != want) {
     FAIL(StringFromFormat("round_half_away(0x%08x): %ld, reference %ld", static_cast<unsigned>(to_bits(x)),
@@ -472,7 +441,8 @@ TEST(QuantiseBitExact, RoundHalfAwayMatchesReferenceExhaustivelyNearOneAndNear2T
   for (const auto& range : ranges) {
     for (uint32_t b = range[0]; b < range[1]; ++b) {
       const float f = from_bits(b);
-      if (reference::round_half_away(f) != round_half_away(f) || reference::round_half_away(-f) != round_half_away(-f)) {
+      if (reference::round_half_away(f) != integer_ops::round_half_away(f) ||
+          reference::round_half_away(-f) != integer_ops::round_half_away(-f)) {
         expect_round_matches(f);
         expect_round_matches(-f);
       }

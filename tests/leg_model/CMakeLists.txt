@@ -19,6 +19,7 @@ untangle_add_suite(leg_model_tests
     test_kdl_reference.cpp
     test_noheap.cpp
     test_params.cpp
+    test_fixed_point.cpp
   LIBS
     leg_model
     ${orocos_kdl_LIBRARIES})

@@ -348,16 +348,38 @@ template <int F> SinCos<Fixed<F>> sin_cos(Fixed<F> x) {
 /// A joint angle from an encoder count, within 0.51 LSB:
 /// counts * 2 pi / counts_per_rev in 64-bit steps (the per-count scale
 /// alone, 2 pi / 2^16 = 100.5 LSB in Q20, would be 0.5 % off). Whole turns
-/// and the remainder are scaled separately so no product passes 2^62.
+/// take 2 pi in Q40 (its rounding, 0.27 Q40 units, stays far below an LSB
+/// for every angle the format holds); the fraction of a turn takes it in Q28
+/// so that its product with a count of up to 2^31 fits 64 bits.
 template <int F> Fixed<F> angle_of_counts(int32_t counts, int32_t counts_per_rev, Fixed<F> /*rad_per_count*/) {
-  static_assert(F <= 28, "2 pi is held in Q28");
+  static_assert(F <= 28, "the fraction of a turn is formed in Q28");
   using Fx = Fixed<F>;
-  constexpr int64_t kTwoPiQ28 = 1686629713LL;  // round(2 pi * 2^28)
+  constexpr int64_t kTwoPiQ40 = 6908435304715LL;  // round(2 pi * 2^40)
+  constexpr int64_t kTwoPiQ28 = 1686629713LL;     // round(2 pi * 2^28)
+  // Beyond this many turns the angle saturates anyway; the bound keeps the
+  // Q40 product of whole turns inside 64 bits.
+  constexpr int32_t kMaxTurns = static_cast<int32_t>((int64_t{1} << (31 - F)) / 6) + 2;
   const int32_t turns = counts / counts_per_rev;
   const int32_t rest = counts - turns * counts_per_rev;  // |rest| < counts_per_rev
+  const int32_t bounded_turns = turns > kMaxTurns ? kMaxTurns : (turns < -kMaxTurns ? -kMaxTurns : turns);
+  const int64_t turns_q28 = Fx::divide_rounded(int64_t{bounded_turns} * kTwoPiQ40, int64_t{1} << 12);
   const int64_t rest_q28 = Fx::divide_rounded(int64_t{rest} * kTwoPiQ28, counts_per_rev);
-  const int64_t total_q28 = int64_t{turns} * kTwoPiQ28 + rest_q28;
-  return Fx::from_raw(Fx::saturate(Fx::divide_rounded(total_q28, int64_t{1} << (28 - F))));
+  return Fx::from_raw(Fx::saturate(Fx::divide_rounded(turns_q28 + rest_q28, int64_t{1} << (28 - F))));
+}
+
+/// e^{-a} for 0 <= a <= 1 (clamped), in Q30 integer arithmetic: the series of
+/// e^{-a/16} (Horner, exact division by n), squared four times, rounded once
+/// to Fixed<F>. In Q20 itself the squarings would multiply each rounding by
+/// 16 (measured: 19 LSB); in Q30 the result is within one LSB of Q20.
+template <int F> Fixed<F> exp_neg_unit(Fixed<F> a) {
+  static_assert(F <= 26, "a / 16 is formed exactly in Q30");
+  using namespace detail;
+  a = clamp_value(a, Fixed<F>(0), Fixed<F>(1));
+  const int64_t x = int64_t{a.raw()} * (int64_t{1} << (30 - F)) / 16;  // a / 16 in Q30: exact for F <= 26
+  int64_t acc = kTrigOne;
+  for (int n = 12; n >= 1; --n) acc = kTrigOne - Fixed<F>::divide_rounded(q30_mul(x, acc), n);
+  for (int i = 0; i < 4; ++i) acc = q30_mul(acc, acc);
+  return Fixed<F>::from_raw(static_cast<int32_t>(Fixed<F>::divide_rounded(acc, int64_t{1} << (30 - F))));
 }
 
 template <int F> Fixed<F> scaled_count(Fixed<F> per_count, int32_t count) { return per_count.times_count(count); }
@@ -376,7 +398,7 @@ template <int F> int32_t rounded_count(Fixed<F> per_count, int32_t count) {
 template <int F> Fixed<F> divided_by_count(Fixed<F> x, int32_t count) { return x.times_ratio(1, count); }
 
 template <int F> Fixed<F> ratio_of_counts(int32_t num, int32_t den, Fixed<F> /*type tag*/) {
-  if (den == 0) return Fixed<F>() / Fixed<F>();  // the division rule's 0 / 0, never reached by callers
+  if (den == 0) return Fixed<F>(num) / Fixed<F>();  // the division rule's x / 0 (callers never pass 0)
   return Fixed<F>::from_raw(Fixed<F>::saturate(Fixed<F>::divide_rounded(int64_t{num} * Fixed<F>::kOne, den)));
 }
 

@@ -58,6 +58,28 @@ Quantised clamp_raw(int64_t value, const FieldSpec& spec);
 /// and the result can be one ulp off the correctly rounded quotient.
 float dequantise(int32_t raw, const FieldSpec& spec);
 
+/// The two implementations behind quantise() and dequantise(), bit-identical
+/// (tests/hal/test_quantise.cpp): float_ops uses the FPU, integer_ops only
+/// integer operations on the IEEE-754 bits (for an FPU-less target, where
+/// float operations would be soft-float library calls). quantise() and
+/// dequantise() are integer_ops on an Arm target without an FPU, float_ops
+/// elsewhere.
+#if defined(__arm__) && !defined(__ARM_FP)
+#define UNTANGLE_LINK_INTEGER_FLOAT_OPS 1
+#else
+#define UNTANGLE_LINK_INTEGER_FLOAT_OPS 0
+#endif
+namespace float_ops {
+int32_t round_half_away(float x);  ///< |x| < 2^31 only (a float-to-int conversion)
+Quantised quantise(float value, const FieldSpec& spec);
+float dequantise(int32_t raw, const FieldSpec& spec);
+}  // namespace float_ops
+namespace integer_ops {
+int32_t round_half_away(float x);
+Quantised quantise(float value, const FieldSpec& spec);
+float dequantise(int32_t raw, const FieldSpec& spec);
+}  // namespace integer_ops
+
 /// True when a received raw count is inside the field's range.
 constexpr bool raw_in_range(int32_t raw, const FieldSpec& spec) {
   return raw >= spec.raw_min && raw <= spec.raw_max;
