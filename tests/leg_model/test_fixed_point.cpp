@@ -480,7 +480,7 @@ TEST(FixedPoint, FromFloatBitsEqualsFromDouble) {
   CHECK_EQUAL(kMax, Q20(2048.0f).raw());
   CHECK_EQUAL(2147483520, Q20(std::nextafter(2048.0f, 0.0f)).raw());  // 2048 - 2^-13: exact
   CHECK_EQUAL(kMax, Q20(std::numeric_limits<float>::max()).raw());
-  if (verbose()) std::printf("\n  [fixed] Fixed(float) == Fixed(double(float)) on %ld float bit patterns", checked);
+  if (legtest::verbose()) std::printf("\n  [fixed] Fixed(float) == Fixed(double(float)) on %ld float bit patterns", checked);
 }
 
 // To float: nearest, ties to even, through integer operations. The oracle is
@@ -643,7 +643,7 @@ TEST(FixedPoint, SinCosWithinOneLsbOnJointRanges) {
     const int32_t c = static_cast<int32_t>(std::lround(k * legtest::kPi / 4.0 / kLsb));
     for (int32_t d = -64; d <= 64; ++d) trig_point(c + d, quads);
   }
-  if (verbose()) std::printf("\n  [fixed] sin/cos worst error, LSB of Q20: hip %.4f, knee %.4f, sum %.4f (at %.7f rad), "
+  if (legtest::verbose()) std::printf("\n  [fixed] sin/cos worst error, LSB of Q20: hip %.4f, knee %.4f, sum %.4f (at %.7f rad), "
               "k pi/4 +- 64 LSB %.4f; sin^2+cos^2-1 worst %d LSB (%ld points)",
               hip.worst_lsb, knee.worst_lsb, sum.worst_lsb, value_of(sum.worst_raw), quads.worst_lsb,
               std::max(sum.pyth_worst, quads.pyth_worst), hip.points + knee.points + sum.points + quads.points);
@@ -681,7 +681,7 @@ TEST(FixedPoint, SinCosLargeArgumentsAndClamp) {
     const int32_t c = static_cast<int32_t>(std::lround(k * legtest::kPi / 2.0 / kLsb));
     for (int32_t d = -4; d <= 4; ++d) trig_point(c + d, quads);
   }
-  if (verbose()) std::printf("\n  [fixed] sin/cos worst on [-1024, 1024]: %.4f LSB, near k pi/2 up to 1023 rad: %.4f LSB",
+  if (legtest::verbose()) std::printf("\n  [fixed] sin/cos worst on [-1024, 1024]: %.4f LSB, near k pi/2 up to 1023 rad: %.4f LSB",
               big.worst_lsb, quads.worst_lsb);
   DOUBLES_EQUAL(0.0, big.worst_lsb, 1.0);
   DOUBLES_EQUAL(0.0, quads.worst_lsb, 1.0);
@@ -747,7 +747,7 @@ TEST(FixedPoint, SqrtRoundsToNearest) {
       if (raw + d > 0 && raw + d <= kMax) check(static_cast<int32_t>(raw + d));
     }
   }
-  if (verbose()) std::printf("\n  [fixed] sqrt_value worst |error| %.9f LSB (exact integer oracle matched everywhere)", worst);
+  if (legtest::verbose()) std::printf("\n  [fixed] sqrt_value worst |error| %.9f LSB (exact integer oracle matched everywhere)", worst);
   CHECK(worst <= 0.5);
   // Negative arguments give 0, as the float build's sqrt_value does.
   CHECK_EQUAL(0, untangle::sqrt_value(Q20(-1)).raw());
@@ -805,7 +805,7 @@ TEST(FixedPoint, Atan2OnFixedAllQuadrants) {
   }
   CHECK_EQUAL(0, untangle::atan2_value(Q20(), Q20()).raw());
   DOUBLES_EQUAL(-0.75 * legtest::kPi, value_of(untangle::atan2_value(Q20::from_raw(kMin), Q20::from_raw(kMin))), 8e-6);
-  if (verbose()) std::printf("\n  [fixed] atan2_value<Q20> worst error %.3g rad = %.2f LSB (at y=%.9g, x=%.9g)", worst, worst / kLsb,
+  if (legtest::verbose()) std::printf("\n  [fixed] atan2_value<Q20> worst error %.3g rad = %.2f LSB (at y=%.9g, x=%.9g)", worst, worst / kLsb,
               wy, wx);
   DOUBLES_EQUAL(0.0, worst, 8e-6);
 }
@@ -827,7 +827,7 @@ TEST(FixedPoint, ExpNegUnitOnFixed) {
       at = r;
     }
   }
-  if (verbose()) std::printf("\n  [fixed] exp_neg_unit<Q20> worst error %.3g = %.2f LSB (at a=%.9f), over all %d raws in [0, 1]",
+  if (legtest::verbose()) std::printf("\n  [fixed] exp_neg_unit<Q20> worst error %.3g = %.2f LSB (at a=%.9f), over all %d raws in [0, 1]",
               worst, worst / kLsb, value_of(at), (1 << kF) + 1);
   DOUBLES_EQUAL(0.0, worst, kLsb);  // measured 0.51 LSB
   CHECK_EQUAL(1 << kF, untangle::exp_neg_unit(Q20(-0.5)).raw());
@@ -869,7 +869,7 @@ TEST(FixedPoint, AngleOfCountsWithinHalfLsbNearZero) {
     for (int64_t c = -4 * int64_t{cpr}; c <= 4 * int64_t{cpr}; c += step) {
       worst = std::fmax(worst, angle_error_lsb(static_cast<int32_t>(c), cpr));
     }
-    if (verbose()) std::printf("\n  [fixed] angle_of_counts(cpr %d) worst over +-4 turns: %.4f LSB", cpr, worst);
+    if (legtest::verbose()) std::printf("\n  [fixed] angle_of_counts(cpr %d) worst over +-4 turns: %.4f LSB", cpr, worst);
     DOUBLES_EQUAL(0.0, worst, 0.51);
     const Q20 tag = Q20(2.0 * legtest::kPi / cpr);
     CHECK_EQUAL(kMax, untangle::angle_of_counts(INT32_MAX, cpr, tag).raw());
@@ -914,7 +914,7 @@ TEST(FixedPoint, AngleOfCountsWithinHalfLsbOverFullRange) {
       worst = std::fmax(worst, angle_error_lsb(static_cast<int32_t>(c), cpr));
       worst = std::fmax(worst, angle_error_lsb(static_cast<int32_t>(-c), cpr));
     }
-    if (verbose()) std::printf("\n  [fixed] angle_of_counts(cpr %d) worst over the format's range: %.4f LSB (at %d counts = %.1f turns)",
+    if (legtest::verbose()) std::printf("\n  [fixed] angle_of_counts(cpr %d) worst over the format's range: %.4f LSB (at %d counts = %.1f turns)",
                 cpr, worst, worst_c, static_cast<double>(worst_c) / cpr);
     worst_all = std::fmax(worst_all, worst);
   }
@@ -1093,7 +1093,7 @@ TEST(FixedPoint, PlanarLegQ20AgainstDouble) {
       }
     }
   }
-  if (verbose()) std::printf("\n  [fixed] PlanarLeg<Q20> vs double (%ld points): |M| %.3g kg m^2, |beta| %.3g N m, |G| %.3g N m, "
+  if (legtest::verbose()) std::printf("\n  [fixed] PlanarLeg<Q20> vs double (%ld points): |M| %.3g kg m^2, |beta| %.3g N m, |G| %.3g N m, "
               "|friction| %.3g N m",
               e.points, e.mass, e.beta, e.gravity, e.friction);
   DOUBLES_EQUAL(0.0, e.mass, 5e-6);
@@ -1137,7 +1137,7 @@ TEST(FixedPoint, Spirit3LegQ20AgainstDouble) {
       }
     }
   }
-  if (verbose()) std::printf("\n  [fixed] Spirit3Leg<Q20> vs double (%ld points): |M| %.3g kg m^2, |beta| %.3g N m "
+  if (legtest::verbose()) std::printf("\n  [fixed] Spirit3Leg<Q20> vs double (%ld points): |M| %.3g kg m^2, |beta| %.3g N m "
               "(%.3g with |qd_abad| <= 5 rad/s), |G| %.3g N m, |friction| %.3g N m",
               e.points, e.mass, e.beta, slow_abad.beta, e.gravity, e.friction);
   DOUBLES_EQUAL(0.0, e.mass, 5e-6);
