@@ -1,14 +1,17 @@
 # Thin wrapper over CMake presets. CMake is the build; see README.md.
 #   make deps       install the Debian packages the project needs (idempotent)
 #   make            build the host tools, tests and benchmarks (build/host-release)
-#   make test       host tests (CTest) + the Cortex-M4F core build with its no-heap check
+#   make test       host tests (CTest) + the Cortex-M4F and Cortex-M3 core builds with their no-heap check
 #   make sanitize   the whole suite under AddressSanitizer and UBSan
 #   make bench      observer step vs Orocos KDL (Google Benchmark), simulator speed
 #   make demo       the main job: the paper reproduction (sim_host paper -> out/paper)
-#   make cross      the core libraries for Cortex-M4F
+#   make cross      the core libraries for Cortex-M4F (build/cortex-m4f) and for the FPU-less
+#                   Cortex-M3 (build/cortex-m3, soft-float)
 #   make firmware   the Cortex-M4F images (build/cortex-m4f/firmware/target/*.elf) with their
-#                   size, no-heap and stack checks; `make test` replays one under QEMU
-#   make firmware-bench  instruction counts per control tick under QEMU
+#                   size, no-heap and stack checks; `make test` replays one under QEMU; and the
+#                   Cortex-M3 images (build/cortex-m3/firmware/target: the fixed-point ones, each
+#                   also checked float-free; none yet)
+#   make firmware-bench  instruction counts per control tick under QEMU (M4F; M3 once it has a bench image)
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
@@ -54,13 +57,21 @@ demo: build
 cross:
 	cmake --preset cortex-m4f
 	cmake --build --preset cortex-m4f -j $(JOBS)
+	cmake --preset cortex-m3
+	cmake --build --preset cortex-m3 -j $(JOBS)
 
 firmware:
 	cmake --preset cortex-m4f
 	cmake --build --preset cortex-m4f -j $(JOBS) --target firmware_images
+	cmake --preset cortex-m3
+	cmake --build --preset cortex-m3 -j $(JOBS) --target firmware_images
 
+# The M3 build defines firmware_bench once an image is declared BENCH (firmware/target/CMakeLists.txt).
 firmware-bench: firmware
 	cmake --build --preset cortex-m4f --target firmware_bench
+	@if cmake --build --preset cortex-m3 --target help | grep -q firmware_bench; then \
+	  cmake --build --preset cortex-m3 --target firmware_bench; \
+	else echo "firmware-bench: cortex-m3 (mps2-an385) has no bench image yet"; fi
 
 clean:
 	rm -rf build

@@ -20,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 
+CPU_OF_MACHINE = {"mps2-an386": "Cortex-M4F", "mps2-an385": "Cortex-M3"}
 TRACE = re.compile(rb"^Trace \d+: \S+ \[[0-9a-f]+/([0-9a-f]+)/")
 
 
@@ -37,6 +38,8 @@ def main():
     ap.add_argument("--elf", required=True)
     ap.add_argument("--nm", default="arm-none-eabi-nm")
     ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--machine", default="mps2-an386", choices=sorted(CPU_OF_MACHINE),
+                    help="QEMU -M: mps2-an386 (Cortex-M4F, default) or mps2-an385 (Cortex-M3)")
     ap.add_argument("--leg-target", type=int, default=1500)
     ap.add_argument("--keep-log", help="keep the exec trace at this path")
     a = ap.parse_args()
@@ -45,7 +48,7 @@ def main():
     end = symbol_address(a.nm, a.elf, "bench_end")
     # The trace (~150 bytes per instruction) is streamed through a pipe, never stored.
     read_fd, write_fd = os.pipe()
-    cmd = ["timeout", "120", a.qemu, "-M", "mps2-an386", "-nographic", "-monitor", "none", "-serial", "none",
+    cmd = ["timeout", "120", a.qemu, "-M", a.machine, "-nographic", "-monitor", "none", "-serial", "none",
            "-semihosting-config", "enable=on,target=native", "-singlestep", "-d", "exec,nochain",
            "-D", f"/dev/fd/{write_fd}", "-kernel", a.elf]
     console_file = tempfile.TemporaryFile(mode="w+")
@@ -93,7 +96,7 @@ def main():
         return 2
     net = {k: [x - overhead for x in v] for k, v in per.items() if k != "empty"}
     ticks = len(net["tick"])
-    print(f"instructions under QEMU (mps2-an386, Cortex-M4F, -O2), {ticks} ticks on the typical path "
+    print(f"instructions under QEMU ({a.machine}, {CPU_OF_MACHINE[a.machine]}, -O2), {ticks} ticks on the typical path "
           f"(FL in swing past t_up, three legs in stance, a 125-byte planner frame every 10 ticks); "
           f"marker overhead {overhead} subtracted; {total_lines} instructions traced in all")
     print(f"{'segment':<28}{'min':>8}{'median':>8}{'max':>8}")

@@ -8,6 +8,8 @@
 #include <cstring>
 
 #include "hal/link/crc32.hpp"
+#include "firmware/board_config_cast.hpp"
+#include "leg_model/fixed_point.hpp"
 #include "leg_model/planar_leg.hpp"
 #include "leg_model/spirit3_leg.hpp"
 #include "leg_model/spirit40_params.hpp"
@@ -537,39 +539,48 @@ ReplayHeader make_header(const BoardConfig<Model, NLegs>& cfg, uint32_t tick_rat
   return h;
 }
 
+/// The configuration the header describes, in the core's scalar type: the
+/// header's floats are cast (for the fixed-point core, through their bits,
+/// with no float arithmetic) and the Spirit-40 defaults are formed in that
+/// type, so a fixed-point image needs no float code to configure itself.
 template <typename Model, int NLegs>
 ReplayStatus make_board_config(const ReplayHeader& h, BoardConfig<Model, NLegs>& cfg) {
+  using T = typename Model::Scalar;
   constexpr int kDof = Model::kDof;
   if (h.legs != NLegs || h.dof != kDof || h.model != kind_of<Model>()) return ReplayStatus::kShapeMismatch;
   for (int i = 0; i < NLegs; ++i) {
     if (h.leg_params == LegParamsSource::kExplicit) {
       const LegParams<float, kMaxDof>& src = h.legs_params[i];
+      LegParams<float, kDof> leg;
       for (int j = 0; j < kDof; ++j) {
-        cfg.legs[i].joints[j] = src.joints[j];
-        cfg.legs[i].links[j] = src.links[j];
+        leg.joints[j] = src.joints[j];
+        leg.links[j] = src.links[j];
       }
-      cfg.legs[i].foot_m = src.foot_m;
-      cfg.legs[i].foot_radius_m = src.foot_radius_m;
-      cfg.legs[i].shin_radius_m = src.shin_radius_m;
-      cfg.legs[i].gravity_mps2 = src.gravity_mps2;
-      cfg.legs[i].friction_smoothing_radps = src.friction_smoothing_radps;
+      leg.foot_m = src.foot_m;
+      leg.foot_radius_m = src.foot_radius_m;
+      leg.shin_radius_m = src.shin_radius_m;
+      leg.gravity_mps2 = src.gravity_mps2;
+      leg.friction_smoothing_radps = src.friction_smoothing_radps;
+      cfg.legs[i] = cast_leg_params<T>(leg);
     } else if (h.leg_params == LegParamsSource::kSpirit40DefaultsPerCorner) {
       const Corner corner = static_cast<Corner>(i);
       if constexpr (kDof == 2) {
-        cfg.legs[i] = spirit40_planar_params<float>(corner);
+        cfg.legs[i] = spirit40_planar_params<T>(corner);
       } else {
-        cfg.legs[i] = spirit40_leg_params<float>(corner);
+        cfg.legs[i] = spirit40_leg_params<T>(corner);
       }
     } else {
       return ReplayStatus::kBadField;
     }
   }
-  copy_observer_config(h.observer, cfg.observer);
-  cfg.detector = h.detector;
-  cfg.reaction = h.reaction;
+  ObserverConfig<float, kDof> observer;
+  copy_observer_config(h.observer, observer);
+  cfg.observer = cast_observer_config<T>(observer);
+  cfg.detector = cast_detector_config<T>(h.detector);
+  cfg.reaction = cast_reaction_params<T>(h.reaction);
   cfg.strategy = h.strategy;
   for (int i = 0; i < NLegs; ++i)
-    for (int j = 0; j < kDof; ++j) cfg.sensors[i][j] = h.sensors[i][j];
+    for (int j = 0; j < kDof; ++j) cfg.sensors[i][j] = cast_sensor_config<T>(h.sensors[i][j]);
   cfg.travel = h.travel;
   cfg.link_timeout_ticks = h.link_timeout_ticks;
   return ReplayStatus::kOk;
@@ -591,6 +602,11 @@ ReplayStatus make_board_config(const ReplayHeader& h, BoardConfig<Model, NLegs>&
 
 UNTANGLE_REPLAY_INSTANTIATE(PlanarLeg<float>, 4)
 UNTANGLE_REPLAY_INSTANTIATE(Spirit3Leg<float>, 4)
+// The fixed-point core (the FPU-less image) and the double reference (the host check).
+template ReplayStatus make_board_config<PlanarLeg<Q20>, 4>(const ReplayHeader&, BoardConfig<PlanarLeg<Q20>, 4>&);
+template ReplayStatus make_board_config<PlanarLeg<double>, 4>(const ReplayHeader&, BoardConfig<PlanarLeg<double>, 4>&);
+template ReplayStatus make_board_config<Spirit3Leg<double>, 4>(const ReplayHeader&, BoardConfig<Spirit3Leg<double>, 4>&);
+template ReplayStatus make_board_config<Spirit3Leg<Q20>, 4>(const ReplayHeader&, BoardConfig<Spirit3Leg<Q20>, 4>&);
 
 #undef UNTANGLE_REPLAY_INSTANTIATE
 

@@ -3,7 +3,10 @@
 // and brackets the measured pieces with calls to bench_begin() / bench_end().
 // tools/qemu_icount.py runs this under `qemu-system-arm -singlestep -d
 // exec,nochain` and counts the executed instructions between the two markers.
-// No SysTick: nothing interrupts a measured segment.
+// No SysTick: nothing interrupts a measured segment. Built in float for the
+// Cortex-M4F (untangle_bench) and, with UNTANGLE_FIXED_POINT_IMAGE, in Q20
+// for the Cortex-M3 (untangle_bench_q20): the same segments, so the two
+// counts stand side by side.
 //
 // Segments per measured tick, in this order (printed by the image too):
 //   tick      BoardSupervisor::tick, all four legs (sensors, observer,
@@ -29,6 +32,9 @@
 #include "observer/entanglement_detector.hpp"
 #include "observer/momentum_observer.hpp"
 #include "reaction/swing_reaction.hpp"
+#ifdef UNTANGLE_FIXED_POINT_IMAGE
+#include "leg_model/fixed_point.hpp"
+#endif
 
 extern "C" {
 __attribute__((noinline, used)) void bench_begin() { asm volatile("" ::: "memory"); }
@@ -38,7 +44,12 @@ __attribute__((noinline, used)) void bench_end() { asm volatile("" ::: "memory")
 namespace {
 
 using namespace untangle;
-using Model = PlanarLeg<float>;
+#ifdef UNTANGLE_FIXED_POINT_IMAGE
+using S = Q20;
+#else
+using S = float;
+#endif
+using Model = PlanarLeg<S>;
 constexpr int kLegs = 4;
 using Board = BoardSupervisor<Model, kLegs>;
 constexpr int kDof = Board::kDof;
@@ -48,23 +59,23 @@ constexpr uint32_t kMeasuredTicks = 20;
 struct LegPieces {
   Model model;
   MomentumObserver<Model> observer;
-  EntanglementDetector<float, kDof> detector;
-  JointSensor<float> sensors[kDof];
-  PlanarLeg<float> chain;               // the reaction's hip-knee chain (planar: the leg itself)
-  SwingReaction<float> nominal, retract, extend;
+  EntanglementDetector<S, kDof> detector;
+  JointSensor<S> sensors[kDof];
+  PlanarLeg<S> chain;               // the reaction's hip-knee chain (planar: the leg itself)
+  SwingReaction<S> nominal, retract, extend;
 };
 
-SwingInput<float> reaction_input(const LegPieces& leg, int32_t tick, bool stuck, const Model::Vector& q,
+SwingInput<S> reaction_input(const LegPieces& leg, int32_t tick, bool stuck, const Model::Vector& q,
                                  const Model::Vector& qd) {
-  SwingInput<float> in{};
+  SwingInput<S> in{};
   in.swing = true;
   in.ticks_to_touchdown = 270 - tick;
   in.stuck = stuck;
   in.free_condition = !stuck || tick > 20;  // the retracting leg comes free after 20 ms
-  in.q_rad = Vec2<float>(q(0), q(1));
-  in.qd_radps = Vec2<float>(qd(0), qd(1));
+  in.q_rad = Vec2<S>(q(0), q(1));
+  in.qd_radps = Vec2<S>(qd(0), qd(1));
   const auto& hip = leg.chain.params().joints[0].origin_m;
-  in.foothold_m = Vec2<float>(hip.x() + 0.05f, hip.z() - 0.26f);
+  in.foothold_m = Vec2<S>(hip.x() + S(0.05), hip.z() - S(0.26));
   return in;
 }
 
@@ -72,7 +83,7 @@ alignas(Board) uint8_t g_board_storage[sizeof(Board)];
 alignas(LegPieces) uint8_t g_leg_storage[sizeof(LegPieces)];
 Board::Input g_input;
 Board::Output g_output;
-volatile float g_sink;
+volatile int32_t g_sink;  // keeps the results live
 
 void make_input(uint32_t t, link::LinkTransmitter& tx, const link::PlannerCommand& cmd) {
   g_input.tick = t;
@@ -98,7 +109,7 @@ void make_input(uint32_t t, link::LinkTransmitter& tx, const link::PlannerComman
 int main() {
   Board& board = *new (g_board_storage) Board();
   LegPieces& leg = *new (g_leg_storage) LegPieces();
-  const BoardConfig<Model, kLegs> cfg = default_planar_board_config<kLegs>();
+  const BoardConfig<Model, kLegs> cfg = default_planar_board_config<kLegs, S>();
   if (board.configure(cfg) != BoardConfigStatus::kOk) semihost::exit(2);
   leg.observer.attach(leg.model);
   if (leg.model.set_params(cfg.legs[0]) != ParamStatus::kOk ||
@@ -107,7 +118,7 @@ int main() {
       !leg.sensors[0].configure(cfg.sensors[0][0]) || !leg.sensors[1].configure(cfg.sensors[0][1]) ||
       leg.chain.set_params(cfg.legs[0]) != ParamStatus::kOk)
     semihost::exit(3);
-  ReactionParams<float> rp = cfg.reaction;
+  ReactionParams<S> rp = cfg.reaction;
   rp.period_s = cfg.observer.period_s;
   if (leg.nominal.configure(rp, leg.chain, cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk ||
       leg.retract.configure(rp, leg.chain, cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk ||
@@ -118,8 +129,8 @@ int main() {
   constexpr int32_t kExtendLead = 80;
   {
     Model::Vector q0, qd0;
-    q0 << 0.7f, 1.4f;
-    qd0 << 0.0f, 0.0f;
+    q0 << S(0.7), S(1.4);
+    qd0 << S(0), S(0);
     for (int32_t k = 0; k < kExtendLead; ++k) leg.extend.update(reaction_input(leg, k, true, q0, qd0));
   }
   leg.observer.start_swing();
@@ -145,7 +156,7 @@ int main() {
     board.tick(g_input, g_output);
     if (measure) bench_end();
 
-    JointReading<float> r[kDof];
+    JointReading<S> r[kDof];
     if (measure) bench_begin();
     for (int j = 0; j < kDof; ++j) r[j] = leg.sensors[j].update(g_input.joints[0][j], t);
     if (measure) bench_end();
@@ -156,23 +167,23 @@ int main() {
       tau(j) = r[j].tau_Nm;
     }
     if (measure) bench_begin();
-    const uint8_t f = leg.observer.step(q, qd, tau, 0.001f);
+    const uint8_t f = leg.observer.step(q, qd, tau, S(0.001));
     if (measure) bench_end();
     if (measure) bench_begin();
-    const DetectorOutput<float, kDof> d = leg.detector.update(leg.observer.residual());
+    const DetectorOutput<S, kDof> d = leg.detector.update(leg.observer.residual());
     if (measure) bench_end();
     const int32_t ti = static_cast<int32_t>(t);
-    const SwingInput<float> in_nominal = reaction_input(leg, ti, false, q, qd);
-    const SwingInput<float> in_retract = reaction_input(leg, ti, true, q, qd);
-    const SwingInput<float> in_extend = reaction_input(leg, ti + kExtendLead, true, q, qd);
+    const SwingInput<S> in_nominal = reaction_input(leg, ti, false, q, qd);
+    const SwingInput<S> in_retract = reaction_input(leg, ti, true, q, qd);
+    const SwingInput<S> in_extend = reaction_input(leg, ti + kExtendLead, true, q, qd);
     if (measure) bench_begin();
-    const SwingOutput<float> ra = leg.nominal.update(in_nominal);
+    const SwingOutput<S> ra = leg.nominal.update(in_nominal);
     if (measure) bench_end();
     if (measure) bench_begin();
-    const SwingOutput<float> rb = leg.retract.update(in_retract);
+    const SwingOutput<S> rb = leg.retract.update(in_retract);
     if (measure) bench_end();
     if (measure) bench_begin();
-    const SwingOutput<float> rc = leg.extend.update(in_extend);
+    const SwingOutput<S> rc = leg.extend.update(in_extend);
     if (measure) bench_end();
     if (measure) {
       states[0] = ra.state;
@@ -189,7 +200,7 @@ int main() {
       bench_begin();
       bench_end();
     }
-    g_sink = d.opposing_Nm[1] + static_cast<float>(f) + g_output.core.residual_Nm[0][1] + static_cast<float>(sent.length);
+    g_sink = static_cast<int32_t>(d.opposing_Nm[1] + g_output.core.residual_Nm[0][1]) + f + static_cast<int32_t>(sent.length);
   }
   char line[160];
   std::size_t n = semihost::append_str(line, sizeof line, 0, "bench: iterations=");

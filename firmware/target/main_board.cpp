@@ -10,6 +10,11 @@
 // link times out and the board holds in its safe mode (damped hold), which
 // is what a board without a planner must do. After UNTANGLE_BOARD_RUN_TICKS
 // ticks the run ends with the loop statistics and exit status 0.
+//
+// Built in float for the Cortex-M4F (untangle_board, mps2-an386) and, with
+// UNTANGLE_FIXED_POINT_IMAGE, in Q20 for the FPU-less Cortex-M3
+// (untangle_board_q20, mps2-an385): the same loop, the defaults formed in
+// fixed point, and the torque registers taking Q20 counts.
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -18,6 +23,9 @@
 #include "firmware/board_supervisor.hpp"
 #include "hal/link/link_codec.hpp"
 #include "hal/ports.hpp"
+#ifdef UNTANGLE_FIXED_POINT_IMAGE
+#include "leg_model/fixed_point.hpp"
+#endif
 
 #ifndef UNTANGLE_BOARD_RUN_TICKS
 #define UNTANGLE_BOARD_RUN_TICKS 500
@@ -26,7 +34,18 @@
 namespace {
 
 using namespace untangle;
-using Model = PlanarLeg<float>;
+#ifdef UNTANGLE_FIXED_POINT_IMAGE
+using S = Q20;
+using MotorRegister = int32_t;  // a fixed-point motor driver takes N m in Q20 counts
+MotorRegister to_register(S tau_Nm) { return tau_Nm.raw(); }
+constexpr const char* kBanner = "untangle board: mps2-an385, four planar legs in Q20, 1 kHz";
+#else
+using S = float;
+using MotorRegister = float;
+MotorRegister to_register(S tau_Nm) { return tau_Nm; }
+constexpr const char* kBanner = "untangle board: mps2-an386, four planar legs, 1 kHz";
+#endif
+using Model = PlanarLeg<S>;
 constexpr int kLegs = 4;
 using Board = BoardSupervisor<Model, kLegs>;
 constexpr int kDof = Board::kDof;
@@ -41,7 +60,7 @@ Board::Output g_output;
 LoopTiming g_timing;
 uint8_t g_tx_frame[link::kMaxWireFrameSize];
 uint32_t g_status_frames = 0;
-volatile float g_motor_torque_Nm[kLegs][kDof];  // the stub motor driver's registers
+volatile MotorRegister g_motor_torque_Nm[kLegs][kDof];  // the stub motor driver's registers
 
 /// Stub sensor driver: a still mid-range pose, sampled this tick.
 void read_sensors(uint32_t tick) {
@@ -62,7 +81,7 @@ __attribute__((noinline)) void control_tick(uint32_t tick) {
   read_sensors(tick);
   g_board->tick(g_input, g_output);
   for (int i = 0; i < kLegs; ++i)
-    for (int j = 0; j < kDof; ++j) g_motor_torque_Nm[i][j] = g_output.tau_command_Nm[i][j];
+    for (int j = 0; j < kDof; ++j) g_motor_torque_Nm[i][j] = to_register(g_output.tau_command_Nm[i][j]);
   if (tick % kStatusEveryTicks == 0) {
     const link::BoardStatus st = g_board->status(g_timing, port::kCoreClockHz / 1000000u);
     g_tx->send(st, g_tx_frame, sizeof g_tx_frame);
@@ -74,7 +93,7 @@ __attribute__((noinline)) void control_tick(uint32_t tick) {
 __attribute__((noinline)) void set_up() {
   g_board = new (g_board_storage) Board();
   g_tx = new (g_tx_storage) link::LinkTransmitter();
-  const Board::Config cfg = default_planar_board_config<kLegs>();
+  const Board::Config cfg = default_planar_board_config<kLegs, S>();
   if (g_board->configure(cfg) != BoardConfigStatus::kOk) port::FaultSink::internal_error(InternalError::kNotConfigured);
 }
 
@@ -82,7 +101,7 @@ __attribute__((noinline)) void set_up() {
 
 int main() {
   set_up();
-  port::Log::line("untangle board: mps2-an386, four planar legs, 1 kHz");
+  port::Log::line(kBanner);
   if (!port::Clock::start(kDefaultTickRateHz)) port::FaultSink::internal_error(InternalError::kNotConfigured);
   port::Watchdog::start(100);
   const uint32_t cycles_per_tick = port::Clock::sub_ticks_per_tick();

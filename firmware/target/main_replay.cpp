@@ -20,6 +20,7 @@
 #include "hal/link/link_codec.hpp"
 #include "hal/ports.hpp"
 #include "leg_model/planar_leg.hpp"
+#include "replay_image.hpp"
 
 namespace {
 
@@ -48,75 +49,22 @@ uint8_t g_tx_frame[link::kMaxWireFrameSize];
 uint32_t g_tx_frames = 0;
 uint32_t g_tx_bytes = 0;
 
-void log_line(const char* a, const char* b = "") {
-  char text[160];
-  std::size_t n = semihost::append_str(text, sizeof text, 0, a);
-  semihost::append_str(text, sizeof text, n, b);
-  port::Log::line(text);
-}
-
-[[noreturn]] void fail(const char* what, const char* detail) {
-  log_line(what, detail);
-  semihost::exit(2);
-}
-
-/// The last whitespace-separated token of the command line that is not a
-/// flag; `flag_seen` is set if `flag` appears.
-void parse_command_line(char* cmd, const char*& path, const char* flag, bool& flag_seen) {
-  path = "replay.bin";
-  flag_seen = false;
-  bool first = true;
-  char* p = cmd;
-  while (*p != '\0') {
-    while (*p == ' ') ++p;
-    if (*p == '\0') break;
-    char* token = p;
-    while (*p != '\0' && *p != ' ') ++p;
-    if (*p == ' ') *p++ = '\0';
-    if (first) {  // argv[0]
-      first = false;
-      continue;
-    }
-    const char* a = token;
-    const char* b = flag;
-    while (*a != '\0' && *a == *b) ++a, ++b;
-    if (*a == '\0' && *b == '\0') flag_seen = true;
-    else if (token[0] != '-') path = token;
-  }
-}
+using replay_image::fail;
 
 /// Reads and applies the header; the (large) config lives on this frame only.
 __attribute__((noinline)) uint32_t configure_from_header(int32_t fd, uint32_t& rate_hz) {
   uint8_t bytes[replay::header_size(kLegs, kDof)];
-  if (!semihost::read_exact(fd, bytes, 8)) fail("replay: ", "cannot read the header");
-  std::size_t size = 0;
-  replay::ReplayStatus s = replay::peek_header_size(bytes, 8, size);
-  if (s != replay::ReplayStatus::kOk) fail("replay: bad header: ", replay::to_string(s));
-  if (size > sizeof bytes) fail("replay: header does not fit this image: ", "more legs or joints than 4 x 2");
-  if (!semihost::read_exact(fd, bytes + 8, size - 8)) fail("replay: ", "truncated header");
   replay::ReplayHeader header;
-  std::size_t used = 0;
-  s = replay::decode_header(bytes, size, header, used);
-  if (s != replay::ReplayStatus::kOk) fail("replay: bad header: ", replay::to_string(s));
+  replay_image::read_header(fd, bytes, sizeof bytes, header);
   Board::Config cfg;
-  s = replay::make_board_config(header, cfg);
+  const replay::ReplayStatus s = replay::make_board_config(header, cfg);
   if (s != replay::ReplayStatus::kOk) fail("replay: header does not fit this image: ", replay::to_string(s));
   if (g_board->configure(cfg) != BoardConfigStatus::kOk) fail("replay: ", "the board refused the configuration");
   rate_hz = header.tick_rate_hz;
   return header.tick_count;
 }
 
-bool read_record(int32_t fd) {
-  if (!semihost::read_exact(fd, g_buffer, 2)) return false;
-  std::size_t size = 0;
-  replay::ReplayStatus s = replay::peek_record_size(g_buffer, 2, size);
-  if (s != replay::ReplayStatus::kOk) fail("replay: bad record: ", replay::to_string(s));
-  if (!semihost::read_exact(fd, g_buffer + 2, size - 2)) fail("replay: ", "truncated record");
-  std::size_t used = 0;
-  s = replay::decode_tick(g_buffer, size, g_input, g_expected, used);
-  if (s != replay::ReplayStatus::kOk) fail("replay: bad record: ", replay::to_string(s));
-  return true;
-}
+bool read_record(int32_t fd) { return replay_image::read_record(fd, g_buffer, g_input, g_expected); }
 
 /// One control tick: the work the fixed-rate loop does (board tick, and every
 /// kStatusEveryTicks the status frame), and the root of the stack bound
@@ -145,7 +93,8 @@ int main() {
   char cmd[192];
   const char* path = "replay.bin";
   bool assert_test = false;
-  if (semihost::command_line(cmd, sizeof cmd)) parse_command_line(cmd, path, "--assert-self-test", assert_test);
+  if (semihost::command_line(cmd, sizeof cmd))
+    replay_image::parse_command_line(cmd, path, "--assert-self-test", assert_test);
   if (assert_test) assert_self_test();
 
   const int32_t fd = semihost::open_read(path);

@@ -19,7 +19,6 @@
 #include <cstdint>
 #include <new>
 
-#include "firmware/board_config_cast.hpp"
 #include "firmware/board_supervisor.hpp"
 #include "firmware/decision_compare.hpp"
 #include "firmware/replay.hpp"
@@ -54,21 +53,21 @@ link::LinkTransmitter* g_tx = nullptr;
 uint8_t g_tx_frame[link::kMaxWireFrameSize];
 uint32_t g_tx_frames = 0;
 
-/// Reads the header, configures the Q20 board from its float configuration
-/// (cast through the bits) and the comparison from its detector thresholds.
+/// Reads the header, configures the Q20 board from it (its floats cast through
+/// their bits) and the comparison from its detector thresholds.
 __attribute__((noinline)) uint32_t configure_from_header(int32_t fd, uint32_t& rate_hz) {
   uint8_t bytes[replay::header_size(kLegs, kDof)];
   replay::ReplayHeader header;
   replay_image::read_header(fd, bytes, sizeof bytes, header);
-  BoardConfig<PlanarLeg<float>, kLegs> recorded;
-  const replay::ReplayStatus s = replay::make_board_config(header, recorded);
+  Board::Config cfg;
+  const replay::ReplayStatus s = replay::make_board_config(header, cfg);
   if (s != replay::ReplayStatus::kOk) fail("replay: header does not fit this image: ", replay::to_string(s));
-  const BoardConfigStatus c = g_board->configure(cast_board_config<Model>(recorded));
+  const BoardConfigStatus c = g_board->configure(cfg);
   if (c != BoardConfigStatus::kOk) fail("replay: the Q20 board refused the configuration: ", to_string(c));
   DecisionLimits<Q20> limits;
   limits.epsilon_Nm = Q20(0.05);
-  limits.tau_start_Nm = Q20(recorded.detector.tau_contact_start_Nm);
-  limits.tau_end_Nm = Q20(recorded.detector.tau_contact_end_Nm);
+  limits.tau_start_Nm = cfg.detector.tau_contact_start_Nm;
+  limits.tau_end_Nm = cfg.detector.tau_contact_end_Nm;
   g_compare = new (g_compare_storage) Comparator(limits);
   rate_hz = header.tick_rate_hz;
   return header.tick_count;

@@ -3,7 +3,9 @@
    as 64 KiB, a motor-board-sized part; the stack is not a section: it grows
    down from the top of RAM, and the ASSERT below keeps STACK_RESERVE bytes
    free for it (the loop's computed bound is checked against it at build time
-   by tools/stack_bound.py). */
+   by tools/stack_bound.py). The Cortex-M3 images (mps2-an385) link with this
+   script too: QEMU gives AN385 and AN386 the same memory map (hw/arm/mps2.c;
+   `info mtree` on both machines lists the same regions). */
 ENTRY(Reset_Handler)
 
 MEMORY

@@ -1,8 +1,10 @@
-/* Reset and vector table for the Cortex-M4F image. The reset handler copies
-   .data from its load address, zeroes .bss, enables the FPU (CPACR, CP10 and
-   CP11 full access) before any float instruction can run, calls static
-   constructors if the image has any (it is written to have none), then main,
-   and ends the run with main's return value. */
+/* Reset and vector table for the mps2 images (Cortex-M4F on mps2-an386,
+   Cortex-M3 on mps2-an385). The reset handler copies .data from its load
+   address, zeroes .bss, enables the FPU (CPACR, CP10 and CP11 full access)
+   before any float instruction can run when the target has one (__ARM_FP:
+   the M3 has no FPU and no CPACR to write), calls static constructors if the
+   image has any (it is written to have none), then main, and ends the run
+   with main's return value. */
 #include <stdint.h>
 
 extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
@@ -19,9 +21,11 @@ void Reset_Handler(void) {
   for (uint32_t* dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   for (uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0u;
 
+#if defined(__ARM_FP)
   volatile uint32_t* const cpacr = (volatile uint32_t*)0xE000ED88u;
   *cpacr |= (0xFu << 20);
   __asm volatile("dsb\n\tisb" ::: "memory");
+#endif
 
   const int n = (int)(__init_array_end - __init_array_start);
   for (int i = 0; i < n; ++i) __init_array_start[i]();

@@ -4,7 +4,8 @@ set(_fw_includes ${PROJECT_SOURCE_DIR}/firmware/target ${PROJECT_SOURCE_DIR}/fir
 
 untangle_add_suite(firmware_tests
   SOURCES test_replay_codec.cpp test_bad_input.cpp test_actuator.cpp test_hal_ports.cpp test_sensor_gap.cpp
-  LIBS board_core replay_writer hal_port_host)
+          test_decision_compare.cpp test_fixed_replay.cpp
+  LIBS board_core replay_writer fixed_replay_check hal_port_host)
 target_include_directories(firmware_tests PRIVATE ${_fw_includes})
 
 # The fallback recorder (sim_host run --record writes the same format).
@@ -52,6 +53,50 @@ add_test(NAME firmware.QemuInstructionsPerLeg
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/qemu_icount.py
                  --elf ${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_bench.elf --nm ${UNTANGLE_ARM_NM}
                  --qemu ${UNTANGLE_QEMU_SYSTEM_ARM})
+# The float-free check of the fixed-point images (tools/float_free_check.py) is
+# itself tested: tiny Cortex-M3 / M4F images with float math must fail it,
+# integer-only ones pass (tests/build_checks/float_free_check_test.cmake).
+add_test(NAME build.FloatFreeCheckDetectsFloat
+         COMMAND ${CMAKE_COMMAND} -D PYTHON=${Python3_EXECUTABLE} -D CHECK=${PROJECT_SOURCE_DIR}/tools/float_free_check.py
+                 -D SRC=${PROJECT_SOURCE_DIR}/tests/build_checks -D WORK=${CMAKE_CURRENT_BINARY_DIR}/float_free_check
+                 -P ${PROJECT_SOURCE_DIR}/tests/build_checks/float_free_check_test.cmake)
+set_tests_properties(build.FloatFreeCheckDetectsFloat PROPERTIES TIMEOUT 120)
+
+# The fixed-point (Q20) images for the FPU-less Cortex-M3 (make firmware:
+# build/cortex-m3) under QEMU's mps2-an385, compared with the recorded float
+# build by the decision rule (firmware/include/firmware/decision_compare.hpp).
+set(UNTANGLE_FIXED_IMAGE_DIR "${PROJECT_SOURCE_DIR}/build/cortex-m3/firmware/target"
+    CACHE PATH "where the Cortex-M3 cross build put untangle_replay_q20.elf")
+set(_run_q20 ${CMAKE_COMMAND} -D IMAGE=${UNTANGLE_FIXED_IMAGE_DIR}/untangle_replay_q20.elf -D MACHINE=mps2-an385
+             -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM} -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu_q20)
+add_test(NAME firmware.QemuQ20ReplayKeepsDecisions
+         COMMAND ${_run_q20} -D GEN=$<TARGET_FILE:replay_gen> -D CASE=fixed_match
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+add_test(NAME firmware.QemuQ20ReplayReportsFlippedDecision
+         COMMAND ${_run_q20} -D GEN=$<TARGET_FILE:replay_gen> -D CASE=fixed_detects
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+add_test(NAME firmware.QemuQ20ReplaysSimulatorRecording
+         COMMAND ${_run_q20} -D GEN=$<TARGET_FILE:sim_host> -D SCENARIO=${PROJECT_SOURCE_DIR}/scenarios/replay_bungee.yaml
+                 -D CASE=fixed_simulated -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+add_test(NAME firmware.QemuQ20BoardLoopRuns
+         COMMAND ${CMAKE_COMMAND} -D GEN=none -D IMAGE=${UNTANGLE_FIXED_IMAGE_DIR}/untangle_board_q20.elf -D MACHINE=mps2-an385
+                 -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM} -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu_q20 -D CASE=board
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+# Q20 instructions per leg (typical path), against 4,000: a 72 MHz Cortex-M3
+# then spends about a third of its 1 ms tick on four legs, link and telemetry.
+add_test(NAME firmware.QemuQ20InstructionsPerLeg
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/qemu_icount.py
+                 --elf ${UNTANGLE_FIXED_IMAGE_DIR}/untangle_bench_q20.elf --nm ${UNTANGLE_ARM_NM}
+                 --qemu ${UNTANGLE_QEMU_SYSTEM_ARM} --machine mps2-an385 --leg-target 4000)
+set_tests_properties(firmware.QemuQ20ReplayKeepsDecisions firmware.QemuQ20ReplayReportsFlippedDecision
+                     firmware.QemuQ20ReplaysSimulatorRecording firmware.QemuQ20BoardLoopRuns
+                     firmware.QemuQ20InstructionsPerLeg PROPERTIES TIMEOUT 120)
+# The fixed-point build against the double one on the simulator's own
+# closed-loop recording (host: untangle_fixed_check).
+add_test(NAME firmware.FixedCheckOnSimulatorRecording
+         COMMAND ${CMAKE_COMMAND} -D SIM_HOST=$<TARGET_FILE:sim_host> -D CHECK=$<TARGET_FILE:untangle_fixed_check>
+                 -D SCENARIO=${PROJECT_SOURCE_DIR}/scenarios/replay_bungee.yaml -D WORK=${CMAKE_CURRENT_BINARY_DIR}/fixed_check
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/fixed_check_test.cmake)
 set_tests_properties(firmware.QemuReplayMatchesHost firmware.QemuReplayReportsMismatch
                      firmware.QemuFailedAssertEndsRun firmware.QemuMissingReplayFails
                      firmware.QemuBoardLoopRuns firmware.QemuInstructionsPerLeg

@@ -8,6 +8,13 @@
 # board     the board image (IMAGE=untangle_board.elf) runs its loop and exits 0
 # simulated GEN=sim_host, SCENARIO=file: `sim_host run --record` writes the replay of
 #           a simulated trial with an obstacle; the image reproduces it bit for bit
+# The fixed-point image (IMAGE=untangle_replay_q20.elf, MACHINE=mps2-an385) is
+# compared by the decision rule, not bit for bit:
+# fixed_match      the scripted recording: exit 0, violations=0, r within epsilon
+# fixed_simulated  as `simulated`, by the decision rule
+# fixed_detects    the recording's stuck flag flipped at one tick away from any
+#                  threshold: exit 1, a violation reported
+# MACHINE (default mps2-an386) is the QEMU board.
 # Missing QEMU or a missing image is a failure, never a skip.
 cmake_minimum_required(VERSION 3.25)
 foreach(v GEN IMAGE QEMU WORK CASE)
@@ -28,13 +35,19 @@ if(NOT EXISTS "${IMAGE}")
 endif()
 file(MAKE_DIRECTORY "${WORK}")
 
+if(NOT DEFINED MACHINE)
+  set(MACHINE mps2-an386)
+endif()
 set(replay "${WORK}/${CASE}.replay")
 set(gen_args "")
 set(corrupt_tick 777)
+set(flip_tick 300)  # FL in stance, far from any threshold
 if(CASE STREQUAL "mismatch")
   set(gen_args --corrupt-output ${corrupt_tick})
+elseif(CASE STREQUAL "fixed_detects")
+  set(gen_args --flip-stuck ${flip_tick})
 endif()
-if(CASE STREQUAL "match" OR CASE STREQUAL "mismatch")
+if(CASE MATCHES "^(match|mismatch|fixed_match|fixed_detects)$")
   execute_process(COMMAND ${GEN} ${replay} ${gen_args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "${out}${err}")
   if(NOT rc EQUAL 0)
@@ -42,18 +55,18 @@ if(CASE STREQUAL "match" OR CASE STREQUAL "mismatch")
   endif()
 elseif(CASE STREQUAL "missing")
   file(REMOVE "${replay}")
-elseif(CASE STREQUAL "simulated")
+elseif(CASE STREQUAL "simulated" OR CASE STREQUAL "fixed_simulated")
   if(NOT DEFINED SCENARIO)
     message(FATAL_ERROR "qemu_replay_test: SCENARIO not given")
   endif()
-  file(REMOVE_RECURSE "${WORK}/simulated")
-  execute_process(COMMAND ${GEN} run ${SCENARIO} --record --log none --out ${WORK}/simulated
+  file(REMOVE_RECURSE "${WORK}/${CASE}")
+  execute_process(COMMAND ${GEN} run ${SCENARIO} --record --log none --out ${WORK}/${CASE}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "${out}${err}")
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "FAIL: sim_host run --record failed (${rc})")
   endif()
-  set(replay "${WORK}/simulated/trial_0.replay")
+  set(replay "${WORK}/${CASE}/trial_0.replay")
 endif()
 
 set(semihosting "enable=on,target=native,arg=untangle_replay,arg=${replay}")
@@ -64,7 +77,7 @@ if(CASE STREQUAL "assert")
   string(APPEND semihosting ",arg=--assert-self-test")
 endif()
 # The check runs the loop at the recorded 1 kHz: 1600 ticks take ~1.6 s; 60 s is a hang.
-set(cmd ${timeout_path} --kill-after=5 60 ${qemu_path} -M mps2-an386 -nographic -monitor none -serial none
+set(cmd ${timeout_path} --kill-after=5 60 ${qemu_path} -M ${MACHINE} -nographic -monitor none -serial none
         -semihosting-config ${semihosting} -kernel ${IMAGE})
 string(REPLACE ";" " " cmd_text "${cmd}")
 message(STATUS "${cmd_text}")
@@ -91,6 +104,27 @@ if(CASE STREQUAL "simulated" OR CASE STREQUAL "match")
   # The generated recording carries a corrupted planner frame on purpose.
   if(CASE STREQUAL "match" AND NOT out MATCHES "link_rejected=[1-9]")
     message(FATAL_ERROR "FAIL: the corrupted planner frame was not rejected on the target")
+  endif()
+elseif(CASE STREQUAL "fixed_match" OR CASE STREQUAL "fixed_simulated")
+  # Every tick replayed in Q20; r within epsilon and decisions by the rule.
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "FAIL: Q20 image exit code ${rc}, expected 0: the fixed-point board breaks the decision rule")
+  endif()
+  if(NOT out MATCHES "replay-check-q20: ticks=([0-9]+)/([0-9]+) max_dr_uNm=([0-9]+) .* transitions=([0-9]+) .* violations=0 ")
+    message(FATAL_ERROR "FAIL: no passing Q20 summary line")
+  endif()
+  if(NOT CMAKE_MATCH_1 EQUAL CMAKE_MATCH_2 OR CMAKE_MATCH_1 LESS 1000)
+    message(FATAL_ERROR "FAIL: replayed ${CMAKE_MATCH_1} of ${CMAKE_MATCH_2} ticks")
+  endif()
+  if(CMAKE_MATCH_3 GREATER 50000 OR CMAKE_MATCH_4 LESS 2)
+    message(FATAL_ERROR "FAIL: max |dr| ${CMAKE_MATCH_3} uN m, ${CMAKE_MATCH_4} transitions")
+  endif()
+elseif(CASE STREQUAL "fixed_detects")
+  if(NOT rc EQUAL 1)
+    message(FATAL_ERROR "FAIL: Q20 image exit code ${rc}, expected 1: a flipped decision went unnoticed")
+  endif()
+  if(NOT out MATCHES "violations=[1-9][0-9]* first=tick:${flip_tick},")
+    message(FATAL_ERROR "FAIL: the flipped decision at tick ${flip_tick} was not the first violation")
   endif()
 elseif(CASE STREQUAL "mismatch")
   if(NOT rc EQUAL 1)

@@ -2,9 +2,11 @@
 // host build of BoardCore<PlanarLeg<float>, 4>. Fails if the scenario did not
 // do what it is for (a detection on FL, a link timeout), so the emulation
 // check always replays an interesting run.
-//   replay_gen OUT [--ticks N] [--corrupt-output TICK]
+//   replay_gen OUT [--ticks N] [--corrupt-output TICK] [--flip-stuck TICK]
 // --corrupt-output flips the lowest bit of one recorded output (FL's knee
 // residual at TICK): the image must then report exactly that mismatch.
+// --flip-stuck inverts FL's recorded stuck decision at TICK: the fixed-point
+// image, which compares decisions rather than bits, must report it.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,9 +23,11 @@ int main(int argc, char** argv) {
   const std::string out_path = argv[1];
   uint32_t ticks = 1600;
   long corrupt = -1;
+  long flip_stuck = -1;
   for (int k = 2; k + 1 < argc; k += 2) {
     if (std::strcmp(argv[k], "--ticks") == 0) ticks = static_cast<uint32_t>(std::strtoul(argv[k + 1], nullptr, 10));
     else if (std::strcmp(argv[k], "--corrupt-output") == 0) corrupt = std::strtol(argv[k + 1], nullptr, 10);
+    else if (std::strcmp(argv[k], "--flip-stuck") == 0) flip_stuck = std::strtol(argv[k + 1], nullptr, 10);
     else {
       std::fprintf(stderr, "unknown option %s\n", argv[k]);
       return 2;
@@ -45,6 +49,7 @@ int main(int argc, char** argv) {
           bits ^= 1u;
           std::memcpy(&out.residual_Nm[0][1], &bits, sizeof bits);
         }
+        if (static_cast<long>(in.tick) == flip_stuck) out.stuck[0] = !out.stuck[0];
         ok = writer.append(in, out) && ok;
       });
   if (!ok || !writer.close()) {

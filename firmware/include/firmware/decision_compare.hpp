@@ -107,7 +107,7 @@ template <typename S, int NLegs, int Dof> class DecisionComparator {
           push(ls.cand, ls.ref, Event{tick, cv[s], ls.cand_value}, i, s);
           ls.cand_value = cv[s];
         }
-        pair_events(tick, i, s);
+        pair_events(i, s);
         leg_differs = leg_differs || rv[s] != cv[s];
       }
       if (leg_differs) ++summary_.differing_leg_ticks;
@@ -247,11 +247,14 @@ template <typename S, int NLegs, int Dof> class DecisionComparator {
     return e;
   }
 
-  void pair_events(uint32_t tick, int i, int s) {
+  /// Pairs the oldest waiting transitions of the two builds. A violation is
+  /// reported at the earlier of the two (where the builds began to differ).
+  void pair_events(int i, int s) {
     LegSignal& ls = legs_[i].signals[s];
     while (ls.ref.count > 0 && ls.cand.count > 0) {
       const Event r = pop(ls.ref);
       const Event c = pop(ls.cand);
+      const uint32_t tick = r.tick < c.tick ? r.tick : c.tick;
       if (r.value != c.value) {
         violate(DecisionViolation::kTransitionOrder, tick, static_cast<int8_t>(i), signal(s));
         continue;
