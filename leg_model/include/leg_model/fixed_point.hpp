@@ -48,7 +48,10 @@ template <int FracBits> class Fixed {
   static constexpr int32_t kRawMin = -2147483647;  ///< symmetric with kRawMax
   static constexpr int64_t kOne = int64_t{1} << FracBits;
 
-  constexpr Fixed() = default;
+  /// Uninitialised, as a float is (so arrays and Eigen matrices of Fixed
+  /// need no constructor code and globals no dynamic initialisation);
+  /// Fixed{} is zero.
+  Fixed() = default;
 
   /// From an integer: exact, saturated to the range (+-2^(31-F)).
   template <typename I, typename std::enable_if<std::is_integral<I>::value && !std::is_same<I, bool>::value, int>::type = 0>
@@ -63,7 +66,7 @@ template <int FracBits> class Fixed {
   explicit Fixed(float v) : raw_(raw_from_float_bits(bits_of(v))) {}
 
   static constexpr Fixed from_raw(int32_t raw) {
-    Fixed f;
+    Fixed f{};
     f.raw_ = raw < kRawMin ? kRawMin : raw;
     return f;
   }
@@ -235,7 +238,7 @@ template <int FracBits> class Fixed {
     return sign | (biased << 23) | (significand & 0x7FFFFFu);
   }
 
-  int32_t raw_ = 0;
+  int32_t raw_;
 };
 
 /// The board's format: Q20 (see the header comment).
@@ -415,7 +418,7 @@ template <int F> struct NumTraits<untangle::Fixed<F>> : GenericNumTraits<untangl
     IsComplex = 0,
     IsInteger = 0,
     IsSigned = 1,
-    RequireInitialization = 1,
+    RequireInitialization = 0,
     ReadCost = 1,
     AddCost = 1,
     MulCost = 3,
