@@ -9,9 +9,10 @@
 #                   Cortex-M3 (build/cortex-m3, soft-float)
 #   make firmware   the Cortex-M4F images (build/cortex-m4f/firmware/target/*.elf) with their
 #                   size, no-heap and stack checks; `make test` replays one under QEMU; and the
-#                   Cortex-M3 images (build/cortex-m3/firmware/target: the fixed-point ones, each
-#                   also checked float-free; none yet)
-#   make firmware-bench  instruction counts per control tick under QEMU (M4F; M3 once it has a bench image)
+#                   Cortex-M3 images (build/cortex-m3/firmware/target/*_q20.elf: the fixed-point
+#                   board, replay check and bench, each also checked float-free)
+#   make firmware-bench  instruction counts per control tick under QEMU (M4F float, then M3 Q20)
+#   make fixed-check     Q20 against double on the paper's scenarios (out/fixed/fixed_check.txt)
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
@@ -20,7 +21,7 @@ DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libcpputest-dev \
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi \
   qemu-system-arm
 
-.PHONY: all deps build test sanitize bench demo cross firmware firmware-bench clean
+.PHONY: all deps build test sanitize bench demo cross firmware firmware-bench fixed-check clean
 
 all: build
 
@@ -66,12 +67,12 @@ firmware:
 	cmake --preset cortex-m3
 	cmake --build --preset cortex-m3 -j $(JOBS) --target firmware_images
 
-# The M3 build defines firmware_bench once an image is declared BENCH (firmware/target/CMakeLists.txt).
 firmware-bench: firmware
 	cmake --build --preset cortex-m4f --target firmware_bench
-	@if cmake --build --preset cortex-m3 --target help | grep -q firmware_bench; then \
-	  cmake --build --preset cortex-m3 --target firmware_bench; \
-	else echo "firmware-bench: cortex-m3 (mps2-an385) has no bench image yet"; fi
+	cmake --build --preset cortex-m3 --target firmware_bench
+
+fixed-check: build
+	scripts/fixed_check.sh out/fixed
 
 clean:
 	rm -rf build

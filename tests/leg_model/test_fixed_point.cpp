@@ -319,7 +319,7 @@ TEST(FixedPoint, DivisionBySmallAndByZero) {
   CHECK_EQUAL(kMax, (Q20::from_raw(2048) / lsb).raw());
   CHECK_EQUAL(kMin, (Q20::from_raw(-2048) / lsb).raw());
   // x / 0.
-  const Q20 zero;
+  const Q20 zero{};
   CHECK_EQUAL(kMax, (Q20(1) / zero).raw());
   CHECK_EQUAL(kMax, (lsb / zero).raw());
   CHECK_EQUAL(kMax, (Q20::from_raw(kMax) / zero).raw());
