@@ -25,8 +25,8 @@
 //   - to int32: truncation toward zero, as a float-to-int conversion.
 //
 // The format the board uses is Q20 (Fixed<20>: 11 integer bits, 20 fractional,
-// range +-2048, resolution 9.5e-7). Why: see fixed_point_format.md beside
-// this file (the ranges of the Spirit-40 leg, per quantity).
+// range +-2048, resolution 9.5e-7). Why, quantity by quantity, and the error
+// bounds measured against double: leg_model/FIXED_POINT.md.
 #pragma once
 
 #include <cstdint>
