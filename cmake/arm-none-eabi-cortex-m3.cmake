@@ -22,7 +22,9 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
 set(UNTANGLE_CPU_FLAGS "-mcpu=cortex-m3 -mthumb -mfloat-abi=soft")
 set(CMAKE_C_FLAGS_INIT "${UNTANGLE_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-math-errno")
-set(CMAKE_CXX_FLAGS_INIT "${UNTANGLE_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-math-errno -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
+# -Wno-psabi: GCC notes that passing a small struct (the fixed-point scalar)
+# by value changed ABI in GCC 7.1; everything here is built by one compiler.
+set(CMAKE_CXX_FLAGS_INIT "${UNTANGLE_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-math-errno -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -Wno-psabi")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=nano.specs --specs=nosys.specs -Wl,--gc-sections")
 # -O2, not -Os, as on the M4F (DESIGN.md section 6).
 set(CMAKE_C_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")

@@ -6,7 +6,8 @@
 #                          text and RAM budgets are about
 #     untangle_bench.elf   the instruction-count benchmark (tools/qemu_icount.py)
 #   mps2-an385 (Cortex-M3, no FPU, preset cortex-m3): the fixed-point images
-#     (issue 6), each declared float-free; none yet (see the end of this file)
+#     untangle_board_q20.elf, untangle_replay_q20.elf (checked by the decision
+#     rule), untangle_bench_q20.elf, each declared float-free as a whole image
 # Every build prints arm-none-eabi-size, fails on heap / exception / unwinder
 # symbols in the linked image (cmake/NoHeapScan.cmake), checks text and static
 # RAM against their budgets and the loop's worst-case stack against its bound;
@@ -210,15 +211,24 @@ if(_fw_images)
 endif()
 string(REPLACE ";" ", " _fw_list "${_fw_images}")
 if(NOT _fw_images)
-  set(_fw_list "none yet (issue 6 adds the fixed-point ones)")
+  set(_fw_list "none")
 endif()
 message(STATUS "firmware images for ${UNTANGLE_FW_MACHINE} (${_fw_cpu}): ${_fw_list}")
 
 # Instruction counts per tick under QEMU (not part of ALL: it takes a few seconds).
+# Typical-path targets per leg: 1,500 for the float M4F (issue 5), 4,000 for
+# the Q20 M3 (about a third of a 72 MHz Cortex-M3's 1 ms tick for four legs,
+# link and telemetry; tests/firmware/CMakeLists.txt).
+if(UNTANGLE_FW_MACHINE STREQUAL "mps2-an385")
+  set(_fw_leg_target 4000)
+else()
+  set(_fw_leg_target 1500)
+endif()
 if(_fw_bench)
   add_custom_target(firmware_bench
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/qemu_icount.py
             --elf $<TARGET_FILE:${_fw_bench}> --nm ${CMAKE_NM} --machine ${UNTANGLE_FW_MACHINE}
+            --leg-target ${_fw_leg_target}
     DEPENDS ${_fw_bench}
     USES_TERMINAL
     VERBATIM)
