@@ -19,6 +19,11 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 set(UNTANGLE_FW_TEXT_BUDGET 32768 CACHE STRING "board image text + rodata budget, bytes (issue 5 target)")
+# The fixed-point board image's: every Q20 multiply is inlined (a 64-bit
+# product, its rounding and saturation), so the same loop is about twice the
+# float image's code; 96 KB leaves a 128 KB-flash Cortex-M3 room for a boot
+# loader and parameters.
+set(UNTANGLE_FW_Q20_TEXT_BUDGET 98304 CACHE STRING "Q20 board image (Cortex-M3) text + rodata budget, bytes")
 set(UNTANGLE_FW_RAM_BUDGET 8192 CACHE STRING "board image static RAM (.data + .bss) budget, bytes (issue 5 target)")
 # The budgets are targets: every build prints the figures against them and
 # says OVER BUDGET; an over-budget board image fails the build unless
@@ -80,6 +85,7 @@ endif()
 
 # untangle_firmware_image(<name> <main.cpp>
 #     [BUDGETED]                  text / static RAM over budget fails the build (the board image)
+#     [TEXT_BUDGET <bytes>]       this image's text budget (default UNTANGLE_FW_TEXT_BUDGET)
 #     [BENCH]                     the image `firmware_bench` runs under tools/qemu_icount.py
 #     [STACK_ARGS <args>...]      extra tools/stack_bound.py arguments (--loop-root control_tick)
 #     [NO_STACK_CHECK]            skip tools/stack_bound.py (libgcc's helpers have no stack data)
@@ -92,10 +98,14 @@ endif()
 #                           STACK_ARGS --loop-root control_tick)
 set_property(GLOBAL PROPERTY UNTANGLE_FW_IMAGES "")
 function(untangle_firmware_image name main_source)
-  cmake_parse_arguments(I "BUDGETED;BENCH;NO_STACK_CHECK;FLOAT_FREE_WHOLE_IMAGE" ""
+  cmake_parse_arguments(I "BUDGETED;BENCH;NO_STACK_CHECK;FLOAT_FREE_WHOLE_IMAGE" "TEXT_BUDGET"
                         "STACK_ARGS;FLOAT_FREE_ROOT;ALLOW_INDIRECT;LIBS" ${ARGN})
   if(I_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "untangle_firmware_image(${name}): unknown arguments ${I_UNPARSED_ARGUMENTS}")
+  endif()
+  set(_text_budget ${UNTANGLE_FW_TEXT_BUDGET})
+  if(I_TEXT_BUDGET)
+    set(_text_budget ${I_TEXT_BUDGET})
   endif()
   set(_enforce --report-only)
   if(I_BUDGETED AND UNTANGLE_FW_ENFORCE_BUDGETS)
@@ -129,7 +139,7 @@ function(untangle_firmware_image name main_source)
     COMMAND ${CMAKE_COMMAND} -D NM=${CMAKE_NM} -D LIBS=$<TARGET_FILE:${name}>
             -P ${PROJECT_SOURCE_DIR}/cmake/NoHeapScan.cmake
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/size_check.py --size ${CMAKE_SIZE}
-            --elf $<TARGET_FILE:${name}> --text-budget ${UNTANGLE_FW_TEXT_BUDGET}
+            --elf $<TARGET_FILE:${name}> --text-budget ${_text_budget}
             --ram-budget ${UNTANGLE_FW_RAM_BUDGET} ${_enforce}
             --record ${CMAKE_CURRENT_BINARY_DIR}/${name}.size.txt)
   set(_what "size, no-heap scan, budgets")
@@ -175,7 +185,8 @@ else()
   # Cortex-M3 (mps2-an385): the fixed-point (Q20) images of issue 6, each
   # float-free as a whole image (set-up and harness included, not only the
   # loop): no soft-float helper, no libm, no FP instruction anywhere.
-  untangle_firmware_image(untangle_board_q20 main_board.cpp FLOAT_FREE_WHOLE_IMAGE
+  untangle_firmware_image(untangle_board_q20 main_board.cpp BUDGETED TEXT_BUDGET ${UNTANGLE_FW_Q20_TEXT_BUDGET}
+                          FLOAT_FREE_WHOLE_IMAGE
                           STACK_ARGS --loop-root control_tick)
   untangle_firmware_image(untangle_replay_q20 main_replay_fixed.cpp FLOAT_FREE_WHOLE_IMAGE
                           STACK_ARGS --loop-root control_tick)

@@ -64,8 +64,6 @@ __attribute__((noinline)) uint32_t configure_from_header(int32_t fd, uint32_t& r
   return header.tick_count;
 }
 
-bool read_record(int32_t fd) { return replay_image::read_record(fd, g_buffer, g_input, g_expected); }
-
 /// One control tick: the work the fixed-rate loop does (board tick, and every
 /// kStatusEveryTicks the status frame), and the root of the stack bound
 /// (tools/stack_bound.py).
@@ -104,35 +102,20 @@ int main() {
   if (!port::Clock::start(rate_hz)) fail("replay: ", "tick rate out of range");
   port::Watchdog::start(100);
 
-  uint32_t ticks = 0;
   uint32_t mismatching_ticks = 0;
   uint32_t first_tick = 0;
   replay::OutputDiff first{0, replay::OutputField::kNone, -1, -1};
-  uint32_t seen = port::Clock::now_ticks();
-  const uint32_t cycles_per_tick = port::Clock::sub_ticks_per_tick();
-  // Bounded by the file: at most expected_ticks records are read.
-  while (ticks < expected_ticks && read_record(fd)) {
-    seen = port::Clock::wait_for_tick_after(seen);
-    const uint32_t start_sub = port::Clock::sub_tick_count();
-    control_tick();
-    const uint32_t end_sub = port::Clock::sub_tick_count();
-    const uint32_t end_tick = port::Clock::now_ticks();
-    // The SysTick count may have wrapped between the two reads; count whole ticks.
-    const uint32_t spanned = end_tick - seen;
-    const uint32_t elapsed = spanned * cycles_per_tick + end_sub - start_sub;
-    g_timing.record(seen, end_tick, elapsed);
-    port::Watchdog::kick();
-    seen = end_tick;
-    const replay::OutputDiff d = replay::compare_outputs(g_output.core, g_expected);
-    if (d.differing_fields != 0) {
-      if (mismatching_ticks == 0) {
-        first = d;
-        first_tick = g_input.tick;
-      }
-      ++mismatching_ticks;
-    }
-    ++ticks;
-  }
+  const uint32_t ticks = replay_image::run_fixed_rate_loop(
+      fd, expected_ticks, g_buffer, g_input, g_expected, g_timing, [] { control_tick(); },
+      [&mismatching_ticks, &first, &first_tick] {
+        const replay::OutputDiff d = replay::compare_outputs(g_output.core, g_expected);
+        if (d.differing_fields == 0) return;
+        if (mismatching_ticks == 0) {
+          first = d;
+          first_tick = g_input.tick;
+        }
+        ++mismatching_ticks;
+      });
   port::Clock::stop();
   uint8_t extra = 0;
   const bool trailing = semihost::read(fd, &extra, 1) > 0;

@@ -134,22 +134,9 @@ int main() {
   if (!port::Clock::start(rate_hz)) fail("replay: ", "tick rate out of range");
   port::Watchdog::start(100);
 
-  uint32_t ticks = 0;
-  uint32_t seen = port::Clock::now_ticks();
-  const uint32_t cycles_per_tick = port::Clock::sub_ticks_per_tick();
-  while (ticks < expected_ticks && replay_image::read_record(fd, g_buffer, g_input, g_expected)) {
-    seen = port::Clock::wait_for_tick_after(seen);
-    const uint32_t start_sub = port::Clock::sub_tick_count();
-    control_tick();
-    const uint32_t end_sub = port::Clock::sub_tick_count();
-    const uint32_t end_tick = port::Clock::now_ticks();
-    const uint32_t spanned = end_tick - seen;
-    g_timing.record(seen, end_tick, spanned * cycles_per_tick + end_sub - start_sub);
-    port::Watchdog::kick();
-    seen = end_tick;
-    compare_tick();
-    ++ticks;
-  }
+  const uint32_t ticks =
+      replay_image::run_fixed_rate_loop(fd, expected_ticks, g_buffer, g_input, g_expected, g_timing, [] { control_tick(); },
+                                        [] { compare_tick(); });
   port::Clock::stop();
   g_compare->finish();
   uint8_t extra = 0;

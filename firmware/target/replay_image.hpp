@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/board_supervisor.hpp"
 #include "firmware/replay.hpp"
 #include "hal/ports.hpp"
 
@@ -78,6 +79,35 @@ bool read_record(int32_t fd, uint8_t* buffer, BoardTickInput<NLegs, Dof>& input,
   s = replay::decode_tick(buffer, size, input, expected, used);
   if (s != replay::ReplayStatus::kOk) fail("replay: bad record: ", replay::to_string(s));
   return true;
+}
+
+/// The fixed-rate loop over the file's records (SysTick already started):
+/// per record, wait for the next tick, run `control_tick()` and time it into
+/// `timing`, kick the watchdog, then `after_tick()` outside the timed part.
+/// Bounded by the file: at most expected_ticks records are read. Returns the
+/// ticks run.
+template <int NLegs, int Dof, typename ControlTick, typename AfterTick>
+uint32_t run_fixed_rate_loop(int32_t fd, uint32_t expected_ticks, uint8_t* buffer, BoardTickInput<NLegs, Dof>& input,
+                             BoardTickOutput<float, NLegs, Dof>& expected, LoopTiming& timing,
+                             ControlTick control_tick, AfterTick after_tick) {
+  uint32_t ticks = 0;
+  uint32_t seen = port::Clock::now_ticks();
+  const uint32_t cycles_per_tick = port::Clock::sub_ticks_per_tick();
+  while (ticks < expected_ticks && read_record(fd, buffer, input, expected)) {
+    seen = port::Clock::wait_for_tick_after(seen);
+    const uint32_t start_sub = port::Clock::sub_tick_count();
+    control_tick();
+    const uint32_t end_sub = port::Clock::sub_tick_count();
+    const uint32_t end_tick = port::Clock::now_ticks();
+    // The SysTick count may have wrapped between the two reads; count whole ticks.
+    const uint32_t spanned = end_tick - seen;
+    timing.record(seen, end_tick, spanned * cycles_per_tick + end_sub - start_sub);
+    port::Watchdog::kick();
+    seen = end_tick;
+    after_tick();
+    ++ticks;
+  }
+  return ticks;
 }
 
 /// "name=value" appended to a summary line.
