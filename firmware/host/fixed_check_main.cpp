@@ -1,9 +1,11 @@
-// untangle_fixed_check [--epsilon NM] [--threshold NM] REPLAY...
+// untangle_fixed_check [-v] [--epsilon NM] [--threshold NM] REPLAY...
 //
 // For each replay file: the fixed-point (Q20) board core against the double
-// one on the recorded inputs (firmware/host/fixed_replay_check.hpp). One line
-// per file and a total; exit 0 when every file passes, 1 when any violates
-// the rule, 2 on bad usage or an unreadable file (named on stderr).
+// one on the recorded inputs (firmware/host/fixed_replay_check.hpp). The
+// detector thresholds are each recording's own (its header) unless
+// --threshold overrides both. One line per file and a total; exit 0 when
+// every file passes, 1 when any violates the rule, 2 on bad usage or an
+// unreadable file (named on stderr).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -22,7 +24,7 @@ bool parse_positive(const char* text, double& out) {
 }
 
 int usage(const char* why) {
-  std::fprintf(stderr, "untangle_fixed_check: %s\nusage: untangle_fixed_check [--epsilon NM] [--threshold NM] REPLAY...\n", why);
+  std::fprintf(stderr, "untangle_fixed_check: %s\nusage: untangle_fixed_check [-v] [--epsilon NM] [--threshold NM] REPLAY...\n", why);
   return 2;
 }
 
@@ -33,15 +35,22 @@ int main(int argc, char** argv) {
   limits.epsilon_Nm = 0.05;
   limits.tau_start_Nm = 2.0;
   limits.tau_end_Nm = 2.0;
+  bool override_thresholds = false;
+  bool verbose = false;
   std::vector<std::string> files;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--epsilon" || arg == "--threshold") {
+    if (arg == "-v" || arg == "--verbose") {
+      verbose = true;
+    } else if (arg == "--epsilon" || arg == "--threshold") {
       if (a + 1 >= argc) return usage((arg + " needs a value in N m").c_str());
       double v = 0.0;
       if (!parse_positive(argv[++a], v)) return usage((arg + ": not a number in (0, 100] N m: " + argv[a]).c_str());
       if (arg == "--epsilon") limits.epsilon_Nm = v;
-      else limits.tau_start_Nm = limits.tau_end_Nm = v;
+      else {
+        limits.tau_start_Nm = limits.tau_end_Nm = v;
+        override_thresholds = true;
+      }
     } else if (!arg.empty() && arg[0] == '-') {
       return usage(("unknown option " + arg).c_str());
     } else {
@@ -57,7 +66,7 @@ int main(int argc, char** argv) {
   int worst_shift = 0;
   bool all_pass = true;
   for (const std::string& f : files) {
-    const untangle::replay::FixedCheckResult r = untangle::replay::check_fixed_against_double(f, limits);
+    const untangle::replay::FixedCheckResult r = untangle::replay::check_fixed_against_double(f, limits, override_thresholds);
     if (!r.ok) {
       std::fprintf(stderr, "untangle_fixed_check: %s\n", r.error.c_str());
       return 2;
@@ -68,6 +77,11 @@ int main(int argc, char** argv) {
                 s.max_residual_error_Nm, s.max_swing_residual_error_Nm, r.max_float_vs_double_residual_Nm,
                 100.0 * s.differing_ticks / (s.ticks ? s.ticks : 1), s.transitions, s.shifted, s.max_shift_ticks,
                 s.blips, s.violations);
+    if (!s.pass() || verbose) {
+      std::printf("  targets while both override: |dq_des| %.2e rad, |dqd_des| %.2e rad/s, |dtau_ff| %.2e N m; "
+                  "torque %.3f N m\n",
+                  s.max_q_des_error_rad, s.max_qd_des_error_radps, s.max_tau_ff_error_Nm, s.max_command_torque_error_Nm);
+    }
     if (!s.pass()) {
       all_pass = false;
       std::printf("  first violation: tick %u leg %d %s: %s\n", s.first_tick, s.first_leg, untangle::to_string(s.first_signal),
@@ -89,7 +103,9 @@ int main(int argc, char** argv) {
               100.0 * static_cast<double>(differing) / static_cast<double>(ticks ? ticks : 1),
               static_cast<unsigned long long>(transitions), static_cast<unsigned long long>(moved), worst_shift,
               static_cast<unsigned long long>(blips), static_cast<unsigned long long>(violations));
-  std::printf("epsilon %.3g N m, thresholds %.3g N m: %s\n", limits.epsilon_Nm, limits.tau_start_Nm,
+  std::printf("epsilon %.3g N m, thresholds %s: %s\n", limits.epsilon_Nm,
+              override_thresholds ? (std::to_string(limits.tau_start_Nm) + " N m (--threshold)").c_str()
+                                  : "each recording's own",
               all_pass ? "PASS (every file within the rule)" : "FAIL");
   return all_pass ? 0 : 1;
 }

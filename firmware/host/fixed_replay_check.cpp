@@ -19,7 +19,7 @@ constexpr int kLegs = 4;
 
 template <template <typename> class ModelT>
 FixedCheckResult replay_all(const std::string& path, const std::vector<uint8_t>& bytes, const ReplayHeader& header,
-                            std::size_t offset, const DecisionLimits<double>& limits) {
+                            std::size_t offset, DecisionLimits<double> limits, bool override_thresholds) {
   using FloatModel = ModelT<float>;
   using DoubleModel = ModelT<double>;
   using FixedModel = ModelT<Q20>;
@@ -43,6 +43,10 @@ FixedCheckResult replay_all(const std::string& path, const std::vector<uint8_t>&
   if (fix_status != BoardConfigStatus::kOk) {
     res.error = path + ": the fixed-point core refused the header's configuration: " + to_string(fix_status);
     return res;
+  }
+  if (!override_thresholds) {
+    limits.tau_start_Nm = static_cast<double>(cfg.detector.tau_contact_start_Nm);
+    limits.tau_end_Nm = static_cast<double>(cfg.detector.tau_contact_end_Nm);
   }
   DecisionComparator<double, kLegs, kDof> fixed_cmp(limits);
   DecisionComparator<double, kLegs, kDof> float_cmp(limits);
@@ -78,7 +82,8 @@ FixedCheckResult replay_all(const std::string& path, const std::vector<uint8_t>&
 
 }  // namespace
 
-FixedCheckResult check_fixed_against_double(const std::string& path, const DecisionLimits<double>& limits) {
+FixedCheckResult check_fixed_against_double(const std::string& path, DecisionLimits<double> limits,
+                                            bool override_thresholds) {
   FixedCheckResult res;
   std::ifstream f(path, std::ios::binary);
   if (!f) {
@@ -97,8 +102,8 @@ FixedCheckResult check_fixed_against_double(const std::string& path, const Decis
     res.error = path + ": " + std::to_string(header.legs) + " legs; this check runs 4-leg cores";
     return res;
   }
-  if (header.model == ModelKind::kPlanar) return replay_all<PlanarLeg>(path, bytes, header, used, limits);
-  return replay_all<Spirit3Leg>(path, bytes, header, used, limits);
+  if (header.model == ModelKind::kPlanar) return replay_all<PlanarLeg>(path, bytes, header, used, limits, override_thresholds);
+  return replay_all<Spirit3Leg>(path, bytes, header, used, limits, override_thresholds);
 }
 
 }  // namespace replay

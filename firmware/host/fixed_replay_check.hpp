@@ -22,8 +22,11 @@ struct FixedCheckResult {
   uint32_t float_decision_differing_ticks = 0;   ///< the recording's decisions against double
 };
 
-/// Runs the check over one replay file (planar or spirit3, 4 legs).
-FixedCheckResult check_fixed_against_double(const std::string& path, const DecisionLimits<double>& limits);
+/// Runs the check over one replay file (planar or spirit3, 4 legs). The
+/// detector thresholds of `limits` are replaced by the recording's own
+/// (its header's detector configuration) unless `override_thresholds`.
+FixedCheckResult check_fixed_against_double(const std::string& path, DecisionLimits<double> limits,
+                                            bool override_thresholds = false);
 
 }  // namespace replay
 }  // namespace untangle

@@ -18,10 +18,13 @@ const char* to_string(DecisionViolation v) {
     case DecisionViolation::kNone: return "none";
     case DecisionViolation::kResidual: return "residual beyond epsilon";
     case DecisionViolation::kExactInput: return "swing phase, link or sensor faults differ";
+    case DecisionViolation::kInitialState: return "the first tick's decisions differ";
+    case DecisionViolation::kOutsideBand: return "stuck differs where the reference is clear of every threshold";
     case DecisionViolation::kTransitionOrder: return "transitions to different values";
     case DecisionViolation::kUnpaired: return "transition in one build only";
-    case DecisionViolation::kShiftUnexplained: return "transition moved away from any threshold";
     case DecisionViolation::kShiftTooLarge: return "transition moved more than epsilon/|rdot| + 1 ticks";
+    case DecisionViolation::kShiftNotInherited: return "transition moved unlike the stuck transition that drove it";
+    case DecisionViolation::kCommand: return "joint targets beyond tolerance";
   }
   return "?";
 }

@@ -34,7 +34,7 @@ set(UNTANGLE_FW_STACK_RESERVE 8192 CACHE STRING "stack reserved by the linker sc
 
 # Stack-usage and call-graph files for every library the loop runs.
 set(_su_flags -fstack-usage -fcallgraph-info=su)
-foreach(lib board_core hal observer leg_model reaction)
+foreach(lib board_core decision_compare hal observer leg_model reaction)
   if(TARGET ${lib})
     get_target_property(_type ${lib} TYPE)
     if(NOT _type STREQUAL "INTERFACE_LIBRARY")
@@ -129,6 +129,7 @@ function(untangle_firmware_image name main_source)
   set(_ci_dirs
     ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${name}.dir
     ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/board_core.dir
+    ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/decision_compare.dir
     ${CMAKE_BINARY_DIR}/hal/CMakeFiles/hal.dir
     ${CMAKE_BINARY_DIR}/hal/ports/CMakeFiles/hal_port_emulated.dir
     ${CMAKE_BINARY_DIR}/observer/CMakeFiles/observer.dir
@@ -188,7 +189,7 @@ else()
   untangle_firmware_image(untangle_board_q20 main_board.cpp BUDGETED TEXT_BUDGET ${UNTANGLE_FW_Q20_TEXT_BUDGET}
                           FLOAT_FREE_WHOLE_IMAGE
                           STACK_ARGS --loop-root control_tick)
-  untangle_firmware_image(untangle_replay_q20 main_replay_fixed.cpp FLOAT_FREE_WHOLE_IMAGE
+  untangle_firmware_image(untangle_replay_q20 main_replay_fixed.cpp FLOAT_FREE_WHOLE_IMAGE LIBS decision_compare
                           STACK_ARGS --loop-root control_tick)
   untangle_firmware_image(untangle_bench_q20 main_bench.cpp BENCH FLOAT_FREE_WHOLE_IMAGE)
   target_compile_definitions(untangle_board_q20 PRIVATE UNTANGLE_FIXED_POINT_IMAGE)

@@ -73,14 +73,14 @@ TEST(DecisionCompare, AMoveWithinTheBandAllowanceIsAccepted) {
 
 TEST(DecisionCompare, AMoveBeyondTheAllowanceIsAViolation) {
   const auto ref = ramp_swing(0.02, 200);
-  const auto cand = ramp_swing(0.02, 200, 4);  // 4 > 0.05 / 0.02 + 1
+  const auto cand = ramp_swing(0.02, 200, 4);  // 4 > 0.05 / 0.02 + 1, and past the band
   const DecisionSummary<double> s = compare(ref, cand);
   CHECK_FALSE(s.pass());
-  CHECK(s.first == DecisionViolation::kShiftTooLarge);
+  CHECK(s.first == DecisionViolation::kOutsideBand || s.first == DecisionViolation::kShiftTooLarge);
   CHECK(s.first_signal == DecisionSignal::kStuck);
 }
 
-TEST(DecisionCompare, AMoveWhereTheReferenceNeverNearedAThresholdIsUnexplained) {
+TEST(DecisionCompare, AMoveWhereTheReferenceNeverNearedAThresholdIsOutsideTheBand) {
   // s r jumps from 0 to 3 N m: it is never within 0.05 N m of 2 N m, so the
   // decision is clear-cut and must not move at all.
   auto ref = ramp_swing(0.02, 200);
@@ -95,7 +95,7 @@ TEST(DecisionCompare, AMoveWhereTheReferenceNeverNearedAThresholdIsUnexplained) 
   cand[50].reaction_state[0] = ReactionState::kNominal;
   const DecisionSummary<double> s = compare(ref, cand);
   CHECK_FALSE(s.pass());
-  CHECK(s.first == DecisionViolation::kShiftUnexplained);
+  CHECK(s.first == DecisionViolation::kOutsideBand);
 }
 
 TEST(DecisionCompare, AResidualBeyondEpsilonIsAViolationEvenWithEqualDecisions) {
@@ -109,7 +109,7 @@ TEST(DecisionCompare, AResidualBeyondEpsilonIsAViolationEvenWithEqualDecisions) 
   DOUBLES_EQUAL(0.051, s.max_residual_error_Nm, 1e-12);
 }
 
-TEST(DecisionCompare, ABlipInsideTheBandIsAcceptedAndOneOutsideIsNot) {
+TEST(DecisionCompare, AStuckBlipInsideTheBandIsAcceptedAndOneOutsideIsNot) {
   // The candidate comes free for one tick right after the crossing (its s r
   // dips just under the threshold while the reference's stays just above).
   const auto ref = ramp_swing(0.02, 200);
@@ -120,12 +120,78 @@ TEST(DecisionCompare, ABlipInsideTheBandIsAcceptedAndOneOutsideIsNot) {
   DecisionSummary<double> s = compare(ref, cand);
   CHECK_TRUE(s.pass());
   CHECK_EQUAL(1u, s.blips);
-  // The same blip 50 ticks later, far from the band (s r = 3 N m): not explained.
+  // The same blip 50 ticks later, far from the band (s r = 3 N m).
   cand = ref;
   cand[static_cast<std::size_t>(first) + 50].stuck[0] = false;
   s = compare(ref, cand);
   CHECK_FALSE(s.pass());
-  CHECK_EQUAL(0u, s.blips);
+  CHECK(s.first == DecisionViolation::kOutsideBand);
+}
+
+TEST(DecisionCompare, AReferenceStuckLongPastTheThresholdCannotPassAsABlip) {
+  // The reference is stuck for 100 ticks at 5 N m; the candidate never is.
+  auto ref = ramp_swing(0.02, 200);
+  for (std::size_t t = 1; t < ref.size(); ++t) {
+    const bool on = t >= 60 && t < 160;
+    ref[t].residual_Nm[0][1] = ref[t].opposing_Nm[0][1] = on ? 5.0 : 0.0;
+    ref[t].stuck[0] = on;
+    ref[t].reaction_state[0] = ReactionState::kNominal;
+  }
+  auto cand = ref;
+  for (auto& o : cand) o.stuck[0] = false;
+  for (auto& o : cand) o.residual_Nm[0][1] = 0.0;
+  const DecisionSummary<double> s = compare(ref, cand);
+  CHECK_FALSE(s.pass());
+  CHECK(s.first == DecisionViolation::kResidual || s.first == DecisionViolation::kOutsideBand);
+  // With the residuals kept equal, the decision alone still fails.
+  for (std::size_t t = 0; t < cand.size(); ++t) cand[t].residual_Nm[0][1] = ref[t].residual_Nm[0][1];
+  const DecisionSummary<double> d = compare(ref, cand);
+  CHECK(d.first == DecisionViolation::kOutsideBand);
+}
+
+TEST(DecisionCompare, ATimerTransitionMovesOnlyAsTheStuckTransitionThatDroveIt) {
+  // RETRACT at the crossing, EXTEND-ADVANCE 100 ticks later (min_switch).
+  auto with_extend = [](std::vector<Out> seq, int extend_at) {
+    for (std::size_t t = static_cast<std::size_t>(extend_at); t < seq.size(); ++t)
+      seq[t].reaction_state[0] = ReactionState::kExtendAdvance;
+    return seq;
+  };
+  const auto ref = with_extend(ramp_swing(0.02, 400), 250);
+  // Stuck two ticks late, and EXTEND two ticks late too: inherited.
+  DecisionSummary<double> s = compare(ref, with_extend(ramp_swing(0.02, 400, 2), 252));
+  CHECK_TRUE(s.pass());
+  // Stuck two ticks late but EXTEND five: not what the timer does.
+  s = compare(ref, with_extend(ramp_swing(0.02, 400, 2), 255));
+  CHECK_FALSE(s.pass());
+  CHECK(s.first == DecisionViolation::kShiftNotInherited);
+  // Stuck on time, EXTEND 150 ticks late: no stuck move to inherit.
+  s = compare(ref, with_extend(ramp_swing(0.02, 400), 400 - 1));
+  CHECK_FALSE(s.pass());
+}
+
+TEST(DecisionCompare, TheFirstTicksDecisionsMustAgree) {
+  const auto ref = ramp_swing(0.02, 200);
+  auto cand = ref;
+  for (auto& o : cand) o.entrapped[0] = true;  // held from tick 0, never changing
+  const DecisionSummary<double> s = compare(ref, cand);
+  CHECK_FALSE(s.pass());
+  CHECK(s.first == DecisionViolation::kInitialState);
+}
+
+TEST(DecisionCompare, JointTargetsAreJudgedWhereBothOverrideFromTheSameState) {
+  auto ref = ramp_swing(0.02, 200);
+  for (auto& o : ref) {
+    o.overrides_nominal[0] = o.reaction_state[0] == ReactionState::kRetract;
+    o.command[0][1] = JointTarget<double>{0.0, 0.0, 0.0, 0.0, o.overrides_nominal[0] ? -2.0 : 0.0};
+  }
+  auto cand = ref;
+  DecisionSummary<double> s = compare(ref, cand);
+  CHECK_TRUE(s.pass());
+  for (auto& o : cand) o.command[0][1].tau_ff_Nm = 0.0;  // the knee push lost
+  s = compare(ref, cand);
+  CHECK_FALSE(s.pass());
+  CHECK(s.first == DecisionViolation::kCommand);
+  DOUBLES_EQUAL(2.0, s.max_tau_ff_error_Nm, 1e-12);
 }
 
 TEST(DecisionCompare, ATransitionInOneBuildOnlyIsUnpaired) {

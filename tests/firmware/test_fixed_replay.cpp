@@ -3,7 +3,8 @@
 // on FL that the detector must catch and the reaction answer, a corrupt
 // frame, a link dropout), fed to both cores tick by tick. The rule of
 // decision_compare.hpp must hold, and a core that is wrong by a little (a
-// threshold 10 % high) must be caught by the same comparison. The file path
+// threshold 10 % high, a slower retraction, no knee push, a longer
+// min_switch) must be caught by the same comparison. The file path
 // (untangle_fixed_check's) is checked on the recorded file, and its errors
 // name the file.
 #include <cstdio>
@@ -27,15 +28,15 @@ namespace {
 
 constexpr uint32_t kTicks = 1600;
 
-/// Q20 core (with `fixed_threshold_Nm` as its detector threshold) against the
-/// double core with the defaults, both on the scenario's inputs.
-DecisionSummary<double> q20_against_double(double fixed_threshold_Nm) {
+/// Q20 core (its configuration changed by `mutate`) against the double core
+/// with the defaults, both on the scenario's inputs.
+template <typename Mutate> DecisionSummary<double> q20_against_double(Mutate mutate) {
   const BoardConfig<PlanarLeg<float>, 4> cfg = default_planar_board_config<4>();
   auto ref = std::make_unique<BoardCore<PlanarLeg<double>, 4>>();
   auto fix = std::make_unique<BoardCore<PlanarLeg<Q20>, 4>>();
   CHECK(ref->configure(cast_board_config<PlanarLeg<double>>(cfg)) == BoardConfigStatus::kOk);
   BoardConfig<PlanarLeg<Q20>, 4> fcfg = cast_board_config<PlanarLeg<Q20>>(cfg);
-  fcfg.detector.tau_contact_start_Nm = fcfg.detector.tau_contact_end_Nm = Q20(fixed_threshold_Nm);
+  mutate(fcfg);
   CHECK(fix->configure(fcfg) == BoardConfigStatus::kOk);
   DecisionComparator<double, 4, 2> cmp(DecisionLimits<double>{0.05, 2.0, 2.0});
   auto out_ref = std::make_unique<BoardTickOutput<double, 4, 2>>();
@@ -56,7 +57,7 @@ DecisionSummary<double> q20_against_double(double fixed_threshold_Nm) {
 TEST_GROUP(FixedReplay){};
 
 TEST(FixedReplay, Q20KeepsTheDoubleBuildsEstimateAndDecisions) {
-  const DecisionSummary<double> s = q20_against_double(2.0);
+  const DecisionSummary<double> s = q20_against_double([](BoardConfig<PlanarLeg<Q20>, 4>&) {});
   std::printf("\n  Q20 vs double, scripted run: max |dr| %.2e N m (swing %.2e), %u of %u ticks differ, "
               "%u transitions, %u moved (max %d), %u blips\n",
               s.max_residual_error_Nm, s.max_swing_residual_error_Nm, s.differing_ticks, s.ticks, s.transitions,
@@ -67,11 +68,68 @@ TEST(FixedReplay, Q20KeepsTheDoubleBuildsEstimateAndDecisions) {
   CHECK(s.max_residual_error_Nm > 0.0);  // two builds, not one run twice
 }
 
-TEST(FixedReplay, AThresholdTenPercentOffIsCaught) {
-  const DecisionSummary<double> s = q20_against_double(2.2);
-  CHECK_FALSE(s.pass());
-  CHECK(s.first == DecisionViolation::kShiftUnexplained || s.first == DecisionViolation::kShiftTooLarge ||
-        s.first == DecisionViolation::kUnpaired);
+TEST(FixedReplay, TheQ20BoardImagesOwnDefaultsKeepTheDecisions) {
+  // untangle_board_q20 forms its Spirit-40 defaults in Q20 arithmetic
+  // (firmware/target/board_defaults.hpp), not by casting the float set: that
+  // configuration, not only the cast one, must pass against double.
+  const DecisionSummary<double> s =
+      q20_against_double([](BoardConfig<PlanarLeg<Q20>, 4>& c) { c = default_planar_board_config<4, Q20>(); });
+  CHECK_TRUE(s.pass());
+  CHECK(s.max_residual_error_Nm < 0.05);
+}
+
+TEST(FixedReplay, ConfigurationsBeyondQ20AreRefusedNotRunWrong) {
+  // A 0.2 ms period: 1 / T = 5000 does not fit Q20 (+-2048), so the speed
+  // would come out 2.4 times too low. Refused by every stage that forms 1 / T.
+  BoardConfig<PlanarLeg<Q20>, 4> c = cast_board_config<PlanarLeg<Q20>>(default_planar_board_config<4>());
+  c.observer.period_s = c.detector.period_s = Q20(0.0002);
+  for (auto& leg : c.sensors)
+    for (auto& s : leg) s.period_s = Q20(0.0002);
+  auto core = std::make_unique<BoardCore<PlanarLeg<Q20>, 4>>();
+  CHECK(core->configure(c) != BoardConfigStatus::kOk);
+  JointSensor<Q20> sensor;
+  JointSensorConfig<Q20> sc;
+  sc.period_s = Q20(0.0002);
+  CHECK_FALSE(sensor.configure(sc));
+  sc.period_s = Q20(0.001);
+  CHECK_TRUE(sensor.configure(sc));
+  // Friction smoothing below 1 / 2048 rad/s: 1 / v_s would saturate.
+  LegParams<Q20, 2> leg = cast_leg_params<Q20>(spirit40_planar_params<double>(Corner::kFrontLeft));
+  leg.friction_smoothing_radps = Q20(0.0003);
+  CHECK(PlanarLeg<Q20>::validate(leg) == ParamStatus::kBadSmoothing);
+  // The same values are fine in float.
+  LegParams<float, 2> legf = spirit40_planar_params<float>(Corner::kFrontLeft);
+  legf.friction_smoothing_radps = 0.0003f;
+  CHECK(PlanarLeg<float>::validate(legf) == ParamStatus::kOk);
+}
+
+TEST(FixedReplay, ASaturatedEstimateIsAnInputFault) {
+  EntanglementDetector<Q20, 2> det;
+  DetectorConfig<Q20> dc;
+  const LegParams<Q20, 2> leg = cast_leg_params<Q20>(spirit40_planar_params<double>(Corner::kFrontLeft));
+  CHECK(det.configure(dc, leg, TravelDirection::kForward) == DetectorConfigStatus::kOk);
+  Eigen::Matrix<Q20, 2, 1> r;
+  r << Q20::from_raw(Q20::kRawMax), Q20(0);  // r saturated at +2048 N m
+  CHECK_TRUE(det.update(r).input_fault);
+  r << Q20(3), Q20(0);
+  CHECK_FALSE(det.update(r).input_fault);
+}
+
+TEST(FixedReplay, ACoreWrongByALittleIsCaught) {
+  using Cfg = BoardConfig<PlanarLeg<Q20>, 4>;
+  const DecisionSummary<double> threshold = q20_against_double([](Cfg& c) {
+    c.detector.tau_contact_start_Nm = c.detector.tau_contact_end_Nm = Q20(2.2);
+  });
+  CHECK_FALSE(threshold.pass());
+  CHECK(threshold.first == DecisionViolation::kOutsideBand || threshold.first == DecisionViolation::kShiftTooLarge);
+  const DecisionSummary<double> slow = q20_against_double([](Cfg& c) { c.reaction.retract_vel_radps = Q20(10.0); });
+  CHECK_FALSE(slow.pass());
+  CHECK(slow.first == DecisionViolation::kCommand);
+  const DecisionSummary<double> no_push = q20_against_double([](Cfg& c) { c.reaction.tau_push_Nm = Q20(0.0); });
+  CHECK_FALSE(no_push.pass());
+  CHECK(no_push.first == DecisionViolation::kCommand);
+  const DecisionSummary<double> late = q20_against_double([](Cfg& c) { c.reaction.min_switch_s = Q20(0.15); });
+  CHECK_FALSE(late.pass());
 }
 
 TEST(FixedReplay, TheFileCheckPassesOnARecordingAndNamesABadFile) {

@@ -63,7 +63,7 @@ template <typename T> class JointSensor {
  public:
   /// False (and nothing changed) when the configuration is out of range.
   bool configure(const JointSensorConfig<T>& cfg) {
-    if (cfg.counts_per_rev < 16 || !in_range(cfg.period_s, T(1e-5), T(0.1)) ||
+    if (cfg.counts_per_rev < 16 || !in_range(cfg.period_s, T(1e-5), T(0.1)) || !reciprocal_representable(cfg.period_s) ||
         !in_range(cfg.current_lsb_A, T(1e-7), T(10)) || !(cfg.current_lsb_A > T(0)) || !in_range(cfg.torque_constant_NmpA, T(1e-4), T(100)) ||
         !in_range(cfg.max_speed_radps, T(1), T(1000)) || !in_range(cfg.zero_offset_rad, T(-8), T(8)) ||
         cfg.current_rail_counts < 16)
@@ -122,6 +122,7 @@ template <typename T> class JointSensor {
   /// The count the encoder reports at angle q (for a simulator or a test to
   /// produce raw samples): nearest count, clamped to the int32 range.
   int32_t counts_at(T q_rad) const {
+    static_assert(!is_fixed_point<T>::value, "counts_at is for simulators and tests (float, double): counts overflow Q20");
     const T c = (q_rad - cfg_.zero_offset_rad) / rad_per_count_;
     const T bound = T(2.0e9);
     const T clamped = clamp_value(c, -bound, bound);

@@ -80,10 +80,6 @@ template <int FracBits> class Fixed {
   /// would saturate at 2^(31-F)).
   constexpr Fixed times_count(int32_t count) const { return from_raw(saturate(int64_t{raw_} * count)); }
 
-  /// round(this * count) as an int64, halves away from zero: a tick count from
-  /// a per-count rate and a count too large for the format.
-  constexpr int64_t round_times_count(int32_t count) const { return round_shift(int64_t{raw_} * count); }
-
   /// num / den * this, with one rounding: (raw * num) / den in 64 bits.
   /// |raw * num| must stay below 2^62 (|num| < 2^31 guarantees it).
   constexpr Fixed times_ratio(int32_t num, int32_t den) const {
@@ -353,10 +349,14 @@ template <int F> SinCos<Fixed<F>> sin_cos(Fixed<F> x) {
 /// alone, 2 pi / 2^16 = 100.5 LSB in Q20, would be 0.5 % off). Whole turns
 /// take 2 pi in Q40 (its rounding, 0.27 Q40 units, stays far below an LSB
 /// for every angle the format holds); the fraction of a turn takes it in Q28
-/// so that its product with a count of up to 2^31 fits 64 bits.
+/// so that its product with a count of up to 2^31 fits 64 bits. The third
+/// argument, the per-count scale, must be 2 pi / counts_per_rev (as the
+/// generic version's is): this overload forms that scale exactly instead.
+/// counts_per_rev <= 0 gives the division rule's x / 0.
 template <int F> Fixed<F> angle_of_counts(int32_t counts, int32_t counts_per_rev, Fixed<F> /*rad_per_count*/) {
   static_assert(F <= 28, "the fraction of a turn is formed in Q28");
   using Fx = Fixed<F>;
+  if (counts_per_rev <= 0) return Fx(counts) / Fx();
   constexpr int64_t kTwoPiQ40 = 6908435304715LL;  // round(2 pi * 2^40)
   constexpr int64_t kTwoPiQ28 = 1686629713LL;     // round(2 pi * 2^28)
   // Beyond this many turns the angle saturates anyway; the bound keeps the

@@ -133,7 +133,8 @@ template <typename T, int N> ParamStatus check_common(const LegParams<T, N>& p) 
     if (!plausible_length(p.foot_m(k))) return ParamStatus::kOutOfRange;
   }
   if (!plausible_gravity(p.gravity_mps2)) return ParamStatus::kOutOfRange;
-  if (!in_range(p.friction_smoothing_radps, T(1e-4), T(100))) return ParamStatus::kBadSmoothing;
+  if (!in_range(p.friction_smoothing_radps, T(1e-4), T(100)) || !reciprocal_representable(p.friction_smoothing_radps))
+    return ParamStatus::kBadSmoothing;
   if (!in_range(p.foot_radius_m, T(0), T(1)) || !in_range(p.shin_radius_m, T(0), T(1)))
     return ParamStatus::kOutOfRange;
   return ParamStatus::kOk;

@@ -43,10 +43,16 @@ template <typename T> T wrap_to_pi(T a) {
 /// PlanarLeg::foot_position returns it).
 template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLeg<T>& leg, const Vec2<T>& foot_m) {
   const auto& p = leg.params();
+  // Lengths in units of 1/16 m: a power of two, so float and double compute
+  // exactly 16 (or 256) times the same numbers and every angle comes out
+  // bit for bit as in metres, while a fixed-point type keeps 8 more bits of
+  // the squared lengths (0.04 m^2 would be 4e4 LSB in Q20; near a stretched
+  // leg acos amplifies that rounding to ~1e-3 rad).
+  const T scale = T(16);
   const Vec2<T> hip(p.joints[0].origin_m.x(), p.joints[0].origin_m.z());
-  const Vec2<T> k0(p.joints[1].origin_m.x(), p.joints[1].origin_m.z());
-  const Vec2<T> f0(p.foot_m.x(), p.foot_m.z());
-  const Vec2<T> target = foot_m - hip;
+  const Vec2<T> k0 = Vec2<T>(p.joints[1].origin_m.x(), p.joints[1].origin_m.z()) * scale;
+  const Vec2<T> f0 = Vec2<T>(p.foot_m.x(), p.foot_m.z()) * scale;
+  const Vec2<T> target = (foot_m - hip) * scale;
   const T a = k0.dot(f0);
   const T b = k0.x() * f0.y() - k0.y() * f0.x();
   const T rho = sqrt_value(a * a + b * b);

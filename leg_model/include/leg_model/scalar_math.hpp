@@ -32,6 +32,17 @@ template <typename T> constexpr T clamp_value(T x, T lo, T hi) { return x >= lo 
 /// the same code is valid for a fixed-point type that has no NaN at all.
 template <typename T> constexpr bool in_range(T x, T lo, T hi) { return x >= lo && x <= hi; }
 
+/// True when T holds 1 / x to 1 %: x is a period or a speed whose reciprocal
+/// the core forms once (a rate, an inverse smoothing speed). Always true for
+/// float and double in the ranges the configurations allow; in fixed point a
+/// small x makes 1 / x saturate (Q20: below 1 / 2048, e.g. a period under
+/// 0.49 ms), and the configuration must be refused rather than run wrong.
+template <typename T> bool reciprocal_representable(T x) {
+  if (!(x > T(0))) return false;
+  const T product = (T(1) / x) * x;
+  return product > T(0.99) && product < T(1.01);
+}
+
 /// -1, 0 or +1.
 template <typename T> constexpr T sign_of(T x) { return x > T(0) ? T(1) : (x < T(0) ? T(-1) : T(0)); }
 
@@ -223,7 +234,9 @@ T exp_neg_unit(T a) {
 // (fixed_point.hpp) because a count as large as 60000 does not fit its range
 // and a small per-count scale would lose its relative precision.
 
-/// A joint angle from an encoder count: counts times the per-count scale.
+/// A joint angle from an encoder count: counts times the per-count scale,
+/// which must be 2 pi / counts_per_rev (the fixed-point overload forms it
+/// exactly from counts_per_rev).
 template <typename T> T angle_of_counts(int32_t counts, int32_t /*counts_per_rev*/, T rad_per_count) {
   return static_cast<T>(counts) * rad_per_count;
 }

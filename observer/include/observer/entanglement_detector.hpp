@@ -64,7 +64,8 @@ template <typename T, int N> class EntanglementDetector {
     if (!in_range(cfg.tau_contact_start_Nm, T(1e-3), T(100)) || !in_range(cfg.tau_contact_end_Nm, T(1e-3), T(100)) ||
         cfg.tau_contact_end_Nm > cfg.tau_contact_start_Nm)
       return DetectorConfigStatus::kBadThreshold;
-    if (!in_range(cfg.t_up_s, T(0), T(1)) || !in_range(cfg.period_s, T(1e-5), T(0.1)))
+    if (!in_range(cfg.t_up_s, T(0), T(1)) || !in_range(cfg.period_s, T(1e-5), T(0.1)) ||
+        !reciprocal_representable(cfg.period_s))
       return DetectorConfigStatus::kBadTime;
     cfg_ = cfg;
     travel_ = travel;
@@ -85,7 +86,9 @@ template <typename T, int N> class EntanglementDetector {
     DetectorOutput<T, N> out{};
     out.input_fault = false;
     for (int j = 0; j < N; ++j) {
-      if (!in_range(r_Nm(j), T(-1e4), T(1e4))) out.input_fault = true;
+      // 1000 N m is far beyond any leg's torque, and inside every scalar's
+      // range (a saturated fixed-point estimate, 2048 in Q20, is caught).
+      if (!in_range(r_Nm(j), T(-1000), T(1000))) out.input_fault = true;
     }
     if (out.input_fault) {
       for (int j = 0; j < N; ++j) out.opposing_Nm[j] = T(0);

@@ -46,7 +46,7 @@ enum class TorqueSampling : uint8_t {
 enum class ObserverConfigStatus : uint8_t {
   kOk = 0,
   kModelNotConfigured,
-  kBadPeriod,              ///< period outside [10 us, 100 ms]
+  kBadPeriod,              ///< period outside [10 us, 100 ms], or its reciprocal beyond the scalar (fixed point: below 0.49 ms)
   kGainNotPositive,        ///< every K_O must be > 0 (and at most 1000 1/s)
   kGainTimesPeriodTooLarge,///< K_O T >= 1: the discrete filter would ring or go unstable
   kBadResetWindow,         ///< window outside [0, 1] s
@@ -129,7 +129,8 @@ template <typename Model> class MomentumObserver {
 
   ObserverConfigStatus check(const Config& cfg) const {
     if (model_ == nullptr || !model_->configured()) return ObserverConfigStatus::kModelNotConfigured;
-    if (!in_range(cfg.period_s, T(1e-5), T(0.1))) return ObserverConfigStatus::kBadPeriod;
+    if (!in_range(cfg.period_s, T(1e-5), T(0.1)) || !reciprocal_representable(cfg.period_s))
+      return ObserverConfigStatus::kBadPeriod;
     for (int i = 0; i < kDof; ++i) {
       if (!in_range(cfg.gain_per_s[i], T(1e-3), T(1000))) return ObserverConfigStatus::kGainNotPositive;
       if (!(cfg.gain_per_s[i] * cfg.period_s < T(1))) return ObserverConfigStatus::kGainTimesPeriodTooLarge;

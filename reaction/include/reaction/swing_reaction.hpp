@@ -105,7 +105,8 @@ template <typename T> class SwingReaction {
         !in_range(p.extend_kd_Nms, T(0), T(100)) || !in_range(p.soft_stop_kp_Nm, T(0), T(1000)) ||
         !in_range(p.hip_soft_stop_rad, T(-8), T(8)) || !in_range(p.knee_soft_stop_rad, T(-8), T(8)) ||
         !in_range(p.advance_share, T(0.05), T(0.95)) || !in_range(p.over_foothold_m, T(1e-4), T(0.2)) ||
-        !in_range(p.reach_margin, T(0.5), T(1)) || !in_range(p.period_s, T(1e-5), T(0.1)))
+        !in_range(p.reach_margin, T(0.5), T(1)) || !in_range(p.period_s, T(1e-5), T(0.1)) ||
+        !reciprocal_representable(p.period_s))
       return ReactionConfigStatus::kBadParam;
     params_ = p;
     leg_ = &leg;

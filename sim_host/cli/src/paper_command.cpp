@@ -241,6 +241,7 @@ const char* paper_usage() {
 
 int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::string dir = "out/paper";
+  g_board_key.clear();  // the float board unless this call says otherwise
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--help" || args[i] == "-h") {
       out << paper_usage();

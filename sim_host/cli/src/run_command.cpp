@@ -272,6 +272,12 @@ int run_run(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return kExitOk;
   }
   const Scenario s = checked_scenario(r.scenario_path);
+  // A replay file records the float board's outputs as the reference the
+  // firmware images check against (firmware/REPLAY_FORMAT.md); a Q20 run's
+  // outputs would make the fixed-point image check itself.
+  if (r.record && s.controller.fixed_point_board)
+    throw UsageError("--record: " + r.scenario_path +
+                     ": controller.board is q20; replay files record the float board (the reference), record with board: float");
   const uint64_t base_seed = r.seed.value_or(s.sim.seed);
   const std::string dir = r.out_dir.empty() ? "out/" + s.name : r.out_dir;
 

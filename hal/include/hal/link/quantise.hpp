@@ -7,9 +7,11 @@
 // NaN is never relied on: values are tested with comparisons that NaN fails,
 // and a NaN maps to a defined value and is reported.
 //
-// The implementation uses integer arithmetic only (hal/link/float_bits_math.hpp:
-// no FPU instruction, no soft-float call, for the Cortex-M3 build), and gives
-// bit for bit the results of the float expressions stated below.
+// Two implementations give bit for bit the results of the float expressions
+// stated below: float_ops (the FPU: host, Cortex-M4F) and integer_ops
+// (hal/link/float_bits_math.hpp: no FPU instruction, no soft-float call, for
+// the FPU-less Cortex-M3). quantise() and dequantise() are the one the target
+// needs (UNTANGLE_LINK_INTEGER_FLOAT_OPS, below).
 #pragma once
 
 #include <cstdint>
