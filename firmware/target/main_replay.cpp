@@ -54,12 +54,8 @@ using replay_image::fail;
 /// Reads and applies the header; the (large) config lives on this frame only.
 __attribute__((noinline)) uint32_t configure_from_header(int32_t fd, uint32_t& rate_hz) {
   uint8_t bytes[replay::header_size(kLegs, kDof)];
-  replay::ReplayHeader header;
-  replay_image::read_header(fd, bytes, sizeof bytes, header);
   Board::Config cfg;
-  const replay::ReplayStatus s = replay::make_board_config(header, cfg);
-  if (s != replay::ReplayStatus::kOk) fail("replay: header does not fit this image: ", replay::to_string(s));
-  if (g_board->configure(cfg) != BoardConfigStatus::kOk) fail("replay: ", "the board refused the configuration");
+  const replay::ReplayHeader header = replay_image::configure_board_from_header(fd, bytes, sizeof bytes, *g_board, cfg);
   rate_hz = header.tick_rate_hz;
   return header.tick_count;
 }

@@ -57,13 +57,8 @@ uint32_t g_tx_frames = 0;
 /// their bits) and the comparison from its detector thresholds.
 __attribute__((noinline)) uint32_t configure_from_header(int32_t fd, uint32_t& rate_hz) {
   uint8_t bytes[replay::header_size(kLegs, kDof)];
-  replay::ReplayHeader header;
-  replay_image::read_header(fd, bytes, sizeof bytes, header);
   Board::Config cfg;
-  const replay::ReplayStatus s = replay::make_board_config(header, cfg);
-  if (s != replay::ReplayStatus::kOk) fail("replay: header does not fit this image: ", replay::to_string(s));
-  const BoardConfigStatus c = g_board->configure(cfg);
-  if (c != BoardConfigStatus::kOk) fail("replay: the Q20 board refused the configuration: ", to_string(c));
+  const replay::ReplayHeader header = replay_image::configure_board_from_header(fd, bytes, sizeof bytes, *g_board, cfg);
   DecisionLimits<Q20> limits;
   limits.epsilon_Nm = Q20(0.05);
   limits.tau_start_Nm = cfg.detector.tau_contact_start_Nm;

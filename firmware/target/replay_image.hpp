@@ -66,6 +66,21 @@ inline void read_header(int32_t fd, uint8_t* bytes, std::size_t capacity, replay
   if (s != replay::ReplayStatus::kOk) fail("replay: bad header: ", replay::to_string(s));
 }
 
+/// Reads the header (into `bytes`, the caller's frame), forms the board's
+/// configuration from it in the board's scalar type and configures the board.
+/// Any failure ends the run with the reason. Returns the header.
+template <typename Board>
+replay::ReplayHeader configure_board_from_header(int32_t fd, uint8_t* bytes, std::size_t capacity, Board& board,
+                                                 typename Board::Config& cfg) {
+  replay::ReplayHeader header;
+  read_header(fd, bytes, capacity, header);
+  const replay::ReplayStatus s = replay::make_board_config(header, cfg);
+  if (s != replay::ReplayStatus::kOk) fail("replay: header does not fit this image: ", replay::to_string(s));
+  const BoardConfigStatus c = board.configure(cfg);
+  if (c != BoardConfigStatus::kOk) fail("replay: the board refused the configuration: ", to_string(c));
+  return header;
+}
+
 /// The next record into `input` and `expected`; false at the end of the file.
 template <int NLegs, int Dof>
 bool read_record(int32_t fd, uint8_t* buffer, BoardTickInput<NLegs, Dof>& input,

@@ -27,8 +27,9 @@
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 #include <limits>
+
+#include "hal/byte_stream.hpp"
 
 namespace untangle {
 namespace link {
@@ -52,17 +53,8 @@ constexpr int32_t kSubnormalQuantum = -149;      ///< exponent of the smallest s
 
 // ---- Bit-pattern <-> float (the only non-constexpr part) ---------------------
 
-inline uint32_t to_bits(float f) {
-  uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
-
-inline float from_bits(uint32_t u) {
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return f;
-}
+inline uint32_t to_bits(float f) { return bytes::float_bits(f); }
+inline float from_bits(uint32_t u) { return bytes::bits_float(u); }
 
 // ---- Classification ----------------------------------------------------------
 
