@@ -762,12 +762,11 @@ TEST(FixedPoint, SqrtRoundsToNearest) {
 }
 
 // ---------------------------------------------------------------- atan2, exp
-// atan2_value (generic, scalar_math.hpp) on Q20 against std::atan2 at the
-// exact inputs: circles of radius 1e-5 to 2047 in all four quadrants, random
-// raw pairs of every size, the axes and the diagonals. Result in (-pi, pi]:
-// the negative x axis gives +pi. Measured worst 5.6e-6 rad (5.9 LSB, at
-// y = 2.30, x = 0.648: the final 4 * atan_small multiplies the roundings of
-// the twice-halved ratio and of the series by 4); bound 8e-6 rad.
+// atan2_value (the CORDIC overload, fixed_point.hpp) on Q20 against
+// std::atan2 at the exact inputs: circles of radius 1e-5 to 2047 in all four
+// quadrants, random raw pairs of every size, the axes and the diagonals.
+// Result in (-pi, pi]: the negative x axis gives +pi. Measured worst 0.63 LSB
+// (the generic series-based atan2 measured 5.9 LSB here); bound 1 LSB.
 TEST(FixedPoint, Atan2OnFixedAllQuadrants) {
   double worst = 0.0;
   double wx = 0.0, wy = 0.0;
@@ -793,8 +792,8 @@ TEST(FixedPoint, Atan2OnFixedAllQuadrants) {
     const Q20 v = Q20::from_raw(r);
     CHECK_EQUAL(0, untangle::atan2_value(Q20(), v).raw());
     CHECK_EQUAL(pi.raw(), untangle::atan2_value(Q20(), -v).raw());  // +pi, not -pi
-    DOUBLES_EQUAL(legtest::kPi / 2, value_of(untangle::atan2_value(v, Q20())), 8e-6);
-    DOUBLES_EQUAL(-legtest::kPi / 2, value_of(untangle::atan2_value(-v, Q20())), 8e-6);
+    DOUBLES_EQUAL(legtest::kPi / 2, value_of(untangle::atan2_value(v, Q20())), kLsb);
+    DOUBLES_EQUAL(-legtest::kPi / 2, value_of(untangle::atan2_value(-v, Q20())), kLsb);
     for (const int sy : {1, -1}) {
       for (const int sx : {1, -1}) check(Q20::from_raw(sy * r), Q20::from_raw(sx * r));
     }
@@ -804,10 +803,10 @@ TEST(FixedPoint, Atan2OnFixedAllQuadrants) {
     check(Q20(), -v);
   }
   CHECK_EQUAL(0, untangle::atan2_value(Q20(), Q20()).raw());
-  DOUBLES_EQUAL(-0.75 * legtest::kPi, value_of(untangle::atan2_value(Q20::from_raw(kMin), Q20::from_raw(kMin))), 8e-6);
+  DOUBLES_EQUAL(-0.75 * legtest::kPi, value_of(untangle::atan2_value(Q20::from_raw(kMin), Q20::from_raw(kMin))), kLsb);
   if (legtest::verbose()) std::printf("\n  [fixed] atan2_value<Q20> worst error %.3g rad = %.2f LSB (at y=%.9g, x=%.9g)", worst, worst / kLsb,
               wy, wx);
-  DOUBLES_EQUAL(0.0, worst, 8e-6);
+  DOUBLES_EQUAL(0.0, worst, kLsb);
 }
 
 // exp_neg_unit (generic, scalar_math.hpp) on Q20, for every raw in [0, 1]:

@@ -251,8 +251,11 @@ template <int F> Fixed<F> sqrt_value(Fixed<F> x) {
   const uint64_t n = static_cast<uint64_t>(x.raw()) << F;  // < 2^59
   uint64_t root = 0;
   uint64_t rem = n;
-  uint64_t bit = uint64_t{1} << 62;
-  while (bit > rem) bit >>= 2;
+  // The highest power of four not above n, from its leading bit (two 32-bit
+  // count-leading-zeros: one instruction each on ARMv7-M, no library call).
+  const uint32_t high = static_cast<uint32_t>(n >> 32);
+  const int msb = high != 0u ? 63 - __builtin_clz(high) : 31 - __builtin_clz(static_cast<uint32_t>(n));
+  uint64_t bit = uint64_t{1} << (msb & ~1);
   while (bit != 0u) {
     if (rem >= root + bit) {
       rem -= root + bit;
@@ -342,6 +345,93 @@ template <int F> SinCos<Fixed<F>> sin_cos(Fixed<F> x) {
     case 2u: return {-sf, -cf};
     default: return {-cf, sf};
   }
+}
+
+namespace detail {
+
+/// atan(x) for 0 <= x <= 1 in double, at compile time only (the CORDIC
+/// table): atan(1) = pi/4 exactly, else the series, which for x <= 1/2
+/// converges below 1e-17 within 30 terms.
+constexpr double atan_for_table(double x) {
+  if (x == 1.0) return 0.78539816339744830962;
+  double term = x;
+  double sum = 0.0;
+  for (int n = 0; n < 30; ++n) {
+    sum += ((n % 2) ? -term : term) / static_cast<double>(2 * n + 1);
+    term *= x * x;
+  }
+  return sum;
+}
+
+/// atan(2^-i) in Q30, i = 0..30: the CORDIC rotation angles.
+struct CordicTable {
+  int32_t angle[31];
+  constexpr CordicTable() : angle() {
+    double x = 1.0;
+    for (int i = 0; i < 31; ++i, x *= 0.5) angle[i] = static_cast<int32_t>(q30_const(atan_for_table(x)));
+  }
+};
+constexpr CordicTable kCordic{};
+
+/// v / 2^s for |v| < 2^31, toward zero, on the magnitude (no shift of a
+/// negative number).
+constexpr int32_t shift_toward_zero(int32_t v, int s) { return v >= 0 ? (v >> s) : -((-v) >> s); }
+
+}  // namespace detail
+
+/// atan2(y, x) in (-pi, pi], 0 for (0, 0), by CORDIC in 32-bit integers: the
+/// vector is scaled to 29 significant bits, turned into the right half-plane,
+/// then rotated onto the x axis by the angles atan(2^-i), i < F + 4, summing them in
+/// Q30 (shifts and adds only: no division, no square root, which the generic
+/// series-based atan2 needs and which cost libgcc's 64-bit division on a
+/// Cortex-M3). Error within about 1 LSB of Fixed<F> (tests/leg_model).
+template <int F> Fixed<F> atan2_value(Fixed<F> y, Fixed<F> x) {
+  using namespace detail;
+  constexpr int64_t kPiQ30 = 3373259426LL;  // round(pi * 2^30)
+  int32_t xr = x.raw();
+  int32_t yr = y.raw();
+  if (xr == 0 && yr == 0) return Fixed<F>();
+  // Into the right half-plane: (x, y) -> (-x, -y) is a turn by pi.
+  int64_t z = 0;
+  if (xr < 0) {
+    z = yr >= 0 ? kPiQ30 : -kPiQ30;
+    xr = -xr;
+    yr = -yr;
+  }
+  // Scale so the larger magnitude has its top bit at 2^28: the CORDIC gain
+  // (1.647) and the turn then stay below 2^31.
+  const uint32_t ax = static_cast<uint32_t>(xr);
+  const uint32_t ay = static_cast<uint32_t>(yr < 0 ? -yr : yr);
+  const uint32_t larger = ax > ay ? ax : ay;
+  const int lead = 31 - __builtin_clz(larger);
+  const int up = 28 - lead;
+  int32_t cx = up >= 0 ? static_cast<int32_t>(ax << up) : static_cast<int32_t>(ax >> -up);
+  const int32_t my = up >= 0 ? static_cast<int32_t>(ay << up) : static_cast<int32_t>(ay >> -up);
+  int32_t cy = yr < 0 ? -my : my;
+  // After n rotations the angle left is below atan(2^-(n-1)); 24 leave under
+  // 2^-23 rad (0.12 LSB of Q20) for the sum's own rounding.
+  constexpr int kSteps = F + 4 < 31 ? F + 4 : 31;
+  for (int i = 0; i < kSteps; ++i) {
+    const int32_t dx = shift_toward_zero(cy, i);
+    const int32_t dy = shift_toward_zero(cx, i);
+    if (cy > 0) {
+      cx += dx;
+      cy -= dy;
+      z += kCordic.angle[i];
+    } else {
+      cx -= dx;
+      cy += dy;
+      z -= kCordic.angle[i];
+    }
+  }
+  // Near the negative x axis the sum may pass +-pi by the last angles'
+  // rounding: hold it to [-pi, pi], and -pi only for y < 0 (atan2 is in (-pi, pi]).
+  if (z > kPiQ30) z = kPiQ30;
+  if (z < -kPiQ30) z = -kPiQ30;
+  if (z == -kPiQ30 && y.raw() >= 0) z = kPiQ30;
+  const uint64_t m = z < 0 ? static_cast<uint64_t>(-z) : static_cast<uint64_t>(z);
+  const int64_t v = static_cast<int64_t>((m + (uint64_t{1} << (29 - F))) >> (30 - F));
+  return Fixed<F>::from_raw(static_cast<int32_t>(z < 0 ? -v : v));
 }
 
 /// A joint angle from an encoder count, within 0.51 LSB:
