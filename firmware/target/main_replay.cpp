@@ -64,11 +64,10 @@ __attribute__((noinline)) uint32_t configure_from_header(int32_t fd, uint32_t& r
 /// kStatusEveryTicks the status frame), and the root of the stack bound
 /// (tools/stack_bound.py).
 __attribute__((noinline)) void control_tick() {
-  g_board->tick(g_input, g_output);
-  if (g_input.tick % kStatusEveryTicks == 0) {
-    const link::BoardStatus st = g_board->status(g_timing, port::kCoreClockHz / 1000000u);
-    const link::EncodeResult r = g_tx->send(st, g_tx_frame, sizeof g_tx_frame);
-    g_tx_bytes += static_cast<uint32_t>(r.length);
+  const std::size_t sent = replay_image::tick_with_status(*g_board, g_input, g_output, g_timing, kStatusEveryTicks,
+                                                          *g_tx, g_tx_frame, sizeof g_tx_frame);
+  if (sent > 0) {
+    g_tx_bytes += static_cast<uint32_t>(sent);
     ++g_tx_frames;
   }
 }

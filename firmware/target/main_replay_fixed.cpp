@@ -70,12 +70,9 @@ __attribute__((noinline)) uint32_t configure_from_header(int32_t fd, uint32_t& r
 
 /// One control tick (the root of the stack bound and of the float-free check).
 __attribute__((noinline)) void control_tick() {
-  g_board->tick(g_input, g_output);
-  if (g_input.tick % kStatusEveryTicks == 0) {
-    const link::BoardStatus st = g_board->status(g_timing, port::kCoreClockHz / 1000000u);
-    g_tx->send(st, g_tx_frame, sizeof g_tx_frame);
-    ++g_tx_frames;
-  }
+  const std::size_t sent = replay_image::tick_with_status(*g_board, g_input, g_output, g_timing, kStatusEveryTicks,
+                                                          *g_tx, g_tx_frame, sizeof g_tx_frame);
+  if (sent > 0) ++g_tx_frames;
 }
 
 /// The harness's comparison of one tick, after the timed part (also float-free).

@@ -10,6 +10,7 @@
 
 #include "firmware/board_supervisor.hpp"
 #include "firmware/replay.hpp"
+#include "hal/link/link_codec.hpp"
 #include "hal/ports.hpp"
 
 namespace untangle {
@@ -123,6 +124,20 @@ uint32_t run_fixed_rate_loop(int32_t fd, uint32_t expected_ticks, uint8_t* buffe
     ++ticks;
   }
   return ticks;
+}
+
+/// The work of one control tick in both replay images: the board's tick and,
+/// every `status_every` ticks, its status frame built and encoded (a real
+/// board's UART DMA would send `frame`). Returns the bytes encoded (0 on the
+/// ticks without a frame).
+template <typename Board>
+std::size_t tick_with_status(Board& board, const typename Board::Input& input, typename Board::Output& output,
+                             const LoopTiming& timing, uint32_t status_every, link::LinkTransmitter& tx,
+                             uint8_t* frame, std::size_t frame_capacity) {
+  board.tick(input, output);
+  if (input.tick % status_every != 0) return 0;
+  const link::BoardStatus st = board.status(timing, port::kCoreClockHz / 1000000u);
+  return tx.send(st, frame, frame_capacity).length;
 }
 
 /// "name=value" appended to a summary line.

@@ -90,7 +90,7 @@ template <int FracBits> class Fixed {
   explicit constexpr operator double() const { return static_cast<double>(raw_) / static_cast<double>(kOne); }
   /// Nearest float, ties to even, with integer operations only.
   explicit operator float() const {
-    const uint32_t b = float_bits_from_raw(raw_);
+    const uint32_t b = to_float_bits();
     float f;
     std::memcpy(&f, &b, sizeof f);
     return f;
