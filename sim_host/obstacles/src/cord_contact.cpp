@@ -266,6 +266,7 @@ TorsoContact cord_torso_contact(const Vec2d& rest, const TorsoBox& box, const Fo
   const double rate = (out.deflection_m - mem.deflection_m) / dt_s;
   out.force_N = law_force_N(law, out.deflection_m, rate);
   out.force_on_torso_N = -out.force_N * normals[f];
+  out.point_m = rest + out.deflection_m * normals[f];
   mem.deflection_m = out.deflection_m;
   return out;
 }

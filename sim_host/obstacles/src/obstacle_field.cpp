@@ -203,7 +203,7 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
       }
     }
     if (torso_contact.touching) {
-      out.add_torso_force(torso_contact.force_on_torso_N);
+      out.add_body_force(plant, torso_contact.force_on_torso_N, torso_contact.point_m);
       truth_.torso_force_N += torso_contact.force_on_torso_N;
       insert_sorted_unique(truth_.torso_obstacles, strand.obstacle);
     }

@@ -119,9 +119,26 @@ double Plant::leg_mass_kg(int i) const {
 
 Vec2d Plant::hip_offset_m(int i) const { return xz(leg(i).params().joints[0].origin_m); }
 
-void Plant::set_body(const Vec2d& position_m, const Vec2d& velocity_mps) {
+void Plant::set_body(const Vec2d& position_m, const Vec2d& velocity_mps, double pitch_rad, double pitch_rate_radps) {
   body_pos_ = position_m;
   body_vel_ = velocity_mps;
+  pitch_ = pitch_rad;
+  pitch_rate_ = pitch_rate_radps;
+  body_rot_ = sin_cos(pitch_);
+}
+
+Vec2d Plant::body_to_world(const Vec2d& body_point_m) const {
+  return body_pos_ + SagittalGeometry<double>::rotate(body_rot_, body_point_m);
+}
+
+Vec2d Plant::world_to_body_direction(const Vec2d& v) const {
+  // The inverse rotation: rotate by -pitch.
+  return SagittalGeometry<double>::rotate(SinCos<double>{-body_rot_.sin, body_rot_.cos}, v);
+}
+
+Vec2d Plant::body_point_velocity(const Vec2d& body_point_m) const {
+  using G = SagittalGeometry<double>;
+  return body_vel_ + pitch_rate_ * G::perp(G::rotate(body_rot_, body_point_m));
 }
 
 void Plant::set_leg(int i, const Vec2d& q, const Vec2d& qd) {
@@ -223,15 +240,25 @@ void ExternalLoadSet::clear() {
     links_touched[static_cast<size_t>(i)] = 0;
   }
   torso_force_N.setZero();
+  body_moment_Nm = 0.0;
 }
 
 void ExternalLoadSet::add_link_force(const Plant& plant, int leg, int link, const Vec3<double>& offset_m,
                                      const Vec2d& force_N) {
   const size_t k = static_cast<size_t>(leg);
-  const Mat2d jac = plant.kinematics(leg).jacobian(link, offset_m);
-  leg_torque_Nm[k] += jac.transpose() * force_N;
+  const LegKinematics& kin = plant.kinematics(leg);
+  // J is in the torso frame: the force goes there first.
+  leg_torque_Nm[k] += kin.jacobian(link, offset_m).transpose() * plant.world_to_body_direction(force_N);
   leg_force_N[k] += force_N;
+  const Vec2d d = plant.body_to_world(kin.point(link, offset_m)) - plant.body_position();
+  body_moment_Nm += d.y() * force_N.x() - d.x() * force_N.y();
   links_touched[k] = static_cast<uint8_t>(links_touched[k] | (1u << link));
+}
+
+void ExternalLoadSet::add_body_force(const Plant& plant, const Vec2d& force_N, const Vec2d& point_world_m) {
+  torso_force_N += force_N;
+  const Vec2d d = point_world_m - plant.body_position();
+  body_moment_Nm += d.y() * force_N.x() - d.x() * force_N.y();
 }
 
 Vec2d ExternalLoadSet::total_force_N() const {

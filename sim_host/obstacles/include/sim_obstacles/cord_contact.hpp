@@ -104,6 +104,7 @@ struct TorsoContact {
   double deflection_m = 0.0;
   double force_N = 0.0;
   Vec2d force_on_torso_N = Vec2d::Zero();
+  Vec2d point_m = Vec2d::Zero();  ///< where it acts (world): the held cord point on the face
 };
 
 TorsoContact cord_torso_contact(const Vec2d& rest_m, const TorsoBox& box, const ForceLaw& law, double dt_s,

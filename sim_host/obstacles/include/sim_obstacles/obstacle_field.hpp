@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim_obstacles/contact_feature.hpp"
 #include "sim_obstacles/cord_contact.hpp"
 #include "sim_obstacles/force_law.hpp"
 #include "sim_obstacles/obstacle_spec.hpp"
@@ -75,6 +76,9 @@ struct TickTruth {
   std::array<LegObstacleTruth, kLegCount> legs{};
   std::vector<int> torso_obstacles;         ///< ids touching the torso during the tick
   Vec2d torso_force_N = Vec2d::Zero();      ///< at the last plant step
+  /// Every (obstacle, leg, feature) contact during the tick, one record each,
+  /// sorted by (obstacle, leg, feature): the contact timeline's raw material.
+  std::vector<ContactRecord> contacts;
 };
 
 class ObstacleField : public ExternalLoads {

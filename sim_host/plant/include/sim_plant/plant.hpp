@@ -176,13 +176,19 @@ struct ExternalLoadSet {
   ExternalLoadSet() { clear(); }
   std::array<Vec2d, kLegCount> leg_torque_Nm{};  ///< sum of J^T F over the forces on each leg
   std::array<Vec2d, kLegCount> leg_force_N{};    ///< sum of the forces on each leg (world x, z)
-  Vec2d torso_force_N = Vec2d::Zero();           ///< forces on the torso itself
+  Vec2d torso_force_N = Vec2d::Zero();           ///< forces on the body itself (torso, hip pods), world (x, z)
+  /// Moment of every force in the set about the body centre (the torso origin),
+  /// about +y (the pitch axis; positive pitches the nose down): the pitch
+  /// equation's generalised force.
+  double body_moment_Nm = 0.0;
   std::array<uint8_t, kLegCount> links_touched{};  ///< bit 0 upper link, bit 1 lower link
 
   void clear();
   /// A force (world x, z) at `offset_m`, given in link `link`'s frame (0 upper, 1 lower) of leg `leg`.
   void add_link_force(const Plant& plant, int leg, int link, const Vec3<double>& offset_m, const Vec2d& force_N);
-  void add_torso_force(const Vec2d& force_N) { torso_force_N += force_N; }
+  /// A force (world x, z) on the body (torso or a hip pod: parts rigid with the
+  /// torso, so no joint torque) at a world point.
+  void add_body_force(const Plant& plant, const Vec2d& force_N, const Vec2d& point_world_m);
   Vec2d total_force_N() const;
 };
 
@@ -207,7 +213,21 @@ class Plant {
   Vec2d hip_offset_m(int i) const;  ///< hip joint relative to the torso centre
 
   // ---- state
-  void set_body(const Vec2d& position_m, const Vec2d& velocity_mps);
+  /// The torso's pose: position (x, z) of its centre, velocity, and pitch
+  /// about +y (the URDF convention: positive pitches the nose down), with its rate.
+  void set_body(const Vec2d& position_m, const Vec2d& velocity_mps, double pitch_rad = 0.0,
+                double pitch_rate_radps = 0.0);
+  double body_pitch_rad() const { return pitch_; }
+  double body_pitch_rate_radps() const { return pitch_rate_; }
+  double body_pitch_acceleration_radps2() const { return pitch_acc_; }
+  /// The torso's rotation (sin, cos of the pitch), as leg_model's rotate() takes it.
+  const SinCos<double>& body_rotation() const { return body_rot_; }
+  /// A point given in the torso frame (x forward, z up at zero pitch), in the world.
+  Vec2d body_to_world(const Vec2d& body_point_m) const;
+  /// A world direction (a force, a velocity) in the torso frame.
+  Vec2d world_to_body_direction(const Vec2d& world_vector) const;
+  /// The world velocity of a point fixed in the torso frame.
+  Vec2d body_point_velocity(const Vec2d& body_point_m) const;
   void set_leg(int i, const Vec2d& q, const Vec2d& qd);
   const Vec2d& body_position() const { return body_pos_; }
   const Vec2d& body_velocity() const { return body_vel_; }
@@ -255,6 +275,10 @@ class Plant {
   Vec2d body_pos_ = Vec2d::Zero();
   Vec2d body_vel_ = Vec2d::Zero();
   Vec2d body_acc_ = Vec2d::Zero();
+  double pitch_ = 0.0;
+  double pitch_rate_ = 0.0;
+  double pitch_acc_ = 0.0;
+  SinCos<double> body_rot_{0.0, 1.0};
   std::array<LegJointState, kLegCount> joints_{};
   std::array<FootContact, kLegCount> contact_{};
   std::array<Vec2d, kLegCount> applied_{};

@@ -53,6 +53,7 @@
 #include <string>
 #include <vector>
 
+#include "sim_plant/sim_fault.hpp"
 #include "sim_plant/simulation.hpp"
 
 namespace sim_runner {
@@ -78,7 +79,9 @@ struct TrialMetrics {
   int trial = 0;
   uint64_t seed = 0;
   bool success = false;
-  std::string outcome;  ///< "success", "stall" or "timeout"
+  std::string outcome;  ///< "success", "stall", "timeout", "fall" or "sim_fault"
+  /// Set when outcome is "sim_fault": what tripped, when, and the contact behind it.
+  std::optional<untangle::sim::SimFault> fault;
   int obstacles_cleared = 0;
   int obstacles_total = 0;
   double distance_m = 0.0;
