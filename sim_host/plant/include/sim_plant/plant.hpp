@@ -65,6 +65,8 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -199,6 +201,19 @@ class ExternalLoads {
  public:
   virtual ~ExternalLoads() = default;
   virtual void apply(const Plant& plant, int64_t plant_step, ExternalLoadSet& out) = 0;
+
+  // What the plant's invariant checks ask of a source after each step (sim_fault.hpp).
+  /// A passive source (springs, dampers: obstacles) returns the elastic energy
+  /// it holds now, so that the work it has done on the robot can be checked
+  /// against it: a passive source can give back no more than it stored. A
+  /// source that may do work of its own (a scripted test force) returns nullopt.
+  virtual std::optional<double> passive_stored_energy_J() const { return std::nullopt; }
+  /// Empty, or a description of a force of the last apply() that its law does
+  /// not allow (the force, the law's bound, the obstacle and surface).
+  virtual std::string law_violation() const { return {}; }
+  /// Empty, or the contact of the last apply() with the largest force
+  /// ("obstacle 2 (net) on BL toe, 1.2e6 N"): named in a fault report.
+  virtual std::string largest_contact() const { return {}; }
 };
 
 class Plant {
