@@ -112,31 +112,49 @@ void append_bits(const TickState& s, std::array<uint64_t, 128>& out, size_t& n) 
 
 TEST_GROUP(Standing){};
 
-// Standing on four feet at 0.27 m: in steady state each stance leg carries a
-// quarter of the robot's weight (13.3 kg: 32.6 N), and its joint torques are
-// the static load G(q) - J^T f, f = (0, m g / 4). Tolerance 0.1 N m on
-// torques of about 5 N m (hip) and 9 N m (knee) and 0.5 N on the force:
-// what is left is the stance PD acting on the few-mm contact sag.
+// Standing on four feet at 0.27 m: in steady state the feet carry the whole
+// robot (13.3 kg: 130.5 N) with no net moment about the centre of mass (the
+// legs' COM is behind the torso centre, knees back, so the back feet carry a
+// little more than a quarter), and each stance leg's joint torques are its
+// static load G(q) - J^T f for the force f its foot measures. Tolerance 0.1
+// N m on torques of about 5 N m (hip) and 9 N m (knee) and 0.5 N on the
+// forces: what is left is the stance PD acting on the few-mm contact sag.
 TEST(Standing, StanceTorquesMatchTheStaticLoad) {
   SimulationConfig c;
   c.controller.gait.stand_still = true;
   Simulation sim(c);
   sim.run_ticks(2000);
-  const double share_N = sim.plant().total_mass_kg() * 9.81 / kLegCount;
+  const Plant& plant = sim.plant();
+  const double weight_N = plant.total_mass_kg() * 9.81;
   double worst_tau = 0.0;
-  double worst_force = 0.0;
+  Vec2d total_force = Vec2d::Zero();
+  double moment_about_com = 0.0;
+  // COM of the whole robot (world x): torso and pods (symmetric about the centre), then the legs' links.
+  double mass_x = (plant.body_mass_kg()) * plant.body_position().x();
+  for (int i = 0; i < kLegCount; ++i) {
+    const Leg& leg = plant.leg(i);
+    const LegTickState& l = sim.state().legs[static_cast<size_t>(i)];
+    for (int link = 0; link < 2; ++link)
+      mass_x += leg.params().links[link].mass_kg *
+                plant.body_to_world(leg.point_position(l.q, link, leg.params().links[link].com_m)).x();
+  }
+  const double com_x = mass_x / plant.total_mass_kg();
   for (int i = 0; i < kLegCount; ++i) {
     const LegTickState& l = sim.state().legs[static_cast<size_t>(i)];
-    const Leg& leg = sim.plant().leg(i);
-    const Vec2d expected = leg.gravity(l.q) - leg.foot_jacobian(l.q).transpose() * Vec2d(0.0, share_N);
+    const Leg& leg = plant.leg(i);
+    const Vec2d f_torso = plant.world_to_body_direction(l.contact_force_N);
+    const Vec2d expected = leg.gravity(l.q) - leg.foot_jacobian(l.q).transpose() * f_torso;
     CHECK(l.in_contact);
     for (int j = 0; j < 2; ++j) worst_tau = std::max(worst_tau, std::fabs(l.tau_applied_Nm(j) - expected(j)));
-    worst_force = std::max(worst_force, std::fabs(l.contact_force_N.y() - share_N));
-    worst_force = std::max(worst_force, std::fabs(l.contact_force_N.x()));
+    total_force += l.contact_force_N;
+    const Vec2d d = plant.foot_world(i) - Vec2d(com_x, plant.body_position().y());
+    moment_about_com += d.y() * l.contact_force_N.x() - d.x() * l.contact_force_N.y();
   }
-  // Quasi-static: the nominal law holds velocity, not position, so the torso
-  // may creep (measured about 1 mm/s); what matters is that it is not accelerating
-  // and that the joints are nearly still.
+  DOUBLES_EQUAL(weight_N, total_force.y(), 0.5);
+  DOUBLES_EQUAL(0.0, total_force.x(), 0.5);
+  DOUBLES_EQUAL(0.0, moment_about_com, 0.1);   // N m: a 1 cm COM error at the full weight would be 1.3
+  DOUBLES_EQUAL(0.0, plant.body_pitch_rad(), 2e-3);
+  const double worst_force = std::max(std::fabs(total_force.y() - weight_N), std::fabs(total_force.x()));
   CHECK(sim.state().body_velocity_mps.norm() < 2e-3);
   CHECK(sim.plant().body_acceleration().norm() < 1e-2);
   const LegTickState& fl = sim.state().legs[0];

@@ -16,6 +16,16 @@ LegKinematics kinematics_of(const Leg& leg, const SagittalState<double>& chain) 
                        SinCos<double>{chain.body[1].sin_theta, chain.body[1].cos_theta});
 }
 
+/// A torso-frame point in the world, by the estimated pose.
+Vec2d torso_to_world(const BodyEstimate& b, const Vec2d& p_torso) {
+  return b.position_m + SagittalGeometry<double>::rotate(sin_cos(b.pitch_rad), p_torso);
+}
+
+/// A world vector in the torso frame.
+Vec2d world_to_torso(const BodyEstimate& b, const Vec2d& v_world) {
+  return SagittalGeometry<double>::rotate(sin_cos(-b.pitch_rad), v_world);
+}
+
 }  // namespace
 
 Vec2d joint_law(const std::array<JointCommand, kLegJoints>& cmd, const LegMeasurement& m, const Leg& leg) {
@@ -33,6 +43,8 @@ RobotModel robot_model_of(const Plant& plant) {
   RobotModel m;
   for (int i = 0; i < kLegCount; ++i) m.legs[static_cast<size_t>(i)] = plant.leg(i);
   m.total_mass_kg = plant.total_mass_kg();
+  m.pitch_inertia_kgm2 = plant.body_pitch_inertia_kgm2();
+  for (int i = 0; i < kLegCount; ++i) m.pitch_inertia_kgm2 += plant.leg_mass_kg(i) * plant.hip_offset_m(i).squaredNorm();
   m.gravity_mps2 = plant.config().gravity_mps2;
   m.ground_height_m = plant.config().contact.ground_height_m;
   return m;
@@ -82,14 +94,7 @@ ControllerOutput NominalController::compute(const ControllerInput& in) {
   const double f_z = m * (model_.gravity_mps2 + config_.height_kp_per_s2 * (z_ref - b.position_m.y()) -
                           config_.height_kd_per_s * b.velocity_mps.y());
   const double f_x = m * (a_ref + config_.velocity_gain_per_s * (v_ref - b.velocity_mps.x()));
-  int stance_count = 0;
-  for (const GaitPhase& g : in.gait) stance_count += g.stance ? 1 : 0;
-  Vec2d leg_force = Vec2d::Zero();
-  if (stance_count > 0) {
-    const double fz = std::max(0.0, f_z / stance_count);
-    const double cap = config_.planned_friction_coefficient * fz;
-    leg_force = Vec2d(std::clamp(f_x / stance_count, -cap, cap), fz);
-  }
+  const std::array<Vec2d, kLegCount> leg_forces = stance_forces(in, f_x, f_z);
 
   ControllerOutput out;
   for (int i = 0; i < kLegCount; ++i) {
@@ -99,19 +104,77 @@ ControllerOutput NominalController::compute(const ControllerInput& in) {
     const Leg& leg = model_.legs[k];
     if (!mem.initialised) {
       mem.q_des = in.legs[k].q;
-      mem.touchdown_m = b.position_m + leg.foot_position(in.legs[k].q);
+      mem.touchdown_m = torso_to_world(b, leg.foot_position(in.legs[k].q));
       mem.liftoff_m = mem.touchdown_m;
       mem.was_stance = in.gait[k].stance;
       mem.initialised = true;
     }
     if (in.gait[k].stance) {
-      stance_leg(i, in, leg_force, v_ref, cmd);
+      stance_leg(i, in, leg_forces[k], v_ref, cmd);
     } else {
       swing_leg(i, in, cmd);
     }
     cmd.stance = in.gait[k].stance;
     mem.was_stance = in.gait[k].stance;
     cmd.tau_Nm = joint_law(cmd.joints, in.legs[k], leg);
+  }
+  return out;
+}
+
+std::array<Vec2d, kLegCount> NominalController::stance_forces(const ControllerInput& in, double f_x,
+                                                              double f_z) const {
+  std::array<Vec2d, kLegCount> out{};
+  for (Vec2d& f : out) f.setZero();
+  const BodyEstimate& b = in.body;
+  const SinCos<double> pitch = sin_cos(b.pitch_rad);
+  int n = 0;
+  std::array<Vec2d, kLegCount> lever{};  // torso centre -> foot (world)
+  double mean_x = 0.0;
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    if (!in.gait[k].stance) continue;
+    const Leg& leg = model_.legs[k];
+    lever[k] = SagittalGeometry<double>::rotate(pitch, leg.foot_position(in.legs[k].q));
+    mean_x += lever[k].x();
+    ++n;
+  }
+  if (n == 0) return out;
+  mean_x /= n;
+  const double share_x = f_x / n;
+  const double share_z = f_z / n;
+  // Moment of the forces on the robot about its centre, about +y: d_z f_x - d_x f_z.
+  // The feet carry the legs' weight too, whose moment about the centre
+  // (m g d_x per link: the knees point back, so the legs' COM is behind it)
+  // they must cancel as well as give the pitch law's moment.
+  double weight_moment = 0.0;
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const Leg& leg = model_.legs[k];
+    SagittalState<double> chain;
+    leg.chain_state(in.legs[k].q, chain);
+    for (int l = 0; l < 2; ++l)
+      weight_moment += leg.params().links[l].mass_kg * model_.gravity_mps2 *
+                       SagittalGeometry<double>::rotate(pitch, chain.body[l].p).x();
+  }
+  const double wanted = -model_.pitch_inertia_kgm2 *
+                            (config_.pitch_kp_per_s2 * b.pitch_rad + config_.pitch_kd_per_s * b.pitch_rate_radps) -
+                        weight_moment;
+  double equal_share = 0.0;
+  double spread = 0.0;
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    if (!in.gait[k].stance) continue;
+    equal_share += lever[k].y() * share_x - lever[k].x() * share_z;
+    spread += (lever[k].x() - mean_x) * (lever[k].x() - mean_x);
+  }
+  // delta_i = -lambda (d_x,i - mean): sums to zero, adds lambda * spread to the moment.
+  const double lambda = spread > 1e-6 ? (wanted - equal_share) / spread : 0.0;
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    if (!in.gait[k].stance) continue;
+    const double fz = std::max(0.0, share_z - lambda * (lever[k].x() - mean_x));
+    const double cap = config_.planned_friction_coefficient * fz;
+    out[k] = Vec2d(std::clamp(share_x, -cap, cap), fz);
   }
   return out;
 }
@@ -128,7 +191,7 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   SagittalState<double> chain;
   leg.chain_state(meas.q, chain);
   const LegKinematics kin = kinematics_of(leg, chain);
-  const Vec2d foot_world = b.position_m + kin.point(1, leg.params().foot_m);
+  const Vec2d foot_world = torso_to_world(b, kin.point(1, leg.params().foot_m));
   if (!mem.was_stance) mem.touchdown_m = foot_world;
 
   // Target: the toe where it is now (along the ground), on the ground, with
@@ -154,7 +217,9 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   // the stance legs carry too: f includes it through m_total).
   Leg::Dynamics dyn;
   leg.dynamics_from(chain, meas.qd, dyn);
-  Vec2d ff = dyn.gravity - kin.jacobian(1, leg.params().foot_m).transpose() * leg_force;
+  const SinCos<double> unpitch = sin_cos(-b.pitch_rad);
+  const Vec2d force_torso = SagittalGeometry<double>::rotate(unpitch, leg_force);
+  Vec2d ff = dyn.gravity - kin.jacobian(1, leg.params().foot_m).transpose() * force_torso;
   // The stance joints turn at the body speed; their friction would act as a
   // drag on the body (about 1.6 N, 0.05 m/s of speed error through the
   // velocity law). Cancel the identified friction at the planned joint speed
@@ -181,14 +246,15 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   // Swing starts at the planned lift-off, from wherever the toe is.
   SagittalState<double> chain;
   leg.chain_state(meas.q, chain);
-  if (mem.was_stance) mem.liftoff_m = b.position_m + kinematics_of(leg, chain).point(1, leg.params().foot_m);
+  if (mem.was_stance) mem.liftoff_m = torso_to_world(b, kinematics_of(leg, chain).point(1, leg.params().foot_m));
 
   // Foothold (Raibert): under the hip at mid-stance of the coming stance,
   // predicted from the current torso speed; re-planned every tick.
   const double swing_s = static_cast<double>(g.mode_ticks) * dt;
   const double stance_s = config_.gait.duty * config_.gait.period_s;
   const double remaining_s = static_cast<double>(g.mode_ticks - g.ticks_into_mode) * dt;
-  const double hip_x = b.position_m.x() + leg.params().joints[0].origin_m.x();
+  const double hip_x =
+      torso_to_world(b, Vec2d(leg.params().joints[0].origin_m.x(), leg.params().joints[0].origin_m.z())).x();
   const double foothold_x = hip_x + b.velocity_mps.x() * (remaining_s + 0.5 * stance_s);
 
   const double toe_z = model_.ground_height_m + leg.params().foot_radius_m;
@@ -199,9 +265,11 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   out.foot_target_m = p_world;
   out.foothold_m = Vec2d(foothold_x, toe_z);
   // Relative to the torso (its acceleration is not known to the planner; taken as zero).
-  const Vec2d p_rel = p_world - b.position_m;
-  const Vec2d v_rel = Vec2d(s.x.v, s.z.v) - b.velocity_mps;
-  const Vec2d a_rel(s.x.a, s.z.a);
+  // In the torso frame: the toe target relative to the torso, and its velocity as the torso sees it.
+  const Vec2d p_rel = world_to_torso(b, p_world - b.position_m);
+  const Vec2d v_rel = world_to_torso(b, Vec2d(s.x.v, s.z.v) - b.velocity_mps) -
+                      b.pitch_rate_radps * SagittalGeometry<double>::perp(p_rel);
+  const Vec2d a_rel = world_to_torso(b, Vec2d(s.x.a, s.z.a));
   const IkResult ik = leg_inverse_kinematics(leg, p_rel);
   out.ik = ik.status;
   if (ik.status == IkStatus::kOk) mem.q_des = ik.q;

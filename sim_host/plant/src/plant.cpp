@@ -74,16 +74,52 @@ Vec2d LegKinematics::centripetal(int link, const Vec3<double>& offset, const Vec
   return -knee_rel * (w_upper * w_upper) - G::rotate(lower, xz(offset)) * (w_lower * w_lower);
 }
 
-/// Everything one leg contributes to a step.
+/// Everything one leg contributes to a step, in the torso frame (plant.hpp's equations).
 struct Plant::LegTerms {
-  Leg::Dynamics dyn;
-  Mat2d coupling;      ///< A_i = sum m_l J_l
-  Vec2d centripetal;   ///< h_i = sum m_l Jdot_l qd
-  Vec2d generalised;   ///< b_i = tau_m + tau_f + tau_stop + J^T F - C qd - G
+  Mat2d mass;             ///< M_i, rotors on the diagonal
   Mat2d mass_inverse;
+  Mat2d coupling;         ///< A_i = sum m J
+  Vec2d pitch_coupling;   ///< b_i = sum (m J^T S p + Iyy dphi/dq)
+  Vec2d first_moment;     ///< sum m S p
+  double pitch_inertia;   ///< sum (m |p|^2 + Iyy) about the torso centre
+  Vec2d mass_moment;      ///< sum m p (potential energy, gravity moment)
+  Vec2d bias_force;       ///< sum m bias
+  double bias_moment;     ///< sum m S p . bias
+  Vec2d joint_bias;       ///< sum m J^T bias
   Mat2d foot_jacobian;
-  Vec2d foot_m;        ///< toe centre in the torso frame
+  Vec2d foot_m;           ///< toe centre in the torso frame
+  Vec2d generalised;      ///< leg row's right-hand side
+  Vec2d joint_torque;     ///< motor + stop + friction torque held over the step
+  Vec2d motor, stop, friction;
 };
+
+namespace {
+
+/// One link's share of its leg's terms, link B (0 upper, 1 lower) at joint
+/// speeds qd and torso pitch rate w.
+template <int B>
+void accumulate_link(const SagittalBody<double>& body, double mass_kg, double iyy_kgm2, const Vec2d& qd, double w,
+                     Mat2d& mass, Mat2d& coupling, Vec2d& pitch_coupling, Vec2d& first_moment, double& pitch_inertia,
+                     Vec2d& mass_moment, Vec2d& bias_force, double& bias_moment, Vec2d& joint_bias) {
+  using G = SagittalGeometry<double>;
+  const BodyMotion<double, B> motion(body, qd(0), qd(1));
+  const Vec2d sp = G::perp(body.p);
+  const Vec2d bias = motion.a_vel - (w * w) * body.p + (2.0 * w) * G::perp(motion.v);
+  for (int j = 0; j < 2; ++j) {
+    for (int l = 0; l < 2; ++l)
+      mass(j, l) += mass_kg * body.dp[j].dot(body.dp[l]) + iyy_kgm2 * body.dtheta[j] * body.dtheta[l];
+    coupling.col(j) += mass_kg * body.dp[j];
+    pitch_coupling(j) += mass_kg * body.dp[j].dot(sp) + iyy_kgm2 * body.dtheta[j];
+    joint_bias(j) += mass_kg * body.dp[j].dot(bias);
+  }
+  first_moment += mass_kg * sp;
+  pitch_inertia += mass_kg * body.p.squaredNorm() + iyy_kgm2;
+  mass_moment += mass_kg * body.p;
+  bias_force += mass_kg * bias;
+  bias_moment += mass_kg * sp.dot(bias);
+}
+
+}  // namespace
 
 Plant::Plant(const PlantConfig& config) : config_(config) {
   if (!(config.step_s > 0.0) || config.step_s > 1e-3)
@@ -92,8 +128,13 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
   if (!(c.normal_stiffness_Npm > 0.0) || c.normal_damping_Nspm < 0.0 || !(c.tangential_stiffness_Npm > 0.0) ||
       c.tangential_damping_Nspm < 0.0 || c.friction_coefficient < 0.0)
     throw std::invalid_argument("contact stiffness must be > 0, damping and friction >= 0");
+  const BodyParams& b = config.body;
+  if (!(b.torso_mass_kg > 0.0) || !(b.torso_pitch_inertia_kgm2 > 0.0) || !(b.hip_pod_mass_kg >= 0.0) ||
+      !(b.hip_pod_pitch_inertia_kgm2 >= 0.0) || !(b.torso_length_m > 0.0) || !(b.torso_height_m > 0.0))
+    throw std::invalid_argument("body: masses and inertias must be >= 0 (torso > 0), torso size > 0");
   gravity_ = Vec2d(0.0, -config.gravity_mps2);
-  body_mass_kg_ = kSpiritTorsoMass_kg;
+  body_mass_kg_ = b.torso_mass_kg;
+  body_pitch_inertia_kgm2_ = b.torso_pitch_inertia_kgm2;
   for (int i = 0; i < kLegCount; ++i) {
     LegParams<double, 2> p = config.posture == LegPosture::kKneeForward
                                  ? spirit40_knee_forward_params<double>(kCorners[i])
@@ -101,7 +142,12 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
     p.gravity_mps2 = Vec3<double>(0.0, 0.0, -config.gravity_mps2);
     const ParamStatus s = legs_[static_cast<size_t>(i)].set_params(p);
     if (s != ParamStatus::kOk) throw std::invalid_argument(std::string("leg params refused: ") + to_string(s));
-    body_mass_kg_ += kSpiritHipPodMass_kg;
+    // The pod sits on the hip, rigid with the torso.
+    const Vec2d hip = hip_offset_m(i);
+    body_mass_kg_ += b.hip_pod_mass_kg;
+    body_first_moment_ += b.hip_pod_mass_kg * SagittalGeometry<double>::perp(hip);
+    body_mass_moment_ += b.hip_pod_mass_kg * hip;
+    body_pitch_inertia_kgm2_ += b.hip_pod_mass_kg * hip.squaredNorm() + b.hip_pod_pitch_inertia_kgm2;
   }
   total_mass_kg_ = body_mass_kg_;
   for (int i = 0; i < kLegCount; ++i) total_mass_kg_ += leg_mass_kg(i);
@@ -125,6 +171,7 @@ void Plant::set_body(const Vec2d& position_m, const Vec2d& velocity_mps, double 
   pitch_ = pitch_rad;
   pitch_rate_ = pitch_rate_radps;
   body_rot_ = sin_cos(pitch_);
+  ledger_ = EnergyLedger{};  // a new state: the balance starts again
 }
 
 Vec2d Plant::body_to_world(const Vec2d& body_point_m) const {
@@ -146,6 +193,7 @@ void Plant::set_leg(int i, const Vec2d& q, const Vec2d& qd) {
   joints_[static_cast<size_t>(i)].qd = qd;
   contact_[static_cast<size_t>(i)] = FootContact{};
   refresh_kinematics(i);
+  ledger_ = EnergyLedger{};
 }
 
 void Plant::refresh_kinematics(int i) {
@@ -156,11 +204,13 @@ void Plant::refresh_kinematics(int i) {
                           SinCos<double>{chain_[k].body[1].sin_theta, chain_[k].body[1].cos_theta});
 }
 
-Vec2d Plant::foot_world(int i) const { return body_pos_ + leg(i).foot_position(leg_state(i).q); }
+Vec2d Plant::foot_world(int i) const { return body_to_world(kin_[static_cast<size_t>(i)].point(1, leg(i).params().foot_m)); }
 
 Vec2d Plant::foot_world_velocity(int i) const {
   const LegJointState& s = leg_state(i);
-  return body_vel_ + leg(i).foot_jacobian(s.q) * s.qd;
+  const Vec2d foot = kin_[static_cast<size_t>(i)].point(1, leg(i).params().foot_m);
+  const Vec2d relative = kin_[static_cast<size_t>(i)].jacobian(1, leg(i).params().foot_m) * s.qd;
+  return body_point_velocity(foot) + SagittalGeometry<double>::rotate(body_rot_, relative);
 }
 
 double Plant::motor_torque(int i, int joint, double command_Nm, double qd_radps) const {
@@ -212,25 +262,44 @@ Vec2d Plant::contact_force(int i, const Vec2d& foot, const Vec2d& vel, FootConta
 }
 
 void Plant::leg_terms(int i, LegTerms& t) const {
+  const size_t k = static_cast<size_t>(i);
   const Leg& model = leg(i);
-  const LegJointState& s = leg_state(i);
+  const LegJointState& s = joints_[k];
   const auto& p = model.params();
-  // The chain and its rotations at this q were evaluated when q last changed.
-  model.dynamics_from(chain_[static_cast<size_t>(i)], s.qd, t.dyn);
-  const LegKinematics& kin = kin_[static_cast<size_t>(i)];
-  // A = sum m J_com and h = sum m Jdot_com qd straight from the chain state,
-  // which already holds each COM's Jacobian and second derivatives.
-  const SagittalState<double>& chain = chain_[static_cast<size_t>(i)];
-  const BodyMotion<double, 0> upper(chain.body[0], s.qd(0), s.qd(1));
-  const BodyMotion<double, 1> lower(chain.body[1], s.qd(0), s.qd(1));
-  const double m_upper = p.links[0].mass_kg;
-  const double m_lower = p.links[1].mass_kg;
-  for (int j = 0; j < 2; ++j)
-    t.coupling.col(j) = m_upper * chain.body[0].dp[j] + m_lower * chain.body[1].dp[j];
-  t.centripetal = m_upper * upper.a_vel + m_lower * lower.a_vel;
-  t.mass_inverse = t.dyn.mass.inverse();
+  const SagittalState<double>& chain = chain_[k];
+  t.mass = Mat2d::Zero();
+  t.mass(0, 0) = p.joints[0].rotor_inertia_kgm2;
+  t.mass(1, 1) = p.joints[1].rotor_inertia_kgm2;
+  t.coupling.setZero();
+  t.pitch_coupling.setZero();
+  t.first_moment.setZero();
+  t.pitch_inertia = 0.0;
+  t.mass_moment.setZero();
+  t.bias_force.setZero();
+  t.bias_moment = 0.0;
+  t.joint_bias.setZero();
+  const double w = pitch_rate_;
+  accumulate_link<0>(chain.body[0], p.links[0].mass_kg, p.links[0].inertia_diag_kgm2.y(), s.qd, w, t.mass, t.coupling,
+                     t.pitch_coupling, t.first_moment, t.pitch_inertia, t.mass_moment, t.bias_force, t.bias_moment,
+                     t.joint_bias);
+  accumulate_link<1>(chain.body[1], p.links[1].mass_kg, p.links[1].inertia_diag_kgm2.y(), s.qd, w, t.mass, t.coupling,
+                     t.pitch_coupling, t.first_moment, t.pitch_inertia, t.mass_moment, t.bias_force, t.bias_moment,
+                     t.joint_bias);
+  t.mass_inverse = t.mass.inverse();
+  const LegKinematics& kin = kin_[k];
   t.foot_jacobian = kin.jacobian(1, p.foot_m);
   t.foot_m = kin.point(1, p.foot_m);
+}
+
+double Plant::joint_stop_torque(int i, int j) const {
+  if (!config_.end_stops.enabled) return 0.0;
+  // Mechanical stops: push back outside the limits, damp only while pressing in.
+  const JointParams<double>& jp = leg(i).params().joints[j];
+  const LegJointState& s = joints_[static_cast<size_t>(i)];
+  const EndStopParams& e = config_.end_stops;
+  if (s.q(j) < jp.q_min_rad) return e.stiffness_Nmprad * (jp.q_min_rad - s.q(j)) - e.damping_Nmsprad * std::min(0.0, s.qd(j));
+  if (s.q(j) > jp.q_max_rad) return e.stiffness_Nmprad * (jp.q_max_rad - s.q(j)) - e.damping_Nmsprad * std::max(0.0, s.qd(j));
+  return 0.0;
 }
 
 void ExternalLoadSet::clear() {
@@ -267,85 +336,179 @@ Vec2d ExternalLoadSet::total_force_N() const {
   return f;
 }
 
+double Plant::stored_energy_J(const std::array<LegTerms, kLegCount>& terms) const {
+  // Kinetic 1/2 nu^T M nu in the torso frame (u = R^T r'), potential -m g . w.
+  const Vec2d u = world_to_body_direction(body_vel_);
+  const Vec2d g_b = world_to_body_direction(gravity_);
+  const double w = pitch_rate_;
+  Vec2d first_moment = body_first_moment_;
+  Vec2d mass_moment = body_mass_moment_;
+  double pitch_inertia = body_pitch_inertia_kgm2_;
+  double kinetic = 0.0;
+  for (int i = 0; i < kLegCount; ++i) {
+    const LegTerms& t = terms[static_cast<size_t>(i)];
+    const Vec2d& qd = joints_[static_cast<size_t>(i)].qd;
+    first_moment += t.first_moment;
+    mass_moment += t.mass_moment;
+    pitch_inertia += t.pitch_inertia;
+    kinetic += u.dot(t.coupling * qd) + w * t.pitch_coupling.dot(qd) + 0.5 * qd.dot(t.mass * qd);
+  }
+  kinetic += 0.5 * total_mass_kg_ * u.squaredNorm() + w * u.dot(first_moment) + 0.5 * pitch_inertia * w * w;
+  const double potential = -total_mass_kg_ * gravity_.dot(body_pos_) - g_b.dot(mass_moment);
+  return kinetic + potential;
+}
+
 void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
+  using G = SagittalGeometry<double>;
   const double dt = config_.step_s;
   std::array<LegTerms, kLegCount> terms;
   loads_.clear();
   if (load_source_ != nullptr) load_source_->apply(*this, steps_, loads_);
-  // External force on the whole robot: gravity, obstacles; the ground's is added per foot.
-  Vec2d body_force = total_mass_kg_ * gravity_ + loads_.total_force_N();
-  Mat2d schur = total_mass_kg_ * Mat2d::Identity();
+  const Vec2d g_b = world_to_body_direction(gravity_);
+  const double w = pitch_rate_;
+
+  // Body rows (torso frame): gravity, the loads, minus the pods' centripetal terms.
+  Vec2d force_b = total_mass_kg_ * g_b + world_to_body_direction(loads_.total_force_N()) +
+                  (w * w) * body_mass_moment_;
+  double moment = loads_.body_moment_Nm + body_first_moment_.dot(g_b);
+  Eigen::Matrix3d schur = Eigen::Matrix3d::Zero();
+  schur.topLeftCorner<2, 2>() = total_mass_kg_ * Mat2d::Identity();
+  Vec2d first_moment = body_first_moment_;
+  double pitch_inertia = body_pitch_inertia_kgm2_;
+  std::array<Vec2d, kLegCount> ground_b{};  // ground force on each foot, torso frame
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     LegTerms& t = terms[k];
     leg_terms(i, t);
     const Leg& model = leg(i);
     const LegJointState& s = joints_[k];
+    const Vec2d foot_velocity_b = world_to_body_direction(body_vel_) + w * G::perp(t.foot_m) + t.foot_jacobian * s.qd;
     const Vec2d ground =
-        contact_force(i, body_pos_ + t.foot_m, body_vel_ + t.foot_jacobian * s.qd, contact_[k]);
-    Vec2d tau = Vec2d::Zero();
+        contact_force(i, body_to_world(t.foot_m), G::rotate(body_rot_, foot_velocity_b), contact_[k]);
+    ground_b[k] = world_to_body_direction(ground);
     for (int j = 0; j < kLegJoints; ++j) {
       applied_[k](j) = motor_torque(i, j, tau_command_Nm[k](j), s.qd(j));
-      const JointParams<double>& jp = model.params().joints[j];
-      double stop = 0.0;
-      if (config_.end_stops.enabled) {
-        // Mechanical stops: push back outside the limits, damp only while pressing in.
-        const EndStopParams& e = config_.end_stops;
-        if (s.q(j) < jp.q_min_rad) stop = e.stiffness_Nmprad * (jp.q_min_rad - s.q(j)) - e.damping_Nmsprad * std::min(0.0, s.qd(j));
-        if (s.q(j) > jp.q_max_rad) stop = e.stiffness_Nmprad * (jp.q_max_rad - s.q(j)) - e.damping_Nmsprad * std::max(0.0, s.qd(j));
-      }
-      tau(j) = applied_[k](j) + stop;
+      t.stop(j) = joint_stop_torque(i, j);
     }
-    if (config_.joint_friction) tau += model.friction(s.qd);
-    ground_tau_[k] = t.foot_jacobian.transpose() * ground;
-    t.generalised = tau + ground_tau_[k] + loads_.leg_torque_Nm[k] - t.dyn.coriolis - t.dyn.gravity;
-    body_force += ground - t.coupling * (t.mass_inverse * t.generalised) - t.centripetal;
-    schur -= t.coupling * t.mass_inverse * t.coupling.transpose();
+    t.motor = applied_[k];
+    t.friction = config_.joint_friction ? Vec2d(model.friction(s.qd)) : Vec2d(Vec2d::Zero());
+    t.joint_torque = t.motor + t.stop + t.friction;
+    ground_tau_[k] = t.foot_jacobian.transpose() * ground_b[k];
+    t.generalised = t.joint_torque + ground_tau_[k] + loads_.leg_torque_Nm[k] + t.coupling.transpose() * g_b -
+                    t.joint_bias;
+    force_b += ground_b[k] - t.bias_force;
+    moment += G::perp(t.foot_m).dot(ground_b[k]) + t.first_moment.dot(g_b) - t.bias_moment;
+    first_moment += t.first_moment;
+    pitch_inertia += t.pitch_inertia;
+    // Eliminate q_i'': K_i = [A_i; b_i^T], S -= K M^-1 K^T, rhs -= K M^-1 g_i.
+    Eigen::Matrix<double, 3, 2> coupling_rows;
+    coupling_rows.topRows<2>() = t.coupling;
+    coupling_rows.row(2) = t.pitch_coupling.transpose();
+    const Eigen::Matrix<double, 3, 2> km = coupling_rows * t.mass_inverse;
+    schur.noalias() -= km * coupling_rows.transpose();
+    const Eigen::Vector3d reduced = km * t.generalised;
+    force_b -= reduced.head<2>();
+    moment -= reduced(2);
   }
-  body_acc_ = config_.body_fixed ? Vec2d::Zero() : Vec2d(schur.inverse() * body_force);
+  schur.block<2, 1>(0, 2) += first_moment;
+  schur.block<1, 2>(2, 0) += first_moment.transpose();
+  schur(2, 2) += pitch_inertia;
+
+  // Ledger: the state at this step's start, before it moves.
+  if (ledger_.steps == 0) ledger_.initial_J = stored_energy_J(terms);
+  ledger_.current_J = ledger_.steps == 0 ? ledger_.initial_J : stored_energy_J(terms);
+  ledger_.ground_stored_J = 0.0;
+  ledger_.end_stop_stored_J = 0.0;
+  for (int i = 0; i < kLegCount; ++i) {
+    const FootContact& c = contact_[static_cast<size_t>(i)];
+    if (c.active) {
+      const double dx = body_to_world(terms[static_cast<size_t>(i)].foot_m).x() - c.anchor_x_m;
+      ledger_.ground_stored_J += 0.5 * config_.contact.normal_stiffness_Npm * c.penetration_m * c.penetration_m +
+                                 0.5 * config_.contact.tangential_stiffness_Npm * dx * dx;
+    }
+    for (int j = 0; j < kLegJoints; ++j) {
+      const JointParams<double>& jp = leg(i).params().joints[j];
+      const double q = joints_[static_cast<size_t>(i)].q(j);
+      const double over = q < jp.q_min_rad ? jp.q_min_rad - q : (q > jp.q_max_rad ? q - jp.q_max_rad : 0.0);
+      if (config_.end_stops.enabled) ledger_.end_stop_stored_J += 0.5 * config_.end_stops.stiffness_Nmprad * over * over;
+    }
+  }
+  ++ledger_.steps;
+
+  // Body accelerations x = (R^T r'', theta'').
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  if (!config_.body_fixed) {
+    if (config_.pitch_locked) {
+      x.head<2>() = schur.topLeftCorner<2, 2>().inverse() * force_b;
+    } else {
+      x = schur.inverse() * Eigen::Vector3d(force_b.x(), force_b.y(), moment);
+    }
+  }
+  body_acc_ = G::rotate(body_rot_, Vec2d(x.head<2>()));
+  pitch_acc_ = x(2);
 
   // Semi-implicit Euler: velocities first, positions from the new velocities.
+  // Work of each held force over the step: force . (v_start + v_end) / 2.
+  const Vec2d body_vel_start = body_vel_;
+  const double pitch_rate_start = pitch_rate_;
+  body_vel_ += dt * body_acc_;
+  pitch_rate_ += dt * pitch_acc_;
+  const Vec2d body_vel_mean = 0.5 * (body_vel_start + body_vel_);
+  const double pitch_rate_mean = 0.5 * (pitch_rate_start + pitch_rate_);
+  const Vec2d body_vel_mean_b = world_to_body_direction(body_vel_mean);
+  ledger_.external_J += dt * (loads_.total_force_N().dot(body_vel_mean) + loads_.body_moment_Nm * pitch_rate_mean);
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     const LegTerms& t = terms[k];
-    const Vec2d qdd = t.mass_inverse * (t.generalised - t.coupling.transpose() * body_acc_);
+    const Vec2d qd_start = joints_[k].qd;
+    const Vec2d qdd = t.mass_inverse * (t.generalised - t.coupling.transpose() * x.head<2>() - t.pitch_coupling * x(2));
     joints_[k].qd += dt * qdd;
+    const Vec2d qd_mean = 0.5 * (qd_start + joints_[k].qd);
+    ledger_.actuator_J += dt * t.motor.dot(qd_mean);
+    ledger_.friction_J += dt * t.friction.dot(qd_mean);
+    ledger_.end_stop_J += dt * t.stop.dot(qd_mean);
+    ledger_.external_J += dt * loads_.leg_torque_Nm[k].dot(qd_mean);
+    ledger_.ground_J += dt * (ground_b[k].dot(body_vel_mean_b + pitch_rate_mean * G::perp(t.foot_m)) +
+                              ground_tau_[k].dot(qd_mean));
     joints_[k].q += dt * joints_[k].qd;
     refresh_kinematics(i);
   }
-  body_vel_ += dt * body_acc_;
   body_pos_ += dt * body_vel_;
+  pitch_ += dt * pitch_rate_;
+  body_rot_ = sin_cos(pitch_);
   ++steps_;
 }
 
 double Plant::kinetic_energy_J() const {
-  double e = 0.5 * total_mass_kg_ * body_vel_.squaredNorm();
-  for (int i = 0; i < kLegCount; ++i) {
-    const Leg& model = leg(i);
-    const LegJointState& s = leg_state(i);
-    const auto& p = model.params();
-    Mat2d coupling = Mat2d::Zero();
-    for (int l = 0; l < 2; ++l) coupling += p.links[l].mass_kg * model.point_jacobian(s.q, l, p.links[l].com_m);
-    e += body_vel_.dot(coupling * s.qd) + model.kinetic_energy(s.q, s.qd);
-  }
-  return e;
+  std::array<LegTerms, kLegCount> terms;
+  for (int i = 0; i < kLegCount; ++i) leg_terms(i, terms[static_cast<size_t>(i)]);
+  return stored_energy_J(terms) - potential_energy_J();
 }
 
 double Plant::potential_energy_J() const {
-  double e = -total_mass_kg_ * gravity_.dot(body_pos_);
-  for (int i = 0; i < kLegCount; ++i) e += leg(i).potential_energy(leg_state(i).q);
-  return e;
+  Vec2d mass_moment = body_mass_moment_;
+  for (int i = 0; i < kLegCount; ++i) {
+    const auto& p = leg(i).params();
+    const SagittalState<double>& chain = chain_[static_cast<size_t>(i)];
+    for (int l = 0; l < 2; ++l) mass_moment += p.links[l].mass_kg * chain.body[l].p;
+  }
+  return -total_mass_kg_ * gravity_.dot(body_pos_) - world_to_body_direction(gravity_).dot(mass_moment);
 }
 
 Vec2d Plant::total_momentum_Nspm() const {
-  Vec2d p = total_mass_kg_ * body_vel_;
+  // sum m w' = m r' + R (theta' c + sum A_i q_i').
+  using G = SagittalGeometry<double>;
+  Vec2d relative = pitch_rate_ * body_first_moment_;
   for (int i = 0; i < kLegCount; ++i) {
-    const Leg& model = leg(i);
-    const LegJointState& s = leg_state(i);
-    const auto& lp = model.params();
-    for (int l = 0; l < 2; ++l) p += lp.links[l].mass_kg * (model.point_jacobian(s.q, l, lp.links[l].com_m) * s.qd);
+    const auto& p = leg(i).params();
+    const SagittalState<double>& chain = chain_[static_cast<size_t>(i)];
+    const Vec2d& qd = joints_[static_cast<size_t>(i)].qd;
+    for (int l = 0; l < 2; ++l) {
+      const SagittalBody<double>& b = chain.body[l];
+      relative += p.links[l].mass_kg * (pitch_rate_ * G::perp(b.p) + b.dp[0] * qd(0) + b.dp[1] * qd(1));
+    }
   }
-  return p;
+  return total_mass_kg_ * body_vel_ + G::rotate(body_rot_, relative);
 }
 
 }  // namespace sim

@@ -66,9 +66,11 @@ std::array<Vec2d, kLegCount> Simulation::footholds_from_hip() const {
   std::array<Vec2d, kLegCount> out{};
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
-    const Vec2d hip_world = plant_.body_position() + plant_.hip_offset_m(i);
-    // Before the first controller output the toe is under the hip.
-    out[k] = tick_ == 0 ? plant_.foot_world(i) - hip_world : last_output_.legs[k].foothold_m - hip_world;
+    const Vec2d hip_world = plant_.body_to_world(plant_.hip_offset_m(i));
+    // Before the first controller output the toe is under the hip. In the
+    // torso frame: the board's kinematics are the leg's, relative to its hip.
+    const Vec2d world = tick_ == 0 ? plant_.foot_world(i) - hip_world : last_output_.legs[k].foothold_m - hip_world;
+    out[k] = plant_.world_to_body_direction(world);
   }
   return out;
 }
@@ -91,6 +93,8 @@ ControllerInput Simulation::controller_input() const {
   }
   in.body.position_m = plant_.body_position();
   in.body.velocity_mps = plant_.body_velocity();
+  in.body.pitch_rad = plant_.body_pitch_rad();
+  in.body.pitch_rate_radps = plant_.body_pitch_rate_radps();
   return in;
 }
 

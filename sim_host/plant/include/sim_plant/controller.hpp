@@ -15,6 +15,9 @@
 //     shared equally by the legs the schedule has in stance, each foot's
 //     |f_x| capped at 0.5 f_z (planned friction below the ground's 0.7).
 //     So the torso moves forward only through what the stance feet push.
+//     Pitch: the vertical shares are shifted front to back (least squares,
+//     total kept) so that the stance forces' moment about the torso centre is
+//     -I (kp theta + kd theta'), I = pitch inertia; each share kept >= 0.
 //   Stance leg: q_des = IK(toe where it is along the ground, on the ground, torso at
 //     (x measured, h_ref)); qd_des = J^-1 (-v_ref, 0); tau_ff = G(q) - J^T f
 //     - friction_model(qd_des) (the last cancels the joint friction that
@@ -51,6 +54,8 @@ struct LegMeasurement {
 struct BodyEstimate {
   Vec2d position_m = Vec2d::Zero();    ///< (x, z), z above the ground
   Vec2d velocity_mps = Vec2d::Zero();
+  double pitch_rad = 0.0;              ///< about +y, nose down positive
+  double pitch_rate_radps = 0.0;
 };
 
 struct ControllerInput {
@@ -97,6 +102,8 @@ class Controller {
 struct RobotModel {
   std::array<Leg, kLegCount> legs{};
   double total_mass_kg = 0.0;
+  /// About the torso centre: torso, pods, and each leg's mass taken at its hip.
+  double pitch_inertia_kgm2 = 0.0;
   double gravity_mps2 = 9.81;
   double ground_height_m = 0.0;
 };
@@ -113,6 +120,11 @@ struct NominalControllerConfig {
   /// Body height law: f_z = m_total (g + kp (h_ref - z) - kd vz).
   double height_kp_per_s2 = 100.0;
   double height_kd_per_s = 20.0;
+  /// Body pitch law: the stance feet's vertical forces are shared so that
+  /// they put M_y = -I (kp theta + kd theta') on the torso (level is 0). Same
+  /// bandwidth as the height law (10 rad/s, critically damped).
+  double pitch_kp_per_s2 = 100.0;
+  double pitch_kd_per_s = 20.0;
   /// The controller keeps each foot's |f_x| below this times f_z (below the
   /// ground's true friction, so planned forces do not slip).
   double planned_friction_coefficient = 0.5;
@@ -147,6 +159,9 @@ class NominalController : public Controller {
     Vec2d q_des = Vec2d::Zero();        ///< last valid IK result
   };
   void stance_leg(int i, const ControllerInput& in, const Vec2d& leg_force, double v_ref, LegCommand& out);
+  /// Each stance foot's force on the robot (world): the body force shared
+  /// equally, the vertical shares shifted front to back for the pitch moment.
+  std::array<Vec2d, kLegCount> stance_forces(const ControllerInput& in, double f_x, double f_z) const;
   void swing_leg(int i, const ControllerInput& in, LegCommand& out);
 
   void update_level3(const ControllerInput& in);

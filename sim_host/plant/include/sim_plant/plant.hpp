@@ -1,35 +1,39 @@
 // The walking plant of the host simulator: a Spirit-40 in the sagittal plane.
 //
 // Bodies and masses
-//   - The torso is a point mass in x and z; its pitch is held level (the
-//     paper's assumption). The moments the feet put on it are taken up by that
-//     (ideal, workless) pitch constraint, so they do not appear below.
-//   - Rigid with the torso ("body mass", moves with r = (x, z)): the torso
-//     7.388 kg plus the four hip pods 4 x 0.575 kg (the planar leg has no
-//     ab/ad joint, so the pod, whose COM sits at the ab/ad joint, is fixed to
-//     the torso) = 9.688 kg. The motor rotors' mass is part of these.
+//   - The torso is a planar rigid body: position (x, z) of its centre and pitch
+//     about +y (nose down positive, the URDF convention), torso 7.388 kg,
+//     Iyy 0.1285 kg m^2 (Spirit-40 URDF `body`).
+//   - Rigid with the torso: the four hip pods, 0.575 kg each, COM on the ab/ad
+//     joint at the hip (the planar leg has no ab/ad joint), Iyy 6.7e-4 kg m^2.
+//     So the body is 9.688 kg with Iyy = 0.1285 + 4 (0.575 x 0.2263^2 +
+//     6.7e-4) = 0.249 kg m^2 about its centre. The motor rotors' mass is part of these.
 //   - Each leg: the planar PlanarLeg<double> of leg_model, upper link 0.792 kg
 //     and lower link + toe 0.111 kg, with reflected rotor inertia on M's
 //     diagonal. 4 x 0.903 = 3.612 kg. Total robot 13.300 kg.
 //
-// Leg-body coupling (exact, no pseudo-force approximation)
-//   Generalised coordinates (r, q_1..q_4), r the torso position in the world,
-//   q_i leg i's joint angles. A link COM is at r + p_l(q_i), its velocity
-//   rd + J_l qd_i, so the kinetic energy is
-//     T = 1/2 m_tot |rd|^2 + sum_i rd^T A_i qd_i + sum_i 1/2 qd_i^T M_i qd_i,
-//     A_i = sum_{l in leg i} m_l J_l  (2x2),
-//   (rotational kinetic energy does not depend on rd: pitch is fixed) and the
-//   potential V = -m_tot g.r + sum_i V_i(q_i). Lagrange's equations give
-//     leg i:  M_i qdd_i + C_i qd_i + G_i + A_i^T rdd = tau_m + tau_f + J_foot^T F_i
-//     body:   m_tot rdd + sum_i (A_i qdd_i + h_i) = m_tot g + sum_i F_i,
-//             h_i = sum_l m_l (Jdot_l qd_i)  (the links' centripetal terms)
-//   (the rd-dependent terms of the leg equation cancel exactly). The leg
-//   equation's A_i^T rdd = sum_l J_l^T (m_l rdd) is the pseudo-force -m_l a_body
-//   on each link; the body equation is Newton for the whole robot: the
-//   external forces (gravity, ground) equal the rate of change of the total
-//   momentum m_tot rd + sum A_i qd_i. The two are solved together, exactly, by
-//   eliminating qdd_i (Schur complement, one 2x2 solve for rdd, then one 2x2
-//   solve per leg).
+// Equations of motion (exact, Lagrange / Kane, no pseudo-force approximation)
+//   Coordinates nu = (r, theta, q_1..q_4): r the torso centre in the world,
+//   theta its pitch, q_i leg i's joint angles. Every mass point of a leg is at
+//   w = r + R(theta) p(q_i), p in the torso frame, so with S the derivative of
+//   a rotation (leg_model's perp) and J = dp/dq:
+//     w' = r' + R (theta' S p + J q_i'),
+//     w'' = r'' + R (theta'' S p + J q_i'' + bias),
+//     bias = Jdot q' - theta'^2 p + 2 theta' S (J q')   (centripetal, Coriolis).
+//   A link's angle is theta + phi(q), phi linear in q, so its angular
+//   acceleration has no bias term. Kane's equations in the torso frame
+//   (premultiplying the r row by R^T, unknowns x = (R^T r'', theta'')):
+//     r:      m x_r + c x_th + sum A_i q_i''            = m g_b + sum R^T F - sum m bias
+//     theta:  c.x_r + I x_th + sum b_i . q_i''          = sum moments about the centre - sum m S p . bias
+//     leg i:  A_i^T x_r + b_i x_th + M_i q_i''          = tau_m + tau_f + tau_stop + J^T F_b + A_i^T g_b - sum m J^T bias
+//   with m the robot's mass, c = sum m S p (first moment, pods included),
+//   I = I_torso + sum (m |p|^2 + Iyy) about the centre, A_i = sum m J,
+//   b_i = sum (m J^T S p + Iyy dphi/dq), M_i leg i's mass matrix (rotors on
+//   the diagonal), g_b gravity and F_b the forces in the torso frame. The
+//   system is solved exactly by eliminating each q_i'' (Schur complement: one
+//   3x3 solve for the body, one 2x2 per leg). With the pitch locked
+//   (PlantConfig::pitch_locked) the theta row and column drop out and the
+//   torso is the level point mass of the paper's assumption.
 //
 // Integrator: semi-implicit (symplectic) Euler at a fixed step (1/3 ms
 //   default, three per 1 ms control tick): velocities from the accelerations
@@ -88,10 +92,6 @@ constexpr Corner kCorners[kLegCount] = {Corner::kFrontLeft, Corner::kBackLeft, C
                                         Corner::kBackRight};
 const char* leg_name(int leg);
 
-/// Spirit-40 masses not in the planar leg model (DESIGN.md section 2).
-constexpr double kSpiritTorsoMass_kg = 7.388;
-constexpr double kSpiritHipPodMass_kg = 0.575;
-
 struct ContactParams {
   double normal_stiffness_Npm = 2.0e4;      ///< 3 mm sag per foot standing on four feet
   double normal_damping_Nspm = 300.0;       ///< about critical for the ~1 kg the foot carries with it
@@ -117,11 +117,26 @@ struct EndStopParams {
 /// Knees pointing backward (Spirit's normal stance) or forward (mirrored).
 enum class LegPosture : uint8_t { kKneeBackward = 0, kKneeForward = 1 };
 
+/// The torso's side view and inertia (Spirit-40 URDF `body`: box 0.335 x
+/// 0.24 x 0.104 m, 7.388 kg, Iyy 0.1285 kg m^2) and the hip pods rigid with it
+/// (URDF ab/ad links: 0.575 kg, Iyy 6.7e-4 kg m^2, a cylinder r 0.055 m on the hip).
+struct BodyParams {
+  double torso_mass_kg = 7.388;
+  double torso_pitch_inertia_kgm2 = 0.1285;
+  double torso_length_m = 0.335;       ///< along x
+  double torso_height_m = 0.104;       ///< along z
+  double hip_pod_mass_kg = 0.575;
+  double hip_pod_pitch_inertia_kgm2 = 6.7e-4;
+  double hip_pod_radius_m = 0.055;
+};
+
 struct PlantConfig {
   double step_s = 1.0e-3 / 3.0;   ///< fixed integration step
   LegPosture posture = LegPosture::kKneeBackward;
   double gravity_mps2 = 9.81;     ///< magnitude, along -z
+  BodyParams body{};
   bool body_fixed = false;        ///< torso held in place (legs-in-the-air rigs)
+  bool pitch_locked = false;      ///< torso held level (translation free): the paper's fixed-torso assumption
   bool ground_contact = true;
   bool joint_friction = true;
   ContactParams contact{};
@@ -224,6 +239,8 @@ class Plant {
   const Leg& leg(int i) const { return legs_[static_cast<size_t>(i)]; }
   double total_mass_kg() const { return total_mass_kg_; }
   double body_mass_kg() const { return body_mass_kg_; }
+  /// Torso and hip pods about the torso centre (the legs' share depends on q).
+  double body_pitch_inertia_kgm2() const { return body_pitch_inertia_kgm2_; }
   double leg_mass_kg(int i) const;
   Vec2d hip_offset_m(int i) const;  ///< hip joint relative to the torso centre
 
@@ -269,10 +286,33 @@ class Plant {
   /// One integration step with these motor torque commands (held over the step).
   void step(const std::array<Vec2d, kLegCount>& tau_command_Nm);
 
-  // ---- invariants, for tests
+  // ---- invariants
   double kinetic_energy_J() const;
   double potential_energy_J() const;
-  Vec2d total_momentum_Nspm() const;  ///< m_tot rd + sum A_i qd_i
+  Vec2d total_momentum_Nspm() const;  ///< sum of m v over every mass point (world)
+  /// The robot's energy and the work done on it, step by step (the invariant
+  /// monitor's ledger). Work over a step is each held force times the mean of
+  /// the velocities at the step's two ends, the pairing under which the
+  /// semi-implicit Euler step's energy error is second order per step.
+  struct EnergyLedger {
+    double initial_J = 0.0;        ///< kinetic + potential at the first step's start
+    double current_J = 0.0;        ///< kinetic + potential at the last step's start
+    double actuator_J = 0.0;       ///< motor torques (after the envelope), up to that instant
+    double friction_J = 0.0;       ///< joint friction (<= 0)
+    double end_stop_J = 0.0;       ///< joint end stops (spring-dampers)
+    double ground_J = 0.0;         ///< ground forces on the feet
+    double external_J = 0.0;       ///< the load source's forces (obstacles)
+    double ground_stored_J = 0.0;  ///< elastic energy in the ground's springs at that instant
+    double end_stop_stored_J = 0.0;  ///< elastic energy in the end stops at that instant
+    int64_t steps = 0;             ///< steps whose start the ledger has seen
+    /// (E - E_0) - sum of work: zero for exact integration.
+    double residual_J() const {
+      return (current_J - initial_J) - (actuator_J + friction_J + end_stop_J + ground_J + external_J);
+    }
+  };
+  /// As of the start of the last step (the state before its integration).
+  const EnergyLedger& energy_ledger() const { return ledger_; }
+  const ExternalLoads* external_load_source() const { return load_source_; }
 
   /// Motor torque the envelope lets through for `command` at joint speed qd.
   double motor_torque(int i, int joint, double command_Nm, double qd_radps) const;
@@ -280,6 +320,8 @@ class Plant {
  private:
   struct LegTerms;
   void leg_terms(int i, LegTerms& t) const;
+  double joint_stop_torque(int i, int joint) const;
+  double stored_energy_J(const std::array<LegTerms, kLegCount>& terms) const;
   Vec2d contact_force(int i, const Vec2d& foot, const Vec2d& velocity, FootContact& c) const;
 
   PlantConfig config_;
@@ -304,6 +346,11 @@ class Plant {
   ExternalLoads* load_source_ = nullptr;
   ExternalLoadSet loads_{};
   int64_t steps_ = 0;
+  // Constants of the body (torso and hip pods) in the torso frame.
+  Vec2d body_first_moment_ = Vec2d::Zero();  ///< sum m S p over the pods
+  Vec2d body_mass_moment_ = Vec2d::Zero();   ///< sum m p over the pods
+  double body_pitch_inertia_kgm2_ = 0.0;     ///< torso + pods about the centre
+  EnergyLedger ledger_{};
 };
 
 
