@@ -2,11 +2,16 @@
 // reading itself is in scenario_reader.cpp.
 #include "sim_runner/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "leg_model/spirit40_params.hpp"
+#include "sim_obstacles/force_law.hpp"
+#include "sim_plant/plant.hpp"
 #include "sim_runner/simulation_setup.hpp"
 
 namespace sim_runner {
@@ -36,6 +41,53 @@ std::string file_stem(const std::string& path) {
   const std::size_t dot = base.find_last_of('.');
   if (dot != std::string::npos && dot > 0) base.resize(dot);
   return base.empty() ? std::string("scenario") : base;
+}
+
+/// Whole ticks in `seconds`, or -1: the same rule (and tolerance) as sim_plant's validate_gait.
+int64_t whole_ticks(double seconds, double dt) {
+  const double n = std::round(seconds / dt);
+  if (std::fabs(n * dt - seconds) > 1e-9) return -1;
+  return static_cast<int64_t>(n);
+}
+
+constexpr const char* kLegNames[untangle::sim::kLegCount] = {"FL", "BL", "FR", "BR"};
+
+/// Which of validate_gait's whole-tick rules the gait breaks, said with its numbers.
+std::string whole_ticks_message(const Scenario& s, double dt) {
+  const untangle::sim::GaitParams& g = s.gait;
+  const std::string tick = num(dt * 1e3) + " ms control ticks";
+  const int64_t period = whole_ticks(g.period_s, dt);
+  if (period <= 0)
+    return s.message("gait.period", num(g.period_s) + " s is not a whole number of " + tick + " (nearest: " +
+                                        num(std::max(1.0, std::round(g.period_s / dt)) * dt) + " s)");
+  const double stance_s = g.duty * g.period_s;
+  if (whole_ticks(stance_s, dt) <= 0) {
+    const bool duty_given = s.key_lines.count("gait.duty") != 0;
+    return s.message(duty_given ? "gait.duty" : "gait.period",
+                     "the stance time duty x period = " + num(g.duty) + " x " + num(g.period_s) + " s = " + num(stance_s) +
+                         " s must be a whole number (at least 1) of " + tick);
+  }
+  for (std::size_t leg = 0; leg < g.phase_offset.size(); ++leg) {
+    const double o = g.phase_offset[leg];
+    if (whole_ticks(o * g.period_s, dt) >= 0) continue;
+    // Name every leg that shares this offset: the trot's BL/FR pair at half a period.
+    std::string legs;
+    for (std::size_t k = 0; k < g.phase_offset.size(); ++k)
+      if (g.phase_offset[k] == o) legs += (legs.empty() ? "" : "/") + std::string(kLegNames[k]);
+    const bool half = o == 0.5;
+    std::string rule = num(g.period_s) + " s (" + std::to_string(period) + " ticks): the " + legs + " pair is offset by " +
+                       (half ? std::string("half a period") : num(o) + " of a period") + ", so " +
+                       (half ? std::string("the trot's half period") : num(o) + " x period") + " (" +
+                       num(o * g.period_s) + " s) must be a whole number of " + tick;
+    if (half) {
+      const int64_t below = period - 1;  // period is odd here: its even neighbours
+      rule += ": the period must be an even number of ticks (e.g. " + num(static_cast<double>(below) * dt) + " or " +
+              num(static_cast<double>(period + 1) * dt) + " s, if duty x period stays whole)";
+    }
+    return s.message("gait.period", rule);
+  }
+  return s.message("gait.period", num(g.period_s) + " s at duty " + num(g.duty) + ": " +
+                                      untangle::sim::to_string(untangle::sim::GaitStatus::kPeriodNotWholeTicks));
 }
 
 }  // namespace
@@ -70,7 +122,7 @@ int Scenario::line_of(const std::string& key_path) const {
 }
 
 std::string Scenario::message(const std::string& key_path, const std::string& rule) const {
-  return file + ":" + std::to_string(line_of(key_path)) + ": " + key_path + ": " + rule;
+  return shown_value(file, 1024) + ":" + std::to_string(line_of(key_path)) + ": " + key_path + ": " + rule;
 }
 
 std::string gait_refusal_message(const Scenario& s, untangle::sim::GaitStatus status, double control_period_s) {
@@ -85,10 +137,7 @@ std::string gait_refusal_message(const Scenario& s, untangle::sim::GaitStatus st
                        num(g.period_s) + " s is too short: a swing needs at least " + num(untangle::sim::minimum_gait_period_s(g)) +
                            " s at " + num(g.working_joint_speed_radps) + " rad/s (pi / ((1 - duty) period) <= joint speed)");
     }
-    case GaitStatus::kPeriodNotWholeTicks:
-      return s.message("gait.period", num(g.period_s) + " s at duty " + num(g.duty) +
-                                          ": the period and the stance time must be whole control ticks of " +
-                                          num(control_period_s * 1e3) + " ms");
+    case GaitStatus::kPeriodNotWholeTicks: return whole_ticks_message(s, control_period_s);
     case GaitStatus::kBadDuty: return s.message("gait.duty", num(g.duty) + " is out of range: must be in (0, 1)");
     case GaitStatus::kBadPhaseOffset: return s.message("gait", "phase offsets must be in [0, 1)");
     case GaitStatus::kBadHeight:
@@ -101,6 +150,63 @@ std::string gait_refusal_message(const Scenario& s, untangle::sim::GaitStatus st
     case GaitStatus::kBadSpeed: return s.message("gait.speed", num(g.speed_mps) + " m/s is out of range: |speed| <= 2 m/s");
   }
   return s.message("gait", untangle::sim::to_string(status));
+}
+
+long strand_count(const untangle::sim::ObstacleSpec& o) {
+  using untangle::sim::ObstacleType;
+  if (o.type == ObstacleType::kNet) {
+    const double length = o.length_m.value_or(untangle::sim::kNetLength_m);
+    const double mesh = o.mesh_m.value_or(untangle::sim::kNetMesh_m);
+    return static_cast<long>(std::floor(length / mesh + 1e-9)) + 1;  // as ObstacleField builds it
+  }
+  if (o.type == ObstacleType::kVines) {
+    const double length = o.length_m.value_or(untangle::sim::kVinesLength_m);
+    const double density = o.density_per_m.value_or(untangle::sim::kVinesDensity_per_m);
+    return static_cast<long>(std::lround(density * length));
+  }
+  return 1;
+}
+
+double lightest_contact_mass_kg() {
+  // Any corner: the four lower legs are the same. The planar leg is (hip, knee);
+  // the knee is joint 1, the lower link (with the toe folded in) link 1, and
+  // the leg turns about y, so the inertia about the knee is I_yy + m (x^2 + z^2).
+  const untangle::LegParams<double, 2> p = untangle::spirit40_planar_params<double>(untangle::Corner::kFrontLeft);
+  const untangle::LinkParams<double>& lower = p.links[1];
+  const double com_sq = lower.com_m.x() * lower.com_m.x() + lower.com_m.z() * lower.com_m.z();
+  const double inertia_about_knee = lower.inertia_diag_kgm2.y() + lower.mass_kg * com_sq;
+  const double rotor = p.joints[1].rotor_inertia_kgm2;  // already N^2 J
+  const double lever = std::sqrt(p.foot_m.x() * p.foot_m.x() + p.foot_m.z() * p.foot_m.z()) + p.foot_radius_m;
+  return (rotor + inertia_about_knee) / (lever * lever);
+}
+
+double max_contact_stiffness_Npm(double plant_step_s, double mass_kg, double omega_dt) {
+  return mass_kg * omega_dt * omega_dt / (plant_step_s * plant_step_s);
+}
+
+double plant_step_s() { return untangle::sim::PlantConfig{}.step_s; }
+
+double max_contact_stiffness_Npm() {
+  return max_contact_stiffness_Npm(plant_step_s(), lightest_contact_mass_kg(), kContactOmegaDt);
+}
+
+std::string shown_value(const std::string& text, std::size_t max_chars) {
+  const std::size_t kShown = max_chars;
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    std::string piece;
+    if (c >= 0x20 && c < 0x7f) {
+      piece = std::string(1, static_cast<char>(c));
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(c));
+      piece = buf;
+    }
+    if (out.size() + piece.size() > kShown) return out + "\xE2\x80\xA6";  // "..." (U+2026)
+    out += piece;
+  }
+  return out;
 }
 
 void check_scenario(const Scenario& s) {
@@ -122,6 +228,21 @@ void check_scenario(const Scenario& s) {
   if (c.observer_gain_per_s * dt >= 1.0)
     throw ScenarioError(s.message("controller.observer_gain", num(c.observer_gain_per_s) + " 1/s is too high: K_O T must be < 1 at the " +
                                                                   num(dt * 1e3) + " ms control tick"));
+  // The obstacle count is bounded as the list is read; the strands here.
+  long strands = 0;
+  for (const untangle::sim::ObstacleSpec& o : s.obstacles) strands += strand_count(o);
+  if (strands > kMaxStrands) {
+    std::string each;
+    for (std::size_t i = 0; i < s.obstacles.size() && each.size() < 120; ++i) {
+      const long n = strand_count(s.obstacles[i]);
+      if (n > 1) each += (each.empty() ? "" : ", ") + std::string("[") + std::to_string(i) + "] " + std::to_string(n);
+    }
+    throw ScenarioError(s.message("obstacles", std::to_string(strands) + " strands in all is above " +
+                                                   std::to_string(kMaxStrands) +
+                                                   " (a net has length/mesh + 1 strands, vines density x length; " + each +
+                                                   "): every strand is checked against every leg at each " +
+                                                   num(plant_step_s() * 1e3) + " ms plant step"));
+  }
   const double swing_s = (1.0 - s.gait.duty) * s.gait.period_s;
   struct SwingTime {
     const char* key;
@@ -136,6 +257,9 @@ void check_scenario(const Scenario& s) {
 }
 
 Scenario load_scenario(const std::string& path) {
+  std::error_code ec;
+  // An ifstream opens a directory on Linux and reads nothing: every default.
+  if (std::filesystem::is_directory(path, ec)) throw ScenarioError(shown_value(path) + ": is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path + ": cannot open the scenario file");
   std::ostringstream text;

@@ -83,34 +83,44 @@ bool is_unsigned_integer(const std::string& s) {
 }
 
 /// One accepted range of a number, and how to say it.
+/// One accepted range of a number, and how to say it. Every quantity has a
+/// physical minimum (a value below it means nothing to the robot or the plant
+/// and only hides a typo such as 1e-300) and, where one exists, a maximum.
 struct Range {
   double lo;
   double hi;
-  bool lo_open;  ///< lo itself is excluded
   const char* unit;
-  const char* rule;  ///< what the range means, in words
+  const char* rule;        ///< the range and why, in words: "a cord's height must be in [0.005, 1] m (...)"
+  bool magnitude = false;  ///< the bounds hold for |value| (a signed quantity: speed, course length)
+  bool zero_ok = false;    ///< 0 itself is accepted too (a time that may be off)
 };
 
-constexpr double kHuge = 1e9;
-// The rule texts are part of the messages: "a length must be > 0" etc.
-constexpr Range kPositiveLength{0.0, kHuge, true, "m", "is negative or zero: a length must be > 0 m"};
+// The rule texts are part of the messages.
+constexpr Range kCordHeight{0.005, 1.0, "m",
+                            "a height must be in [0.005, 1] m (lower, a cord lies on the ground; above 1 m "
+                            "nothing of the robot reaches it)"};
+constexpr Range kVinesDepth{0.005, 1.0, "m", "a tangle's depth must be in [0.005, 1] m (the robot is under 1 m tall)"};
 // A net finer than 2 cm is a sheet, not strands: its strand count would grow
 // without bound (1e-7 m took gigabytes).
-constexpr Range kNetMesh{0.02, 1.0, false, "m", "is out of range: a net's mesh must be in [0.02, 1] m"};
-constexpr Range kNonNegativeLength{0.0, kHuge, false, "m", "is negative: a length must be >= 0 m"};
-constexpr Range kPositiveStiffness{0.0, kHuge, true, "N/m", "is negative or zero: a stiffness must be > 0 N/m"};
-constexpr Range kPositiveForce{0.0, kHuge, true, "N", "is negative or zero: a force must be > 0 N"};
-constexpr Range kPositiveDensity{0.0, 200.0, true, "1/m", "is out of range: strands per metre must be in (0, 200]"};
+constexpr Range kNetMesh{0.02, 1.0, "m", "a net's mesh must be in [0.02, 1] m"};
+constexpr Range kSlack{0.0, 1.0, "m", "a rope's slack must be in [0, 1] m (with more it never goes taut under the 0.4 m legs)"};
+constexpr Range kBreakForce{0.1, 1e4, "N",
+                            "a break force must be in [0.1, 10000] N (the 12 kg robot exerts nowhere near 10 kN: "
+                            "for an unbreakable cord use a rope or a rigid bar)"};
+constexpr Range kDensity{0.1, 200.0, "1/m", "strands per metre must be in [0.1, 200]"};
 // Nets and tangles are built strand by strand: bound their extent too.
-constexpr Range kObstacleExtent{0.0, 20.0, true, "m", "is out of range: an obstacle's length must be in (0, 20] m"};
-constexpr Range kAnyPosition{-1e3, 1e3, false, "m", "is out of range: must be within +-1000 m"};
+constexpr Range kObstacleExtent{0.05, 20.0, "m", "an obstacle's length must be in [0.05, 20] m"};
+constexpr Range kAnyPosition{-1e3, 1e3, "m", "a position must be within +-1000 m"};
+/// A time that may be 0 (off) and otherwise lasts at least one control tick.
+constexpr Range time_range(double hi, const char* rule) { return Range{1e-3, hi, "s", rule, false, true}; }
 
 class Reader {
  public:
   explicit Reader(Scenario& s) : s_(s) {}
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& path, const std::string& rule) const {
-    throw ScenarioError(s_.file + ":" + std::to_string(line_of(at)) + ": " + (path.empty() ? "(top level)" : path) + ": " + rule);
+    throw ScenarioError(shown_value(s_.file, 1024) + ":" + std::to_string(line_of(at)) + ": " +
+                        (path.empty() ? "(top level)" : shown_value(path)) + ": " + rule);
   }
 
   using FieldReader = std::function<void(const YAML::Node& value, const std::string& path)>;
@@ -147,15 +157,20 @@ class Reader {
     if (n.Tag() == "!" || !is_decimal(text)) fail(n, path, "expected a number, got " + describe(n));
     errno = 0;
     const double v = std::strtod(text.c_str(), nullptr);
-    if (!std::isfinite(v)) fail(n, path, "\"" + text + "\" is out of the range of a double");
+    if (!std::isfinite(v)) fail(n, path, "\"" + shown_value(text) + "\" is out of the range of a double");
     return v;
   }
 
   double number_in(const YAML::Node& n, const std::string& path, const Range& r) const {
     const double v = number(n, path);
-    const bool low = r.lo_open ? !(v > r.lo) : !(v >= r.lo);
-    if (low || v > r.hi) fail(n, path, num(v) + " " + r.unit + " " + r.rule);
-    return v;
+    const double m = r.magnitude ? std::fabs(v) : v;
+    if (r.zero_ok && v == 0.0) return v;
+    if (m >= r.lo && m <= r.hi) return v;
+    const char* what = (v < 0.0 && !r.magnitude && r.lo >= 0.0) ? "is negative"
+                       : v == 0.0                              ? "is zero"
+                       : m < r.lo                              ? "is too small"
+                                                               : "is too large";
+    fail(n, path, num(v) + (r.unit[0] != '\0' ? std::string(" ") + r.unit : std::string()) + " " + what + ": " + r.rule);
   }
 
   uint64_t unsigned_integer(const YAML::Node& n, const std::string& path, uint64_t lo, uint64_t hi) const {
@@ -164,8 +179,22 @@ class Reader {
     errno = 0;
     const unsigned long long v = std::strtoull(n.Scalar().c_str(), nullptr, 10);
     if (errno == ERANGE || v < lo || v > hi)
-      fail(n, path, n.Scalar() + " is out of range: must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      fail(n, path, shown_value(n.Scalar()) + " is out of range: must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return static_cast<uint64_t>(v);
+  }
+
+  /// A strand's stiffness: at least 1 N/m, at most what the plant step integrates.
+  double stiffness(const YAML::Node& n, const std::string& path) const {
+    const double k_max = max_contact_stiffness_Npm();
+    const double v = number(n, path);
+    if (v <= 0.0) fail(n, path, num(v) + " N/m " + (v < 0.0 ? "is negative" : "is zero") + ": a stiffness must be in [1, " + num(k_max) + "] N/m");
+    if (v < 1.0) fail(n, path, num(v) + " N/m is too small: a stiffness must be at least 1 N/m (softer pushes under 0.5 N over the whole leg)");
+    if (v > k_max)
+      fail(n, path, num(v) + " N/m is above " + num(k_max) + " N/m, the stiffest contact the " + num(plant_step_s() * 1e3) +
+                        " ms plant step integrates (omega dt <= " + num(kContactOmegaDt) + " on the " +
+                        num(lightest_contact_mass_kg()) +
+                        " kg lightest contact mass, the lower leg at the toe: k <= m (omega dt)^2 / dt^2)");
+    return v;
   }
 
   std::string name(const YAML::Node& n, const std::string& path) const {
@@ -185,8 +214,8 @@ class Reader {
     if (n.IsNull()) return "nothing (null)";
     if (n.IsSequence()) return "a list";
     if (n.IsMap()) return "a mapping";
-    if (n.Tag() == "!") return "the string \"" + n.Scalar() + "\"";
-    return "\"" + n.Scalar() + "\"";
+    if (n.Tag() == "!") return "the string \"" + shown_value(n.Scalar()) + "\"";
+    return "\"" + shown_value(n.Scalar()) + "\"";
   }
 
  private:
@@ -215,6 +244,9 @@ class Reader {
 
 void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
   ControllerSettings& c = s.controller;
+  // Below 0.01 N m a threshold is under a sixth of the estimate's free-walk
+  // noise (~0.064 N m): it detects noise, nothing else.
+  constexpr Range kThreshold{0.01, 100.0, "N m", "a threshold must be in [0.01, 100] N m"};
   auto in = [&r](double& target, Range range) {
     return [&r, &target, range](const YAML::Node& v, const std::string& p) { target = r.number_in(v, p, range); };
   };
@@ -225,17 +257,21 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
                [&](const YAML::Node& v, const std::string& p) {
                  const std::string name = r.name(v, p);
                  if (!parse_strategy(name, c.strategy))
-                   r.fail(v, p, "unknown strategy '" + name + "' (ours, default, high_step, knee_forward, always_retract)");
+                   r.fail(v, p, "unknown strategy '" + shown_value(name) + "' (ours, default, high_step, knee_forward, always_retract)");
                }},
-              {"retract_vel", in(c.retract_vel_radps, {0.0, 37.7, true, "rad/s", "is out of range: must be in (0, 37.7] rad/s (the hip speed limit)"})},
-              {"tau_push", in(c.tau_push_Nm, {0.0, 32.0, false, "N m", "is out of range: must be in [0, 32] N m (the knee torque limit)"})},
-              {"tau_contact_start", in(c.tau_contact_start_Nm, {0.0, 100.0, true, "N m", "is out of range: must be in (0, 100] N m"})},
-              {"tau_contact_end", in(c.tau_contact_end_Nm, {0.0, 100.0, true, "N m", "is out of range: must be in (0, 100] N m"})},
-              {"min_switch", in(c.min_switch_s, {0.0, 10.0, false, "s", "is out of range: must be in [0, 10] s"})},
-              {"t_down", in(c.t_down_s, {0.0, 10.0, false, "s", "is out of range: must be in [0, 10] s"})},
-              {"t_up", in(c.t_up_s, {0.0, 1.0, false, "s", "is out of range: must be in [0, 1] s"})},
-              {"observer_gain", in(c.observer_gain_per_s, {0.0, 1e4, true, "1/s", "is out of range: must be > 0 1/s"})},
-              {"reset_window", in(c.reset_window_s, {0.0, 10.0, false, "s", "is out of range: must be in [0, 10] s"})},
+              {"retract_vel", in(c.retract_vel_radps, {0.1, 37.7, "rad/s",
+                                                        "must be in [0.1, 37.7] rad/s (0.1 rad/s: about one 16-bit encoder "
+                                                        "count per 1 ms tick; 37.7 rad/s: the hip speed limit)"})},
+              {"tau_push", in(c.tau_push_Nm, {0.0, 32.0, "N m", "must be in [0, 32] N m (the knee torque limit)"})},
+              {"tau_contact_start", in(c.tau_contact_start_Nm, kThreshold)},
+              {"tau_contact_end", in(c.tau_contact_end_Nm, kThreshold)},
+              {"min_switch", in(c.min_switch_s, time_range(10.0, "must be 0 or in [0.001, 10] s (one 1 ms control tick at least)"))},
+              {"t_down", in(c.t_down_s, time_range(10.0, "must be 0 or in [0.001, 10] s (one 1 ms control tick at least)"))},
+              {"t_up", in(c.t_up_s, time_range(1.0, "must be 0 or in [0.001, 1] s (one 1 ms control tick at least)"))},
+              {"observer_gain", in(c.observer_gain_per_s, {0.1, 1e4, "1/s",
+                                                          "must be at least 0.1 1/s (a 10 s time constant, longer than "
+                                                          "any swing) and K_O T < 1"})},
+              {"reset_window", in(c.reset_window_s, time_range(10.0, "must be 0 or in [0.001, 10] s (one 1 ms control tick at least)"))},
               {"entrapped_after",
                [&](const YAML::Node& v, const std::string& p) {
                  // The board counts stuck swings in 8 bits (saturating at 255).
@@ -246,12 +282,12 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
                [&](const YAML::Node& v, const std::string& p) {
                  const std::string name = r.name(v, p);
                  if (name != "float" && name != "q20")
-                   r.fail(v, p, "unknown board build '" + name + "' (float, q20)");
+                   r.fail(v, p, "unknown board build '" + shown_value(name) + "' (float, q20)");
                  c.fixed_point_board = name == "q20";
                }},
               {"level3", [&](const YAML::Node& v, const std::string& p) { c.level3 = r.flag(v, p); }},
-              {"level3_clearance", in(c.level3_clearance_m, {0.0, 0.3, true, "m", "is out of range: must be in (0, 0.3] m"})},
-              {"level3_speed_factor", in(c.level3_speed_factor, {0.0, 1.0, true, "", "is out of range: must be in (0, 1]"})}});
+              {"level3_clearance", in(c.level3_clearance_m, {0.01, 0.3, "m", "must be in [0.01, 0.3] m"})},
+              {"level3_speed_factor", in(c.level3_speed_factor, {0.05, 1.0, "", "must be in [0.05, 1]"})}});
 }
 
 void read_gait(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
@@ -262,12 +298,17 @@ void read_gait(Reader& r, Scenario& s, const YAML::Node& n, const std::string& p
   // Single-key ranges here; feasibility (period vs joint speed, whole ticks,
   // reach) is sim_plant's validate_gait, in check_scenario.
   r.read_map(n, path,
-             {{"period", in(g.period_s, {0.0, 10.0, true, "s", "is out of range: must be in (0, 10] s"})},
-              {"duty", in(g.duty, {0.0, 1.0, true, "", "is out of range: must be in (0, 1)"})},
-              {"speed", in(g.speed_mps, {-2.0, 2.0, false, "m/s", "is out of range: |speed| must be <= 2 m/s"})},
-              {"body_height", in(g.body_height_m, kPositiveLength)},
-              {"ground_clearance", in(g.ground_clearance_m, kPositiveLength)}});
-  if (!(g.duty < 1.0)) r.fail(n["duty"], path + ".duty", num(g.duty) + " is out of range: must be in (0, 1)");
+  // (the period's minimum is the joint speed's, the duty's the whole stance tick)
+             {{"period", in(g.period_s, {1e-3, 10.0, "s", "a period must be in [0.001, 10] s"})},
+              {"duty", in(g.duty, {0.01, 0.99, "", "must be in [0.01, 0.99] (stance and swing each at least 1% of the period)"})},
+              {"speed", in(g.speed_mps, {0.01, 2.0, "m/s",
+                                         "|speed| must be in [0.01, 2] m/s (under 1 cm/s the body's progress is lost in "
+                                         "its sway and the trial can only stall)",
+                                         true})},
+              {"body_height", in(g.body_height_m, {0.1, 0.4, "m", "must be in (0.1, 0.4) m (the leg's reach)"})},
+              {"ground_clearance", in(g.ground_clearance_m, {0.01, 0.35, "m",
+                                                             "must be at least 0.01 m (a swing lifts the toe off the "
+                                                             "ground) and below body_height - 0.05 m"})}});
 }
 
 void read_sensors(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
@@ -278,7 +319,7 @@ void read_sensors(Reader& r, Scenario& s, const YAML::Node& n, const std::string
                  c.encoder_bits = static_cast<int>(r.unsigned_integer(v, p, 8, 24));
                }},
               {"current_noise", [&](const YAML::Node& v, const std::string& p) {
-                 c.current_noise_A = r.number_in(v, p, {0.0, 10.0, false, "A", "is out of range: must be in [0, 10] A"});
+                 c.current_noise_A = r.number_in(v, p, {0.0, 10.0, "A", "must be in [0, 10] A"});
                }}});
 }
 
@@ -287,12 +328,13 @@ void read_sim(Reader& r, Scenario& s, const YAML::Node& n, const std::string& pa
   r.read_map(n, path,
              {{"duration",
                [&](const YAML::Node& v, const std::string& p) {
-                 c.duration_s = r.number_in(v, p, {0.0, 3600.0, true, "s", "is out of range: must be in (0, 3600] s"});
+                 // 600 s is 600 000 ticks: ~300 MB of CSV log and ~15 MB of metric ticks per trial.
+                 c.duration_s = r.number_in(v, p, {0.1, 600.0, "s", "a trial's duration must be in [0.1, 600] s"});
                }},
               {"seed", [&](const YAML::Node& v, const std::string& p) { c.seed = r.unsigned_integer(v, p, 0, UINT64_MAX); }},
               {"course_length", [&](const YAML::Node& v, const std::string& p) {
-                 c.course_length_m = r.number_in(v, p, {-1e3, 1e3, false, "m", "is out of range: must be within +-1000 m"});
-                 if (c.course_length_m == 0.0) r.fail(v, p, "0 m: a course must have a length");
+                 c.course_length_m = r.number_in(
+                     v, p, {0.05, 1e3, "m", "|course_length| must be in [0.05, 1000] m (under 5 cm is the body's sway)", true});
                }}});
 }
 
@@ -337,7 +379,7 @@ void read_obstacle(Reader& r, Scenario& s, const YAML::Node& n, const std::strin
   }
   if (!known)
     r.fail(type_node, path + ".type",
-           "unknown obstacle type '" + type_name + "' (bungee, soft_bungee, rope, rigid, wire, net, vines)");
+           "unknown obstacle type '" + shown_value(type_name) + "' (bungee, soft_bungee, rope, rigid, wire, net, vines)");
   if (!n["x"]) r.fail(n, path, "missing key 'x' (position along the aisle, m)");
 
   auto opt = [&r](std::optional<double>& target, Range range) {
@@ -347,14 +389,14 @@ void read_obstacle(Reader& r, Scenario& s, const YAML::Node& n, const std::strin
   const std::vector<Reader::Field> all = {
       {"type", [](const YAML::Node&, const std::string&) {}},
       {"x", [&](const YAML::Node& v, const std::string& p) { spec.x_m = r.number_in(v, p, kAnyPosition); }},
-      {"height", opt(spec.height_m, kPositiveLength)},
+      {"height", opt(spec.height_m, kCordHeight)},
       {"length", opt(spec.length_m, kObstacleExtent)},
-      {"depth", opt(spec.depth_m, kPositiveLength)},
-      {"density", opt(spec.density_per_m, kPositiveDensity)},
+      {"depth", opt(spec.depth_m, kVinesDepth)},
+      {"density", opt(spec.density_per_m, kDensity)},
       {"mesh", opt(spec.mesh_m, kNetMesh)},
-      {"slack", opt(spec.slack_m, kNonNegativeLength)},
-      {"break_force", opt(spec.break_force_N, kPositiveForce)},
-      {"stiffness", opt(spec.stiffness_Npm, kPositiveStiffness)}};
+      {"slack", opt(spec.slack_m, kSlack)},
+      {"break_force", opt(spec.break_force_N, kBreakForce)},
+      {"stiffness", [&](const YAML::Node& v, const std::string& p) { spec.stiffness_Npm = r.stiffness(v, p); }}};
   std::vector<std::string> allowed = obstacle_keys(spec.type);
   allowed.insert(allowed.begin(), {"type", "x"});
   // A key of another type is a clearer error than "unknown key".
@@ -369,7 +411,7 @@ void read_obstacle(Reader& r, Scenario& s, const YAML::Node& n, const std::strin
     if (is_any && !is_allowed) {
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      r.fail(key_node, path + "." + key, "does not apply to a " + type_name + " obstacle (its keys: " + list + ")");
+      r.fail(key_node, path + "." + key, "does not apply to a " + shown_value(type_name) + " obstacle (its keys: " + list + ")");
     }
   }
   std::vector<Reader::Field> fields;
@@ -385,9 +427,67 @@ void read_obstacles(Reader& r, Scenario& s, const YAML::Node& n, const std::stri
   if (!n.IsSequence()) r.fail(n, path, "expected a list of obstacles (- {type: ..., x: ...}), got " + Reader::describe(n));
   std::size_t index = 0;
   for (const YAML::Node& item : n) {
+    if (index == kMaxObstacles)
+      r.fail(item, path + "[" + std::to_string(index) + "]",
+             "more than " + std::to_string(kMaxObstacles) + " obstacles: a scenario holds at most " +
+                 std::to_string(kMaxObstacles) + " (each is a field of strands checked at every plant step)");
     read_obstacle(r, s, item, path + "[" + std::to_string(index) + "]");
     ++index;
   }
+}
+
+/// YAML's tags, shown as written: "tag:yaml.org,2002:str" was "!!str".
+std::string tag_as_written(const std::string& tag) {
+  const std::string core = "tag:yaml.org,2002:";
+  if (tag.rfind(core, 0) == 0) return "!!" + tag.substr(core.size());
+  return tag;
+}
+
+/// A tag would change what a value is (!!str 5 is a string, !foo anything at
+/// all); this reader reads plain values only, so every tag is refused.
+/// yaml-cpp gives an untagged node "?" (plain) or "!" (quoted).
+void refuse_tags(const Reader& r, const YAML::Node& n, const std::string& path) {
+  const std::string& tag = n.Tag();
+  if (!tag.empty() && tag != "?" && tag != "!")
+    r.fail(n, path, "YAML tag '" + shown_value(tag_as_written(tag)) +
+                        "' is not read: write the plain value without a tag (tags are not part of the scenario format)");
+  if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const YAML::Node key = it->first;
+      const YAML::Node value = it->second;
+      const std::string name = key.IsScalar() ? key.Scalar() : std::string("?");
+      const std::string sub = path.empty() ? name : path + "." + name;
+      refuse_tags(r, key, sub);
+      refuse_tags(r, value, sub);
+    }
+  } else if (n.IsSequence()) {
+    std::size_t i = 0;
+    for (const YAML::Node& item : n) refuse_tags(r, item, path + "[" + std::to_string(i++) + "]");
+  }
+}
+
+/// The 1-based line of the start of the second document: yaml-cpp's mark of
+/// the node when it has one, else the second document marker in the text.
+int second_document_line(const std::vector<YAML::Node>& docs, const std::string& text) {
+  if (!docs[1].Mark().is_null()) return docs[1].Mark().line + 1;
+  int line = 1, markers = 0, last_marker = 0;
+  bool content_before_first = false;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string l = text.substr(start, end - start);
+    if (l.rfind("---", 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r')) {
+      ++markers;
+      last_marker = line;
+      if (markers == (content_before_first ? 1 : 2)) return line;
+    } else if (markers == 0 && !l.empty() && l[0] != '#' && l[0] != '%') {
+      content_before_first = true;
+    }
+    start = end + 1;
+    ++line;
+  }
+  return last_marker;
 }
 
 }  // namespace
@@ -397,23 +497,30 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   s.file = file;
   s.name = detail::scenario_name_of(file);
   YAML::Node root;
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     // e.msg is yaml-cpp's text without its own "yaml-cpp: error at line" prefix.
-    throw ScenarioError(file + ":" + std::to_string(e.mark.is_null() ? 0 : e.mark.line + 1) + ": YAML syntax: " + e.msg);
+    throw ScenarioError(shown_value(file, 1024) + ":" + std::to_string(e.mark.is_null() ? 0 : e.mark.line + 1) +
+                        ": YAML syntax: " + shown_value(e.msg, 200));
   }
+  if (docs.size() > 1)
+    throw ScenarioError(shown_value(file, 1024) + ":" + std::to_string(second_document_line(docs, text)) +
+                        ": a second YAML document (after ---): one scenario per file, and this one would be ignored");
+  if (!docs.empty()) root = docs.front();
+  Reader r(s);
+  refuse_tags(r, root, "");
   if (root.IsNull()) {
     check_scenario(s);
     return s;  // an empty file: every default
   }
-  Reader r(s);
   try {
     r.read_map(root, "",
                {{"robot",
                  [&](const YAML::Node& v, const std::string& p) {
                    s.robot = r.name(v, p);
-                   if (s.robot != "spirit40") r.fail(v, p, "unknown robot '" + s.robot + "' (only spirit40)");
+                   if (s.robot != "spirit40") r.fail(v, p, "unknown robot '" + shown_value(s.robot) + "' (only spirit40)");
                  }},
                 {"controller", [&](const YAML::Node& v, const std::string& p) { read_controller(r, s, v, p); }},
                 {"gait", [&](const YAML::Node& v, const std::string& p) { read_gait(r, s, v, p); }},
@@ -422,7 +529,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
                 {"obstacles", [&](const YAML::Node& v, const std::string& p) { read_obstacles(r, s, v, p); }}});
   } catch (const YAML::Exception& e) {
     // A conversion yaml-cpp itself refused (should not happen: scalars are read as text).
-    throw ScenarioError(file + ":" + std::to_string(e.mark.is_null() ? 0 : e.mark.line + 1) + ": " + e.msg);
+    throw ScenarioError(shown_value(file, 1024) + ":" + std::to_string(e.mark.is_null() ? 0 : e.mark.line + 1) + ": " +
+                        shown_value(e.msg, 200));
   }
   check_scenario(s);
   return s;

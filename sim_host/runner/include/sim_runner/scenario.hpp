@@ -10,6 +10,7 @@
 // scenario has been read and checked completely.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -100,7 +101,44 @@ Scenario load_scenario(const std::string& path);
 /// order, the times against the swing. Throws ScenarioError.
 void check_scenario(const Scenario& s);
 
-/// The message for a gait the simulator refuses, on the key it is about.
+/// The message for a gait the simulator refuses, on the key it is about. For
+/// kPeriodNotWholeTicks it names the whole-tick rule that broke (the period,
+/// the stance time, or a leg pair's phase offset such as the trot's half
+/// period), with the numbers.
 std::string gait_refusal_message(const Scenario& s, untangle::sim::GaitStatus status, double control_period_s);
+
+// ---- limits a scenario is held to (each message states its limit)
+
+/// At most this many obstacles in one scenario.
+constexpr std::size_t kMaxObstacles = 64;
+/// At most this many strands over all obstacles (a net of length L and mesh m
+/// has floor(L/m) + 1, vines lround(density x length), every other type 1).
+/// Each strand is checked against four legs and the torso at every plant step
+/// (3000 a simulated second); measured, 4000 vines cost ~0.4 s of compute per
+/// simulated second with none touched, so 4096 keeps a 20 s trial under ~10 s
+/// and the per-strand contact memory well under a megabyte.
+constexpr long kMaxStrands = 4096;
+/// The strands obstacle `o` builds (its unset values at their defaults).
+long strand_count(const untangle::sim::ObstacleSpec& o);
+
+/// The stiffest strand the plant integrates. Semi-implicit Euler on
+/// m x'' = -k x is stable for omega dt < 2 (omega = sqrt(k / m)); a contact is
+/// held to omega dt <= kContactOmegaDt = 1, a margin of 4 in k for accuracy and
+/// for contacts stacking on one link. The mass is the lightest a strand can
+/// meet: the lower leg seen at the toe,
+///   m_eff = (N^2 J_knee + I_lower_about_knee) / (L_lower + r_toe)^2,
+/// from the Spirit-40 leg parameters (~0.39 kg). k_max = m_eff (omega dt)^2 / dt^2.
+constexpr double kContactOmegaDt = 1.0;
+double lightest_contact_mass_kg();
+double max_contact_stiffness_Npm(double plant_step_s, double mass_kg, double omega_dt);
+/// At the plant's default step, on lightest_contact_mass_kg(), omega dt = kContactOmegaDt.
+double max_contact_stiffness_Npm();
+/// The plant's fixed integration step (s).
+double plant_step_s();
+
+/// `text` as it may appear in a one-line message: bytes outside printable
+/// ASCII as \xNN, and cut to `max_chars` characters (60 by default) with an
+/// ellipsis (U+2026).
+std::string shown_value(const std::string& text, std::size_t max_chars = 60);
 
 }  // namespace sim_runner
