@@ -31,7 +31,8 @@ std::string top_usage() {
     text += "  " + name + s.summary + "\n";
   }
   text += "\n`sim_host <subcommand> --help` describes one subcommand.\n";
-  text += "exit status: 0 success, 2 bad command line, 1 internal error\n";
+  text += "exit status: 0 success, 2 bad command line, scenario or output directory, 3 a trial ended in a\n"
+          "sim_fault (the simulator left physics; its figures are not results), 1 internal error\n";
   return text;
 }
 

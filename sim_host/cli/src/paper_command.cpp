@@ -16,6 +16,7 @@
 #include <optional>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -148,6 +149,7 @@ RowResult run_row(const Row& row, const std::string& dir, bool log_first) {
     } else {
       r.trials.push_back(sim_runner::run_trial(s, k, seed, nullptr));
     }
+    check_figures_finite(r.trials.back());
   }
   r.total = aggregate_of(r.trials);
   return r;
@@ -216,6 +218,32 @@ std::string claims_text(const std::vector<Claim>& claims) {
 
 double value_or(const std::optional<double>& v, double fallback) { return v ? *v : fallback; }
 
+/// A claim resting on a row with a sim_fault trial does not hold: the fault is
+/// a failed reproduction, never a result.
+void account_faults(Claim& c, const std::vector<const RowResult*>& rows) {
+  std::string faulted;
+  int n = 0;
+  for (const RowResult* r : rows) {
+    if (r->total.sim_faults == 0) continue;
+    n += r->total.sim_faults;
+    faulted += (faulted.empty() ? "" : ", ") + r->row.name;
+  }
+  if (n == 0) return;
+  c.holds = false;
+  c.evidence += "; " + std::to_string(n) + " trial(s) ended in a sim_fault (" + faulted +
+                "): a failed reproduction, not a result";
+}
+
+/// The faulted trials of every row, one line each ("" when there is none).
+std::string faults_text(const std::vector<const RowResult*>& rows) {
+  std::string t;
+  for (const RowResult* r : rows)
+    for (const TrialMetrics& m : r->trials)
+      if (is_sim_fault(m)) t += "  " + r->row.name + " " + fault_lines({m});
+  if (t.empty()) return t;
+  return "Sim faults (the plant left physics; each counts as a failed trial of its row, and its figures are left out):\n" + t;
+}
+
 /// A one-trial run with a CSV log, for the figures and the latency claims.
 RowResult logged_run(const std::string& name, const std::string& text, const std::string& dir) {
   return run_row(Row{name, text, 1}, dir, true);
@@ -236,7 +264,10 @@ const char* paper_usage() {
          "  rigid, mixed x 3; net x 4), writes DIR/paper.json, DIR/scenarios/*.yaml, the CSV logs\n"
          "  behind the figures and DIR/fig5_reset.png, DIR/fig7_stiffness.png (default DIR: out/paper),\n"
          "  and prints both tables beside the paper's numbers and each claim as HOLDS or DEVIATES.\n"
-         "  --board q20 runs every trial with the fixed-point (Q20) board core in the loop.\n";
+         "  --board q20 runs every trial with the fixed-point (Q20) board core in the loop.\n"
+         "  A trial that ends in a sim_fault (the plant left physics) counts as a failed trial of its\n"
+         "  row, its figures are left out, every claim resting on the row DEVIATES, the faults are\n"
+         "  listed under the claims, and the exit status is 3.\n";
 }
 
 int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -366,8 +397,23 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
                           " with (Fig. 5)"});
   }
 
+  // A claim on a row with a faulted trial fails (the rows each claim above rests on, in order).
+  const std::vector<std::vector<const RowResult*>> claim_rows = {
+      {&r1[0], &r1[1], &r1[2]}, {&r1[3], &r1[4]},          {&rf[0], &rf[4]},           {&rf[3], &rf[0]},
+      {&r2[0], &r2[1], &r2[2], &r2[3]}, {&r2[4]},          {&r2[0], &r2[1], &r2[2], &wire}, {&free_reset, &free_no_reset}};
+  if (claim_rows.size() != claims.size()) throw std::logic_error("paper: the claims and their rows disagree");
+  for (std::size_t i = 0; i < claims.size(); ++i) account_faults(claims[i], claim_rows[i]);
+  std::vector<const RowResult*> every_row;
+  for (const std::vector<RowResult>* rows : {&r1, &rf, &r2})
+    for (const RowResult& r : *rows) every_row.push_back(&r);
+  for (const RowResult* r : {&no_reset, &reset, &wire, &free_no_reset, &free_reset, &net_level3}) every_row.push_back(r);
+  int sim_faults = 0;
+  for (const RowResult* r : every_row) sim_faults += r->total.sim_faults;
+
   // Report.
   std::string report = table1_text(r1, rf) + "\n" + table2_text(r2) + "\n" + claims_text(claims);
+  const std::string faults = faults_text(every_row);
+  if (!faults.empty()) report += "\n" + faults;
   report += "\nFigures: " + dir + "/fig5_reset.png" + (fig5 == 0 ? "" : " (failed)") + ", " + dir + "/fig7_stiffness.png" +
             (fig7 == 0 ? "" : " (failed)") + "; scenarios in " + dir + "/scenarios, CSV logs in " + logs + "\n";
   report += "Escalation (level 3: on ENTRAPPED, clearance 0.12 m and 0.6 x speed, assumed) on the net: " +
@@ -383,6 +429,7 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
       w.key(r.row.name).begin_object();
       w.key("success").value(r.total.successes);
       w.key("trials").value(r.total.trials);
+      w.key("sim_faults").value(r.total.sim_faults);
       w.key("obstacles_cleared").value(r.total.cleared);
       w.key("obstacles_total").value(r.total.total);
       if (r.total.P_f_W) w.key("P_f_W").value(*r.total.P_f_W);
@@ -411,6 +458,7 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
   sim_runner::write_file_atomically(dir + "/paper.json", w.str());
   sim_runner::write_file_atomically(dir + "/paper.txt", report);
   out << report;
+  if (sim_faults > 0) return kExitSimFault;
   return fig5 == 0 && fig7 == 0 ? kExitOk : 1;
 }
 

@@ -1,11 +1,17 @@
 #include "sim_cli/run_command.hpp"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <cstdlib>
 #include <ostream>
+#include <stdexcept>
+#include <system_error>
+
+#include <unistd.h>
 
 #include "sim_cli/args.hpp"
 #include "sim_cli/json_writer.hpp"
@@ -31,11 +37,12 @@ bool all_digits(const std::string& s) {
 }
 
 uint64_t parse_unsigned(const std::string& text, const std::string& option, uint64_t lo, uint64_t hi) {
-  if (!all_digits(text)) throw UsageError(option + ": \"" + text + "\" is not a whole number >= 0");
+  const std::string shown = sim_runner::shown_value(text);
+  if (!all_digits(text)) throw UsageError(option + ": \"" + shown + "\" is not a whole number >= 0");
   errno = 0;
   const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
   if (errno == ERANGE || v < lo || v > hi)
-    throw UsageError(option + ": " + text + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw UsageError(option + ": " + shown + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<uint64_t>(v);
 }
 
@@ -59,12 +66,48 @@ void write_optional(JsonWriter& w, const char* key, const std::optional<double>&
   }
 }
 
+void write_fault(JsonWriter& w, const std::optional<untangle::sim::SimFault>& f) {
+  w.key("fault");
+  if (!f) {
+    w.null_value();
+    return;
+  }
+  w.begin_object();
+  w.key("tick").value(f->tick);
+  w.key("plant_step").value(f->plant_step);
+  w.key("invariant").value(f->invariant);
+  w.key("values").value(f->values);
+  w.key("contact").value(f->contact);
+  w.end_object();
+}
+
+/// A sim_fault trial: its figures are not figures, every one is null.
+void write_faulted_trial(JsonWriter& w, const TrialMetrics& m) {
+  w.begin_object();
+  w.key("trial").value(m.trial);
+  w.key("seed").value(m.seed);
+  w.key("outcome").value(m.outcome);
+  w.key("success").value(false);
+  write_fault(w, m.fault);
+  w.key("obstacles_total").value(m.obstacles_total);
+  for (const char* key : {"obstacles_cleared", "distance_m", "duration_s", "P_f_W", "P_o_W", "v_f_mps", "v_o_mps", "retractions",
+                          "true_detections", "false_detections", "missed_detections", "contact_episodes",
+                          "detection_latency_s"})
+    w.key(key).null_value();
+  w.end_object();
+}
+
 void write_trial(JsonWriter& w, const TrialMetrics& m) {
+  if (is_sim_fault(m)) {
+    write_faulted_trial(w, m);
+    return;
+  }
   w.begin_object();
   w.key("trial").value(m.trial);
   w.key("seed").value(m.seed);
   w.key("outcome").value(m.outcome);
   w.key("success").value(m.success);
+  write_fault(w, m.fault);
   w.key("obstacles_cleared").value(m.obstacles_cleared);
   w.key("obstacles_total").value(m.obstacles_total);
   w.key("distance_m").value(m.distance_m);
@@ -104,18 +147,81 @@ std::string table_row(const std::string& label, const std::string& seed, const s
   return buf;
 }
 
-/// Trial files a previous run left in `dir` would sit beside this run's
-/// summary as if they belonged to it: remove them first.
-void remove_old_trial_files(const std::string& dir) {
-  namespace fs = std::filesystem;
+namespace fs = std::filesystem;
+
+std::string shown(const fs::path& p) { return sim_runner::shown_value(p.string(), 1024); }
+
+/// A name a run writes into its directory: summary.json and trial_<k>.*.
+bool is_run_output(const std::string& name) { return name == "summary.json" || name.rfind("trial_", 0) == 0; }
+
+}  // namespace
+
+StagedDirectory::StagedDirectory(const std::string& final_dir) {
+  fs::path p = fs::path(final_dir).lexically_normal();
   std::error_code ec;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    const bool trial_file = name.rfind("trial_", 0) == 0 &&
-                            (e.path().extension() == ".csv" || e.path().extension() == ".replay");
-    if (trial_file) fs::remove(e.path(), ec);
+  fs::path abs = fs::absolute(p, ec).lexically_normal();
+  if (ec) throw UsageError(shown(p) + ": cannot resolve the output directory: " + ec.message());
+  if (!abs.has_filename()) abs = abs.parent_path();  // "out/x/" names out/x
+  final_ = abs;
+  const fs::path cwd = fs::current_path(ec).lexically_normal();
+  if (!ec) {
+    // The run replaces the whole directory: never the one the user stands in, or an ancestor of it.
+    const auto mismatch = std::mismatch(abs.begin(), abs.end(), cwd.begin(), cwd.end());
+    if (mismatch.first == abs.end())
+      throw UsageError(shown(final_dir) + ": is the current directory or holds it; a run replaces its --out directory "
+                                          "whole: give a directory of its own (e.g. out/<name>)");
   }
+  const fs::file_status st = fs::status(abs, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) throw UsageError(shown(final_dir) + ": exists and is not a directory");
+    // Only a previous run's output is replaced: anything else in it is the user's.
+    for (fs::directory_iterator it(abs, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (!is_run_output(name))
+        throw UsageError(shown(final_dir) + ": holds \"" + sim_runner::shown_value(name) +
+                         "\", which is not a sim_host run's output; a run replaces the whole directory: give another "
+                         "--out or move it");
+    }
+    if (ec) throw UsageError(shown(final_dir) + ": cannot read the existing output directory: " + ec.message());
+  }
+  const fs::path parent = abs.parent_path();
+  fs::create_directories(parent, ec);
+  if (ec) throw UsageError(shown(parent) + ": cannot create the directory for --out " + shown(final_dir) + ": " + ec.message());
+  const std::string tag = std::to_string(static_cast<long>(::getpid()));
+  temp_ = parent / ("." + abs.filename().string() + ".tmp." + tag);
+  backup_ = parent / ("." + abs.filename().string() + ".old." + tag);
+  fs::remove_all(temp_, ec);  // a crashed run of the same pid
+  ec.clear();
+  if (!fs::create_directory(temp_, ec) || ec)
+    throw UsageError(shown(final_dir) + ": cannot write the output: cannot create " + shown(temp_) + " beside it: " +
+                     (ec ? ec.message() : std::string("it exists")));
 }
+
+StagedDirectory::~StagedDirectory() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(temp_, ec);
+}
+
+void StagedDirectory::commit() {
+  std::error_code ec;
+  const bool had_old = fs::exists(final_, ec);
+  if (had_old) {
+    fs::remove_all(backup_, ec);
+    fs::rename(final_, backup_, ec);
+    if (ec) throw UsageError(shown(final_) + ": cannot move the previous output aside: " + ec.message());
+  }
+  fs::rename(temp_, final_, ec);
+  if (ec) {
+    std::error_code back;
+    if (had_old) fs::rename(backup_, final_, back);
+    throw UsageError(shown(final_) + ": cannot move the new output into place: " + ec.message());
+  }
+  committed_ = true;
+  if (had_old) fs::remove_all(backup_, ec);
+}
+
+namespace {
 
 std::string trial_csv_path(const std::string& dir, int trial) { return dir + "/trial_" + std::to_string(trial) + ".csv"; }
 std::string trial_replay_path(const std::string& dir, int trial) {
@@ -124,6 +230,46 @@ std::string trial_replay_path(const std::string& dir, int trial) {
 
 }  // namespace
 
+bool is_sim_fault(const TrialMetrics& m) { return m.fault.has_value() || m.outcome == "sim_fault"; }
+
+void check_figures_finite(const TrialMetrics& m) {
+  if (is_sim_fault(m)) return;  // its figures are never written
+  struct Figure {
+    const char* key;
+    std::optional<double> value;
+  };
+  const Figure figures[] = {{"distance_m", m.distance_m}, {"duration_s", m.duration_s}, {"P_f_W", m.P_f_W},
+                            {"P_o_W", m.P_o_W},           {"v_f_mps", m.v_f_mps},       {"v_o_mps", m.v_o_mps},
+                            {"detection_latency_s", m.detection_latency_s}};
+  auto refuse = [&m](const std::string& key, double v) {
+    throw std::runtime_error("trial " + std::to_string(m.trial) + " (seed " + std::to_string(m.seed) + "): " + key + " is " +
+                             (std::isnan(v) ? "nan" : v > 0.0 ? "+inf" : "-inf") +
+                             ", not a figure, and the simulator reported no sim_fault for it; nothing was written");
+  };
+  for (const Figure& f : figures)
+    if (f.value && !std::isfinite(*f.value)) refuse(f.key, *f.value);
+  for (std::size_t i = 0; i < m.latencies_s.size(); ++i)
+    if (!std::isfinite(m.latencies_s[i])) refuse("latencies_s[" + std::to_string(i) + "]", m.latencies_s[i]);
+}
+
+std::string fault_line(const TrialMetrics& m) {
+  std::string line = "trial " + std::to_string(m.trial) + " (seed " + std::to_string(m.seed) + "): sim_fault";
+  if (m.fault) {
+    const untangle::sim::SimFault& f = *m.fault;
+    line += " at tick " + std::to_string(f.tick) + " (plant step " + std::to_string(f.plant_step) + "): " + f.invariant;
+    if (!f.values.empty()) line += ": " + f.values;
+    line += "; contact: " + (f.contact.empty() ? std::string("none") : f.contact);
+  }
+  return line + "; not a result, its figures are left out\n";
+}
+
+std::string fault_lines(const std::vector<TrialMetrics>& trials) {
+  std::string t;
+  for (const TrialMetrics& m : trials)
+    if (is_sim_fault(m)) t += fault_line(m);
+  return t;
+}
+
 Aggregate aggregate_of(const std::vector<TrialMetrics>& trials) {
   Aggregate a;
   std::vector<std::optional<double>> distance, duration, pf, po, vf, vo;
@@ -131,6 +277,10 @@ Aggregate aggregate_of(const std::vector<TrialMetrics>& trials) {
   std::size_t latency_n = 0;
   for (const TrialMetrics& m : trials) {
     ++a.trials;
+    if (is_sim_fault(m)) {
+      ++a.sim_faults;  // a fault is never a figure: nothing else of it counts
+      continue;
+    }
     a.successes += m.success ? 1 : 0;
     a.cleared += m.obstacles_cleared;
     a.total += m.obstacles_total;
@@ -166,7 +316,16 @@ const char* run_usage() {
          "out/<scenario name>), and prints a summary table. --record also writes DIR/trial_<k>.replay:\n"
          "the board's exact inputs and outputs at every tick (firmware/REPLAY_FORMAT.md), which the\n"
          "firmware image replays under QEMU. A bad scenario is one error line naming the file, the\n"
-         "line and the rule; exit status 2, and nothing is written.\n";
+         "line and the rule; exit status 2, and nothing is written.\n"
+         "\n"
+         "The run is written into a hidden directory beside DIR and renamed to DIR at the end, so DIR\n"
+         "holds one whole run or the previous one (DIR may hold only a run's output: summary.json,\n"
+         "trial_*). Trial k's seed is S + k, so S may be at most 2^64 - N.\n"
+         "\n"
+         "exit status: 0 every trial ran (success or not); 2 bad command line, scenario or output\n"
+         "directory (unwritable, not a directory, holding other files); 3 a trial ended in a sim_fault\n"
+         "(the plant left physics: the trial's figures are null and left out of the aggregate, the fault\n"
+         "is in summary.json and under the table; summary.json is still written); 1 internal error.\n";
 }
 
 RunArgs parse_run_args(const std::vector<std::string>& args) {
@@ -221,6 +380,7 @@ std::string summary_json(const Scenario& s, uint64_t base_seed, const std::vecto
   w.key("trials").value(a.trials);
   w.key("aggregate").begin_object();
   w.key("success").value(a.successes);
+  w.key("sim_faults").value(a.sim_faults);
   w.key("obstacles_cleared").value(a.cleared);
   w.key("obstacles_total").value(a.total);
   write_optional(w, "distance_m", a.distance_m);
@@ -253,15 +413,24 @@ std::string summary_table(const Scenario& s, uint64_t base_seed, const std::stri
                 "outcome", "cleared", "dist_m", "time_s", "P_f_W", "P_o_W", "v_f", "v_o", "retract", "false", "missed",
                 "latency_s");
   t += head;
-  for (const TrialMetrics& m : trials)
+  for (const TrialMetrics& m : trials) {
+    if (is_sim_fault(m)) {
+      char row[256];
+      std::snprintf(row, sizeof row, "%-6s %6s %-8s %7s %9s %9s %7s %7s %7s %7s %7s %5s %6s %9s\n", std::to_string(m.trial).c_str(),
+                    std::to_string(m.seed).c_str(), "sim_fault", "-", "-", "-", "-", "-", "-", "-", "-", "-", "-", "-");
+      t += row;
+      continue;
+    }
     t += table_row(std::to_string(m.trial), std::to_string(m.seed), m.outcome,
                    std::to_string(m.obstacles_cleared) + "/" + std::to_string(m.obstacles_total), m.distance_m,
                    m.duration_s, m.P_f_W, m.P_o_W, m.v_f_mps, m.v_o_mps, m.retractions, m.false_detections,
                    m.missed_detections, m.detection_latency_s);
+  }
   const Aggregate a = aggregate_of(trials);
   t += table_row("all", "", std::to_string(a.successes) + "/" + std::to_string(a.trials),
                  std::to_string(a.cleared) + "/" + std::to_string(a.total), a.distance_m, a.duration_s, a.P_f_W, a.P_o_W,
                  a.v_f_mps, a.v_o_mps, a.retractions, a.false_detections, a.missed, a.latency_s);
+  t += fault_lines(trials);
   return t;
 }
 
@@ -279,28 +448,43 @@ int run_run(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     throw UsageError("--record: " + r.scenario_path +
                      ": controller.board is q20; replay files record the float board (the reference), record with board: float");
   const uint64_t base_seed = r.seed.value_or(s.sim.seed);
+  // Trial k runs seed + k: the last trial's seed must not wrap past 2^64 - 1.
+  const uint64_t largest_seed = UINT64_MAX - static_cast<uint64_t>(r.trials - 1);
+  if (base_seed > largest_seed) {
+    const std::string rule = std::to_string(base_seed) + " would wrap: trial k runs seed + k, and with " +
+                             std::to_string(r.trials) + " trial(s) the largest seed is " + std::to_string(largest_seed);
+    if (r.seed) throw UsageError("--seed: " + rule);
+    throw UsageError(s.message("sim.seed", rule));
+  }
   const std::string dir = r.out_dir.empty() ? "out/" + s.name : r.out_dir;
 
-  // Everything is checked: only now does the output directory appear.
-  sim_runner::make_directories(dir);
-  remove_old_trial_files(dir);
+  // Everything is checked: only now does anything appear on disk. The run is
+  // written whole into a directory beside DIR and renamed into place at the
+  // end: a run that fails midway leaves the previous DIR as it was.
   std::vector<TrialMetrics> results;
-  for (int k = 0; k < r.trials; ++k) {
-    const uint64_t seed = sim_runner::trial_seed(base_seed, k);
-    // Each output is written under a temporary name and renamed once the
-    // trial is complete: nothing half-written is left under the final name.
-    std::unique_ptr<sim_runner::CsvTrialLog> csv;
-    std::unique_ptr<sim_runner::ReplaySink> replay;
-    sim_runner::SinkList sinks;
-    if (r.log_csv) sinks.add((csv = std::make_unique<sim_runner::CsvTrialLog>(trial_csv_path(dir, k))).get());
-    if (r.record) sinks.add((replay = std::make_unique<sim_runner::ReplaySink>(trial_replay_path(dir, k))).get());
-    results.push_back(sim_runner::run_trial(s, k, seed, sinks.empty() ? nullptr : &sinks));
-    if (csv) csv->commit();
-    if (replay) replay->commit();
+  try {
+    StagedDirectory staged(dir);
+    const std::string work = staged.path().string();
+    for (int k = 0; k < r.trials; ++k) {
+      const uint64_t seed = sim_runner::trial_seed(base_seed, k);
+      std::unique_ptr<sim_runner::CsvTrialLog> csv;
+      std::unique_ptr<sim_runner::ReplaySink> replay;
+      sim_runner::SinkList sinks;
+      if (r.log_csv) sinks.add((csv = std::make_unique<sim_runner::CsvTrialLog>(trial_csv_path(work, k))).get());
+      if (r.record) sinks.add((replay = std::make_unique<sim_runner::ReplaySink>(trial_replay_path(work, k))).get());
+      results.push_back(sim_runner::run_trial(s, k, seed, sinks.empty() ? nullptr : &sinks));
+      check_figures_finite(results.back());
+      if (csv) csv->commit();
+      if (replay) replay->commit();
+    }
+    sim_runner::write_file_atomically(work + "/summary.json", summary_json(s, base_seed, results));
+    staged.commit();
+  } catch (const sim_runner::OutputError& e) {
+    // A disk that refuses the output is the user's to fix, like a bad option.
+    throw UsageError(e.what());
   }
-  sim_runner::write_file_atomically(dir + "/summary.json", summary_json(s, base_seed, results));
   out << summary_table(s, base_seed, dir, results);
-  return kExitOk;
+  return aggregate_of(results).sim_faults > 0 ? kExitSimFault : kExitOk;
 }
 
 }  // namespace sim_cli

@@ -13,7 +13,8 @@ namespace sim_cli {
 /// Exit statuses of sim_host.
 constexpr int kExitOk = 0;
 constexpr int kExitInternalError = 1;  ///< a bug: the tool could not produce a correct result
-constexpr int kExitUsage = 2;          ///< a bad command line
+constexpr int kExitUsage = 2;          ///< a bad command line, scenario or output directory
+constexpr int kExitSimFault = 3;       ///< a trial ended in a sim_fault (the simulator left physics)
 
 /// A bad command line. The message names the option and what is wrong with it;
 /// the dispatcher prefixes "sim_host <subcommand>: " and exits with kExitUsage.

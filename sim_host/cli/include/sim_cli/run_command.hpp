@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -41,9 +42,44 @@ struct Aggregate {
   int false_detections = 0;
   int missed = 0;
   int episodes = 0;
+  int sim_faults = 0;  ///< trials that ended in a sim_fault: counted here and in `trials`, in nothing else
   std::optional<double> distance_m, duration_s, P_f_W, P_o_W, v_f_mps, v_o_mps, latency_s;
 };
 Aggregate aggregate_of(const std::vector<sim_runner::TrialMetrics>& trials);
+
+/// A trial that ended in a sim_fault (outcome "sim_fault" or a fault record):
+/// its figures are not figures.
+bool is_sim_fault(const sim_runner::TrialMetrics& m);
+
+/// Throws std::runtime_error naming the trial and the key if a figure of a
+/// trial that is not a sim_fault is not finite (the simulator should have
+/// reported a sim_fault; the JSON writer would refuse the number).
+void check_figures_finite(const sim_runner::TrialMetrics& m);
+
+/// One line per sim_fault trial (tick, plant step, invariant, values, contact).
+std::string fault_lines(const std::vector<sim_runner::TrialMetrics>& trials);
+
+/// A run's output directory, built whole beside its final place (a hidden
+/// sibling) and renamed into place by commit(); destroyed without commit(),
+/// the sibling is removed and the previous directory is untouched. Refuses
+/// (UsageError, naming the path and the OS reason) a directory it cannot
+/// create, a path that is a file, the current directory or an ancestor of it,
+/// and an existing directory that holds anything but a run's output
+/// (summary.json, trial_*): the whole directory is replaced.
+class StagedDirectory {
+ public:
+  explicit StagedDirectory(const std::string& final_dir);
+  ~StagedDirectory();
+  StagedDirectory(const StagedDirectory&) = delete;
+  StagedDirectory& operator=(const StagedDirectory&) = delete;
+  /// Where to write now.
+  const std::filesystem::path& path() const { return temp_; }
+  void commit();
+
+ private:
+  std::filesystem::path final_, temp_, backup_;
+  bool committed_ = false;
+};
 
 const char* run_usage();
 
