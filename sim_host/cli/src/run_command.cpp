@@ -15,6 +15,7 @@
 
 #include "sim_cli/args.hpp"
 #include "sim_cli/json_writer.hpp"
+#include "sim_cli/summary_timeline.hpp"
 #include "sim_runner/atomic_file.hpp"
 #include "sim_runner/simulation_setup.hpp"
 #include "sim_runner/trial.hpp"
@@ -122,6 +123,7 @@ void write_trial(JsonWriter& w, const TrialMetrics& m) {
   w.key("missed_detections").value(m.missed_detections);
   w.key("contact_episodes").value(m.contact_episodes);
   write_optional(w, "detection_latency_s", m.detection_latency_s);
+  write_trial_contacts(w, m);
   w.end_object();
 }
 
@@ -430,6 +432,7 @@ std::string summary_table(const Scenario& s, uint64_t base_seed, const std::stri
   t += table_row("all", "", std::to_string(a.successes) + "/" + std::to_string(a.trials),
                  std::to_string(a.cleared) + "/" + std::to_string(a.total), a.distance_m, a.duration_s, a.P_f_W, a.P_o_W,
                  a.v_f_mps, a.v_o_mps, a.retractions, a.false_detections, a.missed, a.latency_s);
+  t += held_by_lines(trials);
   t += fault_lines(trials);
   return t;
 }

@@ -1,12 +1,50 @@
 #include "sim_runner/metrics.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace sim_runner {
 
+using untangle::sim::ContactFeature;
+using untangle::sim::ContactRecord;
 using untangle::sim::kLegCount;
 using untangle::sim::TickState;
+using untangle::sim::Vec2d;
+
+const char* feature_name(ContactFeature feature) {
+  switch (feature) {
+    case ContactFeature::kTorso: return "torso";
+    case ContactFeature::kHipPod: return "hip_pod";
+    case ContactFeature::kUpperLink: return "upper_link";
+    case ContactFeature::kKnee: return "knee";
+    case ContactFeature::kLowerLink: return "lower_link";
+    case ContactFeature::kToe: return "toe";
+  }
+  return "unknown";
+}
+
+const char* contact_leg_name(int leg) {
+  if (leg < 0 || leg >= kLegCount) return "torso";
+  return untangle::sim::leg_name(leg);
+}
+
+std::optional<double> ContactEpisode::swing_share() const {
+  if (torso() || contact_ticks == 0) return std::nullopt;
+  return static_cast<double>(swing_ticks) / static_cast<double>(contact_ticks);
+}
+
+ObserverLowPass::ObserverLowPass(double gain_per_s, double period_s) : decay_(std::exp(-gain_per_s * period_s)) {}
+
+const Vec2d& ObserverLowPass::step(const Vec2d& tau) {
+  r_ = decay_ * r_ + (1.0 - decay_) * tau;
+  return r_;
+}
+
+bool MetricsRecorder::EpisodeKey::operator<(const EpisodeKey& o) const {
+  return std::tie(obstacle, leg, feature) < std::tie(o.obstacle, o.leg, o.feature);
+}
 
 int obstacles_behind(const std::vector<double>& far_x_m, double travel_sign, const LegRearX& rear_x_m) {
   double rear_along = std::numeric_limits<double>::infinity();
@@ -34,8 +72,17 @@ std::optional<double> mean_of(const std::vector<std::optional<double>>& values) 
   return sum / n;
 }
 
-MetricsRecorder::MetricsRecorder(const MetricsSettings& settings) : settings_(settings) {
+MetricsRecorder::MetricsRecorder(const MetricsSettings& settings)
+    : settings_(settings),
+      observed_{ObserverLowPass(settings.observer_gain_per_s, settings.control_period_s),
+                ObserverLowPass(settings.observer_gain_per_s, settings.control_period_s),
+                ObserverLowPass(settings.observer_gain_per_s, settings.control_period_s),
+                ObserverLowPass(settings.observer_gain_per_s, settings.control_period_s)} {
   last_reaction_.fill(ReactionState::kNominal);
+}
+
+int64_t MetricsRecorder::ticks_of(double seconds) const {
+  return static_cast<int64_t>(std::llround(seconds / settings_.control_period_s));
 }
 
 void MetricsRecorder::add(const TickState& s, int obstacles_cleared, const LegReaction& reaction) {
@@ -46,11 +93,29 @@ void MetricsRecorder::add(const TickState& s, int obstacles_cleared, const LegRe
     const untangle::sim::LegTickState& l = s.legs[k];
     const untangle::sim::Vec2d& sign = settings_.opposing_sign[k];
     const double swing_time_s = (l.phase - settings_.gait_duty) * settings_.gait_period_s;
+    const double thr = settings_.tau_contact_start_Nm;
+    // The raw rule (missed_detections_raw).
     const bool hip_counts = swing_time_s >= settings_.t_up_s;
-    const bool knee_opposes = sign(1) * l.obstacle_torque_Nm(1) > settings_.tau_contact_start_Nm;
-    const bool hip_opposes = hip_counts && sign(0) * l.obstacle_torque_Nm(0) > settings_.tau_contact_start_Nm;
+    const bool knee_opposes = sign(1) * l.obstacle_torque_Nm(1) > thr;
+    const bool hip_opposes = hip_counts && sign(0) * l.obstacle_torque_Nm(0) > thr;
     const bool contact = l.obstacle_links != 0;
-    legs_[k].push_back({contact, l.stuck, contact && !l.stance && (knee_opposes || hip_opposes)});
+    // The observed torque: re-initialised at lift-off, held at 0 through the
+    // reset window, else filtered; the hip armed from t_up, in whole ticks.
+    const bool swing = !l.stance;
+    const int64_t swing_ticks = ticks_of(swing_time_s);
+    const int64_t reset_ticks = ticks_of(settings_.reset_window_s);
+    ObserverLowPass& observed = observed_[k];
+    if (swing && reset_ticks > 0 && (!was_swing_[k] || swing_ticks < reset_ticks)) {
+      observed.reset();
+    } else {
+      observed.step(l.obstacle_torque_Nm);
+    }
+    was_swing_[k] = swing;
+    const Vec2d& r = observed.value();
+    const bool observed_opposes =
+        sign(1) * r(1) > thr || (swing_ticks >= ticks_of(settings_.t_up_s) && sign(0) * r(0) > thr);
+    legs_[k].push_back(
+        {contact, l.stuck, swing, contact && swing && (knee_opposes || hip_opposes), swing && observed_opposes});
     any_contact = any_contact || contact;
     // Every entry into RETRACT, from NOMINAL or from EXTEND-ADVANCE (stuck again).
     if (last_reaction_[k] != ReactionState::kRetract && reaction[k] == ReactionState::kRetract) ++retractions_;
@@ -110,6 +175,7 @@ void MetricsRecorder::score_leg(int leg, TrialMetrics& m) const {
     const std::size_t start = k;
     std::size_t end = k;
     bool significant = false;
+    bool significant_observed = false;
     while (k < n) {
       if (ticks[k].contact) {
         end = k;
@@ -118,6 +184,12 @@ void MetricsRecorder::score_leg(int leg, TrialMetrics& m) const {
         break;
       }
       ++k;
+    }
+    // The observed torque from the first contact to the detection window after
+    // the last, up to the leg's next contact.
+    for (std::size_t j = start; j < n; ++j) {
+      if (j > end && (ticks[j].contact || time_s_[j] - time_s_[end] > settings_.detection_window_s)) break;
+      significant_observed = significant_observed || ticks[j].significant_observed;
     }
     ++m.contact_episodes;
     const double t_start = time_s_[start];
@@ -129,7 +201,8 @@ void MetricsRecorder::score_leg(int leg, TrialMetrics& m) const {
       m.latencies_s.push_back(time_s_[e] - t_start);
       break;  // the first rising edge of the episode
     }
-    if (significant && !detected) ++m.missed_detections;
+    if (significant && !detected) ++m.missed_detections_raw;
+    if (significant_observed && !detected) ++m.missed_detections;
   }
 }
 
@@ -147,12 +220,74 @@ TrialMetrics MetricsRecorder::finish(const std::string& outcome) const {
   m.v_o_mps = speed_contact_.mean();
   m.retractions = retractions_;
   for (int i = 0; i < kLegCount; ++i) score_leg(i, m);
+  const std::size_t kept = std::min(episodes_.size(), kContactTimelineCap);
+  m.contact_timeline.assign(episodes_.begin(), episodes_.begin() + static_cast<std::ptrdiff_t>(kept));
+  m.contact_timeline_omitted = static_cast<int64_t>(episodes_.size() - kept);
+  m.held_by = holding_episode(outcome);
   if (!m.latencies_s.empty()) {
     double sum = 0.0;
     for (double l : m.latencies_s) sum += l;
     m.detection_latency_s = sum / static_cast<double>(m.latencies_s.size());
   }
   return m;
+}
+
+void MetricsRecorder::add_contacts(const std::vector<ContactRecord>& contacts) {
+  if (time_s_.empty()) return;  // no tick yet
+  const int64_t tick = static_cast<int64_t>(time_s_.size()) - 1;
+  const double t = time_s_.back();
+  const int64_t gap_ticks = ticks_of(settings_.episode_gap_s);
+  for (const ContactRecord& c : contacts) {
+    const EpisodeKey key{c.obstacle, c.leg, static_cast<int>(c.feature)};
+    const bool on_leg = c.leg >= 0 && c.leg < kLegCount;
+    const bool swing = on_leg && legs_[static_cast<std::size_t>(c.leg)].back().swing;
+    auto it = open_.find(key);
+    // Merged if the ticks without this contact since its last one are no more than the gap.
+    if (it != open_.end() && tick - episode_last_tick_[it->second] - 1 <= gap_ticks) {
+      ContactEpisode& e = episodes_[it->second];
+      e.peak_force_N = std::max(e.peak_force_N, c.peak_force_N);
+      if (episode_last_tick_[it->second] != tick) {  // a repeated record of the same tick counts once
+        e.end_s = t;
+        ++e.contact_ticks;
+        if (swing) ++e.swing_ticks;
+        episode_last_tick_[it->second] = tick;
+      }
+      continue;
+    }
+    ContactEpisode e;
+    e.obstacle = c.obstacle;
+    if (c.obstacle >= 0 && static_cast<std::size_t>(c.obstacle) < settings_.obstacle_type.size())
+      e.type = settings_.obstacle_type[static_cast<std::size_t>(c.obstacle)];
+    e.leg = on_leg ? c.leg : -1;
+    e.feature = c.feature;
+    e.start_s = t;
+    e.end_s = t;
+    e.peak_force_N = c.peak_force_N;
+    e.swing_at_start = swing;
+    e.contact_ticks = 1;
+    e.swing_ticks = swing ? 1 : 0;
+    open_[key] = episodes_.size();
+    episodes_.push_back(e);
+    episode_last_tick_.push_back(tick);
+  }
+}
+
+std::optional<ContactEpisode> MetricsRecorder::holding_episode(const std::string& outcome) const {
+  if (outcome != "stall" && outcome != "timeout") return std::nullopt;
+  if (time_s_.empty() || episodes_.empty()) return std::nullopt;
+  const int64_t last = static_cast<int64_t>(time_s_.size()) - 1;
+  const int64_t gap_ticks = ticks_of(settings_.episode_gap_s);
+  const int64_t window_ticks = ticks_of(settings_.stall_window_s);
+  // First the episodes still open at the end; else those in the last stall window.
+  for (int64_t reach : {gap_ticks, window_ticks}) {
+    std::optional<std::size_t> best;
+    for (std::size_t i = 0; i < episodes_.size(); ++i) {
+      if (last - episode_last_tick_[i] > reach) continue;
+      if (!best || episodes_[i].peak_force_N > episodes_[*best].peak_force_N) best = i;
+    }
+    if (best) return episodes_[*best];
+  }
+  return std::nullopt;
 }
 
 }  // namespace sim_runner

@@ -122,6 +122,7 @@ void attach_obstacle_field(const Scenario& s, uint64_t seed, TrialSimulation& t)
   auto field = std::make_unique<untangle::sim::ObstacleField>(s.obstacles, config);
   const untangle::sim::ObstacleField* view = field.get();
   t.obstacles_cleared = [view]() { return view->cleared_count(); };
+  t.contacts = [view]() -> const std::vector<untangle::sim::ContactRecord>& { return view->tick_truth().contacts; };
   t.sim->plant().set_external_loads(field.get());
   t.obstacles = std::move(field);
 #else

@@ -8,6 +8,10 @@
 #include "sim_runner/simulation_setup.hpp"
 #include "replay_writer.hpp"
 
+#ifndef SIM_RUNNER_HAVE_OBSTACLE_FIELD
+#define SIM_RUNNER_HAVE_OBSTACLE_FIELD 0
+#endif
+
 namespace sim_runner {
 
 using untangle::sim::kLegCount;
@@ -64,6 +68,14 @@ MetricsSettings metrics_settings(const Scenario& s, const Plant& plant) {
         Vec2d(untangle::travel_opposing_sign(joints[0].axis, dir), untangle::travel_opposing_sign(joints[1].axis, dir));
   }
   m.obstacle_far_x_m = obstacle_far_edges_m(s);
+  m.control_period_s = kControlPeriod_s;
+  m.observer_gain_per_s = s.controller.observer_gain_per_s;
+  m.reset_window_s = s.controller.reset_window_s;
+  m.stall_window_s = kStallWindow_s;
+#if SIM_RUNNER_HAVE_OBSTACLE_FIELD
+  for (const untangle::sim::ObstacleSpec& o : s.obstacles)
+    m.obstacle_type.push_back(untangle::sim::obstacle_type_name(o.type));
+#endif
   return m;
 }
 
@@ -89,6 +101,7 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
     const int cleared = t.obstacles_cleared ? t.obstacles_cleared()
                                             : obstacles_behind(settings.obstacle_far_x_m, d, leg_rear_x_m(sim.plant(), d));
     recorder.add(sim.state(), cleared, reaction);
+    if (t.contacts) recorder.add_contacts(t.contacts());
     if (sink != nullptr) {
       sink->tick(sim.state(), reaction);
       sink->board_tick(sim.board());

@@ -32,15 +32,66 @@
 //   contact episode    a run of obstacle-contact ticks on one leg, gaps of up to
 //                      0.02 s merged. It is detected when `stuck` rises in
 //                      [start, end + 0.1 s], or is already set at its start.
-//   missed_detections  episodes that were not detected although, at some swing
-//                      tick, the true obstacle torque opposed travel by more than
-//                      tau_contact_start on the knee (s_knee tau_knee), or on the
-//                      hip once t_up has passed since lift-off (the detector's
-//                      own rule, applied to the ground truth).
+//   observed torque    what the observer could report of the true obstacle
+//                      torque tau (TickState::obstacle_torque_Nm, per joint): tau
+//                      through the observer's unit-gain first-order low-pass
+//                      dr/dt = K_O (tau - r), K_O = observer_gain_per_s (25 1/s
+//                      default), stepped by the exact exponential form at the
+//                      control period T:
+//                        r_k = e^{-K_O T} r_{k-1} + (1 - e^{-K_O T}) tau_k
+//                      (a unit step gives r = 1 - e^{-K_O k T} after k ticks). At
+//                      lift-off r is re-initialised to 0 and held at 0 for the
+//                      ticks whose time since lift-off is under reset_window_s
+//                      (30 ms: ticks 0..29 of the swing; the first filtered tick
+//                      is tick 30, r = (1 - e^{-K_O T}) tau). A swing entered
+//                      later than its first tick also starts from r = 0.
+//                      reset_window_s = 0 turns the re-initialisation off, as on
+//                      the observer. Time since lift-off is (phase - duty) *
+//                      period, in whole ticks.
+//   missed_detections  episodes that were not detected although the observed
+//                      torque opposed travel by more than tau_contact_start on
+//                      the knee (s_knee r_knee), or on the hip at t_up or later
+//                      after lift-off (s_hip r_hip, t_up = 40 ms): the
+//                      detector's own rule, applied to what the observer can
+//                      see. Judged at the swing ticks from the episode's first
+//                      contact to 0.1 s (the detection window) after its last,
+//                      stopping at the leg's next contact tick (the lag of the
+//                      filter can carry an estimate over the threshold after the
+//                      force has gone, and the hip arms at t_up).
+//   missed_detections_raw  the earlier rule: episodes not detected although, at
+//                      some swing contact tick, the raw true torque tau opposed
+//                      travel by more than tau_contact_start on the knee, or on
+//                      the hip once t_up has passed. A short pulse the observer
+//                      lags behind is missed raw but not filtered; raw >= filtered
+//                      except where the filter's lag carries the estimate past
+//                      the threshold after the contact (hip at t_up).
 //   detection_latency_s  mean over detected episodes with a rising edge of
 //                      (first rising edge - first contact tick of the episode);
 //                      null when there is none.
 //   false_detections   detections that are not true.
+//
+// Contact timeline (per trial, from the obstacle field's ContactRecords, one per
+// obstacle, leg and feature each tick):
+//   contact_timeline   the episodes of each (obstacle, leg, feature) (leg -1 and
+//                      feature torso for the torso): runs of ticks with that
+//                      contact, gaps of up to episode_gap_s (0.02 s: up to 20
+//                      ticks without it) merged. start_s and end_s are the first
+//                      and last contact tick, peak_force_N the largest record
+//                      force. phase is the leg's at the first tick ("swing" or
+//                      "stance", null for the torso), swing_share the share of
+//                      the episode's contact ticks with the leg in swing (1 or 0
+//                      when it does not span both; null for the torso). Ordered
+//                      by start tick, then obstacle, leg, feature. At most
+//                      kContactTimelineCap (256) episodes per trial are kept, the
+//                      first by start; contact_timeline_omitted counts the rest.
+//   held_by            for a stall or a timeout: the episode holding the robot,
+//                      the one with the largest peak_force_N among the episodes
+//                      still open at the trial's last tick (last contact no more
+//                      than episode_gap_s before it); if none, among those with
+//                      a contact in the last stall window (2 s); ties: the
+//                      earliest. Empty otherwise (success, fall, sim_fault, or no
+//                      contact in the window). Chosen from all episodes, kept or
+//                      not.
 // Aggregate (all trials): success and obstacles_* and retractions and the
 // detection counts are sums (success = number of trials that succeeded);
 // distance_m, duration_s, P_*, v_* are means over the trials that have a value;
@@ -48,11 +99,14 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "sim_obstacles/contact_feature.hpp"
 #include "sim_plant/sim_fault.hpp"
 #include "sim_plant/simulation.hpp"
 
@@ -73,6 +127,53 @@ struct MetricsSettings {
   double detection_window_s = 0.1;   ///< a detection is true if contact was seen this long before it
   double episode_gap_s = 0.02;       ///< contact gaps up to this long do not end an episode
   std::vector<double> obstacle_far_x_m;  ///< far edge of each obstacle (world x)
+  double control_period_s = 1e-3;    ///< T: one tick
+  double observer_gain_per_s = 25.0; ///< K_O of the observed torque
+  double reset_window_s = 0.03;      ///< the observer's hold window after lift-off
+  double stall_window_s = 2.0;       ///< held_by looks this far back when no episode is open
+  std::vector<std::string> obstacle_type;  ///< type name per obstacle ("bungee", ...); may be empty
+};
+
+/// Episodes kept per trial in contact_timeline (the rest are counted).
+constexpr std::size_t kContactTimelineCap = 256;
+
+/// "torso", "hip_pod", "upper_link", "knee", "lower_link", "toe" (the names of
+/// sim_obstacles' contact_feature_name, kept here so the runner does not need
+/// the obstacle library to write them).
+const char* feature_name(untangle::sim::ContactFeature feature);
+/// "FL", "BL", "FR", "BR" (untangle::sim::leg_name); "torso" for -1.
+const char* contact_leg_name(int leg);
+
+/// One contact episode of the timeline (definitions above).
+struct ContactEpisode {
+  int obstacle = 0;
+  std::string type;       ///< the obstacle's type name; empty if unknown
+  int leg = -1;           ///< 0..3 (FL BL FR BR), -1 torso
+  untangle::sim::ContactFeature feature = untangle::sim::ContactFeature::kTorso;
+  double start_s = 0.0;   ///< first contact tick
+  double end_s = 0.0;     ///< last contact tick
+  double peak_force_N = 0.0;
+  bool swing_at_start = false;  ///< meaningless for the torso
+  int64_t contact_ticks = 0;
+  int64_t swing_ticks = 0;      ///< contact ticks with the leg in swing
+  bool torso() const { return leg < 0; }
+  /// swing_ticks / contact_ticks; nullopt for the torso.
+  std::optional<double> swing_share() const;
+};
+
+/// The observed torque of the definitions above: one unit-gain first-order
+/// low-pass per joint, exact exponential step.
+class ObserverLowPass {
+ public:
+  ObserverLowPass(double gain_per_s, double period_s);
+  void reset() { r_ = untangle::sim::Vec2d::Zero(); }
+  /// r = e^{-K T} r + (1 - e^{-K T}) tau; returns the new r.
+  const untangle::sim::Vec2d& step(const untangle::sim::Vec2d& tau);
+  const untangle::sim::Vec2d& value() const { return r_; }
+
+ private:
+  double decay_;
+  untangle::sim::Vec2d r_ = untangle::sim::Vec2d::Zero();
 };
 
 struct TrialMetrics {
@@ -90,10 +191,16 @@ struct TrialMetrics {
   int retractions = 0;
   int true_detections = 0;
   int false_detections = 0;
-  int missed_detections = 0;
+  int missed_detections = 0;      ///< against the observed (filtered) torque
+  int missed_detections_raw = 0;  ///< against the raw true torque (the earlier rule)
   int contact_episodes = 0;
   std::vector<double> latencies_s;  ///< one per detected episode with a rising edge
   std::optional<double> detection_latency_s;  ///< mean of latencies_s
+  /// The first kContactTimelineCap episodes by start; the count of the rest.
+  std::vector<ContactEpisode> contact_timeline;
+  int64_t contact_timeline_omitted = 0;
+  /// The contact that held a stalled or timed-out trial (see above).
+  std::optional<ContactEpisode> held_by;
 };
 
 /// Per-leg geometry the metrics need beyond TickState, computed by the runner
@@ -111,6 +218,9 @@ class MetricsRecorder {
   explicit MetricsRecorder(const MetricsSettings& settings);
   /// One tick; `obstacles_cleared` is the count of obstacles behind every leg now.
   void add(const untangle::sim::TickState& s, int obstacles_cleared, const LegReaction& reaction);
+  /// The obstacle field's contacts of the tick last passed to add() (call
+  /// once per tick, after add; a tick without the call has no contacts).
+  void add_contacts(const std::vector<untangle::sim::ContactRecord>& contacts);
   /// The metrics; `outcome` is "success", "stall" or "timeout".
   TrialMetrics finish(const std::string& outcome) const;
 
@@ -118,7 +228,13 @@ class MetricsRecorder {
   struct LegTick {
     bool contact;
     bool stuck;
-    bool significant;  ///< swing, and the true torque opposes travel above the threshold
+    bool swing;
+    bool significant;           ///< swing, contact, and the raw true torque opposes travel above the threshold
+    bool significant_observed;  ///< swing, and the observed torque opposes travel above the threshold
+  };
+  struct EpisodeKey {
+    int obstacle, leg, feature;
+    bool operator<(const EpisodeKey& o) const;
   };
   struct Figures {
     double sum = 0.0;
@@ -126,6 +242,8 @@ class MetricsRecorder {
     std::optional<double> mean() const;
   };
   void score_leg(int leg, TrialMetrics& m) const;
+  std::optional<ContactEpisode> holding_episode(const std::string& outcome) const;
+  int64_t ticks_of(double seconds) const;
 
   MetricsSettings settings_;
   std::vector<double> time_s_;
@@ -136,6 +254,13 @@ class MetricsRecorder {
   int last_cleared_ = 0;
   double last_x_m_ = 0.0;
   double last_time_s_ = 0.0;
+  // The observed torque per leg.
+  std::array<ObserverLowPass, untangle::sim::kLegCount> observed_;
+  std::array<bool, untangle::sim::kLegCount> was_swing_{};
+  // The contact timeline: every episode, its last contact tick, the open one per key.
+  std::vector<ContactEpisode> episodes_;
+  std::vector<int64_t> episode_last_tick_;
+  std::map<EpisodeKey, std::size_t> open_;
 };
 
 /// Mean over trials of the values that exist (nullopt if none).

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "sim_obstacles/contact_feature.hpp"
 #include "sim_obstacles/obstacle_spec.hpp"
 #include "sim_plant/simulation.hpp"
 #include "sim_runner/scenario.hpp"
@@ -50,6 +51,9 @@ struct TrialSimulation {
   /// The field's own count of obstacles behind every leg and the torso; empty
   /// without a field (the runner then uses the geometric rule of metrics.hpp).
   std::function<int()> obstacles_cleared;
+  /// The field's contact records of the tick just run (TickTruth::contacts);
+  /// empty without a field.
+  std::function<const std::vector<untangle::sim::ContactRecord>&()> contacts;
   std::unique_ptr<untangle::sim::Simulation> sim;
 };
 
