@@ -7,7 +7,8 @@ add_library(sim_plant STATIC
   src/gait.cpp
   src/nominal_controller.cpp
   src/simulation.cpp
-  src/sim_board.cpp)
+  src/sim_board.cpp
+  src/invariants.cpp)
 target_include_directories(sim_plant PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(sim_plant PUBLIC leg_model board_core Eigen3::Eigen)
 untangle_host_flags(sim_plant)

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -227,4 +228,119 @@ TEST(Plant, ContactCarriesAStaticLoadWithoutSlipping) {
   DOUBLES_EQUAL(60.0, fc.force_N.y(), 0.05);
   DOUBLES_EQUAL(-20.0, fc.force_N.x(), 0.05);
   CHECK(std::fabs(plant.foot_world(0).x() - x0.x()) < 2e-3);
+}
+
+// ---- The pitching body, checked from first principles: every mass point's
+// world position and velocity built here from the leg model's kinematics and
+// the torso pose alone (not from the plant's coupling terms).
+namespace {
+
+struct MassPoint {
+  double mass_kg;
+  double inertia_kgm2;  ///< about its own COM, about y
+  Vec2d position_m;
+  Vec2d velocity_mps;
+  double angular_rate_radps;  ///< about +y
+};
+
+/// Torso, four hip pods and the eight links, in the world.
+std::vector<MassPoint> mass_points(const Plant& plant) {
+  using G = SagittalGeometry<double>;
+  const BodyParams& b = plant.config().body;
+  const double w = plant.body_pitch_rate_radps();
+  std::vector<MassPoint> out;
+  out.push_back({b.torso_mass_kg, b.torso_pitch_inertia_kgm2, plant.body_position(), plant.body_velocity(), w});
+  for (int i = 0; i < kLegCount; ++i) {
+    const Vec2d hip = plant.hip_offset_m(i);
+    out.push_back({b.hip_pod_mass_kg, b.hip_pod_pitch_inertia_kgm2, plant.body_to_world(hip),
+                   plant.body_point_velocity(hip), w});
+    const Leg& leg = plant.leg(i);
+    const LegJointState& s = plant.leg_state(i);
+    for (int l = 0; l < 2; ++l) {
+      const auto& link = leg.params().links[l];
+      const Vec2d p = leg.point_position(s.q, l, link.com_m);
+      const Vec2d v_rel = leg.point_jacobian(s.q, l, link.com_m) * s.qd;
+      const double phi_rate = leg.axis_sign(0) * s.qd(0) + (l == 1 ? leg.axis_sign(1) * s.qd(1) : 0.0);
+      out.push_back({link.mass_kg, link.inertia_diag_kgm2.y(), plant.body_to_world(p),
+                     plant.body_point_velocity(p) + G::rotate(plant.body_rotation(), v_rel), w + phi_rate});
+    }
+  }
+  return out;
+}
+
+/// 1/2 sum m v^2 + 1/2 sum I w^2, plus each rotor's reflected 1/2 N^2 J qd^2.
+double first_principles_kinetic_J(const Plant& plant) {
+  double e = 0.0;
+  for (const MassPoint& p : mass_points(plant))
+    e += 0.5 * p.mass_kg * p.velocity_mps.squaredNorm() + 0.5 * p.inertia_kgm2 * p.angular_rate_radps * p.angular_rate_radps;
+  for (int i = 0; i < kLegCount; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const double qd = plant.leg_state(i).qd(j);
+      e += 0.5 * plant.leg(i).params().joints[j].rotor_inertia_kgm2 * qd * qd;
+    }
+  return e;
+}
+
+/// Angular momentum about the robot's centre of mass, about +y (rotors' spin left out, as in the plant).
+double angular_momentum_about_com(const Plant& plant) {
+  const std::vector<MassPoint> points = mass_points(plant);
+  double m = 0.0;
+  Vec2d c = Vec2d::Zero();
+  Vec2d cd = Vec2d::Zero();
+  for (const MassPoint& p : points) {
+    m += p.mass_kg;
+    c += p.mass_kg * p.position_m;
+    cd += p.mass_kg * p.velocity_mps;
+  }
+  c /= m;
+  cd /= m;
+  double h = 0.0;
+  for (const MassPoint& p : points) {
+    const Vec2d d = p.position_m - c;
+    const Vec2d v = p.velocity_mps - cd;
+    h += p.mass_kg * (d.y() * v.x() - d.x() * v.y()) + p.inertia_kgm2 * p.angular_rate_radps;
+  }
+  return h;
+}
+
+}  // namespace
+
+TEST(Plant, PitchedKineticEnergyEqualsTheSumOverMassPoints) {
+  Plant plant(conservative_config(false));
+  plant.set_body(Vec2d(0.3, 0.5), Vec2d(0.4, -0.2), 0.35, -2.5);
+  swing_legs(plant);
+  DOUBLES_EQUAL(first_principles_kinetic_J(plant), plant.kinetic_energy_J(), 1e-12);
+  double mass_z = 0.0;
+  for (const MassPoint& p : mass_points(plant)) mass_z += p.mass_kg * p.position_m.y();
+  DOUBLES_EQUAL(9.81 * mass_z, plant.potential_energy_J(), 1e-12);
+}
+
+// A tumbling robot in free flight (no ground, no friction, no torque): the
+// angular momentum about its centre of mass is conserved whatever the legs
+// do, and the energy error is first order in the step.
+TEST(Plant, TumblingFreeFlightConservesAngularMomentumAboutTheCom) {
+  double h_error[2] = {0.0, 0.0};
+  double e_error[2] = {0.0, 0.0};
+  double h0 = 0.0;
+  for (int run = 0; run < 2; ++run) {
+    PlantConfig c = conservative_config(false);
+    c.step_s = run == 0 ? 1e-4 : 5e-5;
+    Plant plant(c);
+    plant.set_body(Vec2d(0.0, 10.0), Vec2d(0.3, 1.0), 0.2, 3.0);
+    swing_legs(plant);
+    h0 = angular_momentum_about_com(plant);
+    const double e0 = plant.kinetic_energy_J() + plant.potential_energy_J();
+    const int steps = static_cast<int>(std::lround(0.5 / c.step_s));
+    for (int k = 0; k < steps; ++k) {
+      plant.step(kNoTorque);
+      h_error[run] = std::fmax(h_error[run], std::fabs(angular_momentum_about_com(plant) - h0));
+      e_error[run] = std::fmax(e_error[run], std::fabs(plant.kinetic_energy_J() + plant.potential_energy_J() - e0));
+    }
+  }
+  std::printf("\n  tumbling 0.5 s: angular momentum %.3f N m s, error %.2e (%.2e at dt/2); energy error %.2e J (ratio %.2f)\n",
+              h0, h_error[0], h_error[1], e_error[0], e_error[0] / e_error[1]);
+  CHECK(std::fabs(h0) > 0.5);
+  CHECK(h_error[0] < 1e-3 * std::fabs(h0));
+  CHECK(e_error[0] / e_error[1] > 1.8);
+  CHECK(e_error[0] / e_error[1] < 2.2);
 }

@@ -217,3 +217,50 @@ TEST(FreeWalking, TwoRunsAreBitIdentical) {
   CHECK(same);
   LONGS_EQUAL(2000, a.state().tick);
 }
+
+// The invariant monitor's energy balance on a walk: the residual (E - E0 -
+// work) is the integrator's error, first order in the step, so halving the
+// step halves it; the ground can only take energy (work + stored <= 0 to
+// within the same error). This is what the tolerances of invariants.hpp stand on.
+namespace {
+
+struct LedgerFigures {
+  double worst_residual_J = 0.0;
+  double worst_ground_J = -1e300;
+  double throughput_J = 0.0;
+  bool fault = false;
+};
+
+LedgerFigures walk_ledger(double step_s) {
+  SimulationConfig c;
+  c.plant.step_s = step_s;
+  Simulation sim(c);
+  LedgerFigures out;
+  for (int k = 0; k < 3000; ++k) {
+    sim.step();
+    const Plant::EnergyLedger& e = sim.plant().energy_ledger();
+    out.worst_residual_J = std::max(out.worst_residual_J, std::fabs(e.residual_J()));
+    out.worst_ground_J = std::max(out.worst_ground_J, e.ground_given_J());
+    out.throughput_J = e.throughput_J;
+  }
+  out.fault = sim.fault().has_value();
+  return out;
+}
+
+}  // namespace
+
+TEST(FreeWalking, EnergyResidualIsFirstOrderInTheStep) {
+  const LedgerFigures coarse = walk_ledger(1e-3 / 3.0);
+  const LedgerFigures fine = walk_ledger(1e-3 / 6.0);
+  std::printf("\n  walk 3 s: worst |E - E0 - W| %.3f J (%.3f J at dt/2: ratio %.2f) of %.0f J through;"
+              " ground work + stored at most %.3f J (%.3f)\n",
+              coarse.worst_residual_J, fine.worst_residual_J, coarse.worst_residual_J / fine.worst_residual_J,
+              coarse.throughput_J, coarse.worst_ground_J, fine.worst_ground_J);
+  CHECK_FALSE(coarse.fault);
+  CHECK_FALSE(fine.fault);
+  CHECK(coarse.worst_residual_J / fine.worst_residual_J > 1.6);
+  CHECK(coarse.worst_residual_J / fine.worst_residual_J < 2.4);
+  const InvariantLimits limits{};
+  CHECK(coarse.worst_residual_J < 0.25 * limits.energy_tolerance_J);
+  CHECK(coarse.worst_ground_J < 0.25 * limits.passivity_tolerance_J);
+}

@@ -252,10 +252,16 @@ Vec2d Plant::contact_force(int i, const Vec2d& foot, const Vec2d& vel, FootConta
   c.slipping = std::fabs(tangential) > cap;
   if (c.slipping) {
     tangential = std::copysign(cap, tangential);
-    // Slide the anchor so the spring alone carries the capped force.
-    const double new_anchor = foot.x() + tangential / p.tangential_stiffness_Npm;
-    c.slip_m += std::fabs(new_anchor - c.anchor_x_m);
-    c.anchor_x_m = new_anchor;
+    // Slide the anchor only as far as the spring alone would exceed the cap:
+    // moving it further (to make the spring carry a force the damper was
+    // carrying) would store energy no force did work for.
+    const double stretch = foot.x() - c.anchor_x_m;
+    const double cap_stretch = cap / p.tangential_stiffness_Npm;
+    if (std::fabs(stretch) > cap_stretch) {
+      const double new_anchor = foot.x() - std::copysign(cap_stretch, stretch);
+      c.slip_m += std::fabs(new_anchor - c.anchor_x_m);
+      c.anchor_x_m = new_anchor;
+    }
   }
   c.force_N = Vec2d(tangential, normal);
   return c.force_N;
@@ -433,6 +439,7 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
       if (config_.end_stops.enabled) ledger_.end_stop_stored_J += 0.5 * config_.end_stops.stiffness_Nmprad * over * over;
     }
   }
+  if (ledger_.steps == 0) ledger_.ground_stored_initial_J = ledger_.ground_stored_J;
   ++ledger_.steps;
 
   // Body accelerations x = (R^T r'', theta'').
@@ -456,7 +463,9 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
   const Vec2d body_vel_mean = 0.5 * (body_vel_start + body_vel_);
   const double pitch_rate_mean = 0.5 * (pitch_rate_start + pitch_rate_);
   const Vec2d body_vel_mean_b = world_to_body_direction(body_vel_mean);
-  ledger_.external_J += dt * (loads_.total_force_N().dot(body_vel_mean) + loads_.body_moment_Nm * pitch_rate_mean);
+  const double body_load_J = dt * (loads_.total_force_N().dot(body_vel_mean) + loads_.body_moment_Nm * pitch_rate_mean);
+  ledger_.external_J += body_load_J;
+  double throughput_J = std::fabs(body_load_J);
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     const LegTerms& t = terms[k];
@@ -464,15 +473,23 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
     const Vec2d qdd = t.mass_inverse * (t.generalised - t.coupling.transpose() * x.head<2>() - t.pitch_coupling * x(2));
     joints_[k].qd += dt * qdd;
     const Vec2d qd_mean = 0.5 * (qd_start + joints_[k].qd);
-    ledger_.actuator_J += dt * t.motor.dot(qd_mean);
-    ledger_.friction_J += dt * t.friction.dot(qd_mean);
-    ledger_.end_stop_J += dt * t.stop.dot(qd_mean);
-    ledger_.external_J += dt * loads_.leg_torque_Nm[k].dot(qd_mean);
-    ledger_.ground_J += dt * (ground_b[k].dot(body_vel_mean_b + pitch_rate_mean * G::perp(t.foot_m)) +
-                              ground_tau_[k].dot(qd_mean));
+    const double motor_J = dt * t.motor.dot(qd_mean);
+    const double friction_J = dt * t.friction.dot(qd_mean);
+    const double stop_J = dt * t.stop.dot(qd_mean);
+    const double load_J = dt * loads_.leg_torque_Nm[k].dot(qd_mean);
+    const double ground_J = dt * (ground_b[k].dot(body_vel_mean_b + pitch_rate_mean * G::perp(t.foot_m)) +
+                                  ground_tau_[k].dot(qd_mean));
+    ledger_.actuator_J += motor_J;
+    ledger_.friction_J += friction_J;
+    ledger_.end_stop_J += stop_J;
+    ledger_.external_J += load_J;
+    ledger_.ground_J += ground_J;
+    throughput_J += std::fabs(motor_J) + std::fabs(friction_J) + std::fabs(stop_J) + std::fabs(load_J) +
+                    std::fabs(ground_J);
     joints_[k].q += dt * joints_[k].qd;
     refresh_kinematics(i);
   }
+  ledger_.throughput_J += throughput_J;
   body_pos_ += dt * body_vel_;
   pitch_ += dt * pitch_rate_;
   body_rot_ = sin_cos(pitch_);

@@ -27,6 +27,13 @@ const SimulationConfig& checked(const SimulationConfig& c) {
   return c;
 }
 
+InvariantLimits limits_for(const SimulationConfig& c) {
+  InvariantLimits l = c.invariants;
+  if (!(l.body_speed_mps > 0.0))
+    l.body_speed_mps = body_speed_limit_mps(c.controller.gait.speed_mps, c.controller.gait.body_height_m, c.plant.gravity_mps2);
+  return l;
+}
+
 }  // namespace
 
 Simulation::Simulation(const SimulationConfig& config) : Simulation(config, nullptr) {}
@@ -36,7 +43,8 @@ Simulation::Simulation(const SimulationConfig& config, std::unique_ptr<Controlle
       plant_(config.plant),
       gait_(config.controller.gait, config.control_period_s),
       controller_(std::move(controller)),
-      substeps_(static_cast<int64_t>(std::llround(config.control_period_s / config.plant.step_s))) {
+      substeps_(static_cast<int64_t>(std::llround(config.control_period_s / config.plant.step_s))),
+      monitor_(limits_for(config)) {
   if (!controller_) controller_ = std::make_unique<NominalController>(config_.controller, robot_model_of(plant_));
   stand_up();
   board_ = std::make_unique<SimBoard>(config_.board, plant_, config_.control_period_s);
@@ -99,6 +107,7 @@ ControllerInput Simulation::controller_input() const {
 }
 
 void Simulation::step() {
+  if (fault_) return;
   const ControllerInput in = controller_input();
   last_output_ = controller_->compute(in);
   // Where the board's reaction overrides a swing, its joint targets replace
@@ -119,6 +128,8 @@ void Simulation::step() {
   double energy_J = 0.0;
   for (int64_t s = 0; s < substeps_; ++s) {
     plant_.step(tau);
+    fault_ = monitor_.check(plant_, tick_);
+    if (fault_) break;
     // Electrical power at this plant step, from the torque applied during it
     // and the speed it reached (the same qd the positions advanced with).
     for (int i = 0; i < kLegCount; ++i) {
@@ -133,7 +144,7 @@ void Simulation::step() {
     }
   }
   ++tick_;
-  board_->tick(plant_, gait_, tick_, footholds_from_hip());
+  if (!fault_) board_->tick(plant_, gait_, tick_, footholds_from_hip());  // no board sample of a state outside physics
   record(energy_J);
 }
 

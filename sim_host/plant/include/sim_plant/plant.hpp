@@ -303,7 +303,12 @@ class Plant {
     double ground_J = 0.0;         ///< ground forces on the feet
     double external_J = 0.0;       ///< the load source's forces (obstacles)
     double ground_stored_J = 0.0;  ///< elastic energy in the ground's springs at that instant
+    double ground_stored_initial_J = 0.0;  ///< ... at the first step's start (the feet stand pressed in)
+    /// What the ground has given the robot: its work less what its springs
+    /// took in since the start. A passive ground keeps this <= 0.
+    double ground_given_J() const { return ground_J + ground_stored_J - ground_stored_initial_J; }
     double end_stop_stored_J = 0.0;  ///< elastic energy in the end stops at that instant
+    double throughput_J = 0.0;     ///< sum over steps of every source's |work|: the energy that flowed
     int64_t steps = 0;             ///< steps whose start the ledger has seen
     /// (E - E_0) - sum of work: zero for exact integration.
     double residual_J() const {

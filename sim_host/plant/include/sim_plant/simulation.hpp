@@ -9,11 +9,13 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "sim_plant/controller.hpp"
 #include "sim_plant/gait.hpp"
+#include "sim_plant/invariants.hpp"
 #include "sim_plant/plant.hpp"
 #include "sim_plant/sim_board.hpp"
 
@@ -35,6 +37,9 @@ struct SimulationConfig {
   NominalControllerConfig controller{};
   double control_period_s = 1e-3;  ///< must be a whole number of plant steps
   BoardSettings board{};           ///< sensors, observer, detector: the board the controller reads
+  /// Checked after every plant step (invariants.hpp). body_speed_mps <= 0:
+  /// derived from the gait (body_speed_limit_mps).
+  InvariantLimits invariants{true, 2.0, 0.0};
 };
 
 struct LegTickState {
@@ -87,8 +92,11 @@ class Simulation {
   /// Same, with a custom controller (a reaction strategy, a test rig).
   Simulation(const SimulationConfig& config, std::unique_ptr<Controller> controller);
 
-  /// One control tick.
+  /// One control tick. After a fault (fault()) the plant is no longer
+  /// stepped: the state stays as it was when the invariant tripped.
   void step();
+  /// The first invariant the plant broke, if any.
+  const std::optional<SimFault>& fault() const { return fault_; }
   void run_ticks(int64_t ticks) {
     for (int64_t k = 0; k < ticks; ++k) step();
   }
@@ -119,6 +127,8 @@ class Simulation {
   std::unique_ptr<SimBoard> board_;
   int64_t substeps_ = 10;
   int64_t tick_ = 0;
+  InvariantMonitor monitor_;
+  std::optional<SimFault> fault_;
   ControllerOutput last_output_{};
   TickState state_{};
 };

@@ -1,0 +1,62 @@
+// The physics the plant must keep, checked after every plant step. A trip is
+// a SimFault (sim_fault.hpp): the trial ends there and none of its figures is
+// a figure.
+//
+//   finite_state        every coordinate, speed and ledger entry is finite.
+//   joint_speed         |qd| <= 2 x the joint's speed limit: the motors cannot
+//                       drive past the limit (the torque-speed envelope), so
+//                       only an external push can, and not by a factor of two.
+//   body_speed          |r'| <= 2 |v_cmd| + 0.5 m/s + sqrt(2 g h): twice the
+//                       commanded speed with a margin, plus what a fall from
+//                       the standing height h gives (2.3 m/s at 0.27 m). The
+//                       legs push the body only through the ground, whose
+//                       friction limits the acceleration to mu g.
+//   energy_balance      |(E - E0) - (work of motors, friction, end stops,
+//                       ground and obstacles)| <= tol_abs + tol_rel x the
+//                       energy that has flowed through (the sum of every
+//                       step's |work| of each source). Semi-implicit Euler
+//                       keeps this residual first order in the step (measured:
+//                       it halves with the step, tests/sim_host_plant); the
+//                       tolerances sit far above the walking residual and far
+//                       below any blow-up (measured figures in the README).
+//   ground_passivity    the ground's cumulative work on the robot plus the
+//                       change of the energy its springs hold <= tol: a spring-damper
+//                       with Coulomb slip cannot be a net source of energy.
+//   obstacle_passivity  the same for a passive load source (every obstacle).
+//   contact_force       the load source reports no force its law does not allow.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "sim_plant/plant.hpp"
+#include "sim_plant/sim_fault.hpp"
+
+namespace untangle {
+namespace sim {
+
+struct InvariantLimits {
+  bool enabled = true;
+  double joint_speed_factor = 2.0;
+  double body_speed_mps = 3.8;           ///< see body_speed_limit_mps()
+  double energy_tolerance_J = 2.0;       ///< absolute part
+  double energy_tolerance_fraction = 0.02;  ///< of the energy throughput
+  double passivity_tolerance_J = 2.0;
+};
+
+/// The body-speed bound above for a commanded speed and standing height.
+double body_speed_limit_mps(double commanded_speed_mps, double body_height_m, double gravity_mps2);
+
+class InvariantMonitor {
+ public:
+  explicit InvariantMonitor(const InvariantLimits& limits) : limits_(limits) {}
+  /// After a plant step of control tick `tick`: the first invariant broken, if any.
+  std::optional<SimFault> check(const Plant& plant, int64_t tick) const;
+  const InvariantLimits& limits() const { return limits_; }
+
+ private:
+  InvariantLimits limits_;
+};
+
+}  // namespace sim
+}  // namespace untangle
