@@ -79,6 +79,16 @@ MetricsSettings metrics_settings(const Scenario& s, const Plant& plant) {
   return m;
 }
 
+bool has_fallen(const Plant& plant) {
+  if (std::fabs(plant.body_pitch_rad()) > kFallPitch_rad) return true;
+  const untangle::sim::BodyParams& b = plant.config().body;
+  const double ground = plant.config().contact.ground_height_m;
+  for (double sx : {-0.5, 0.5})
+    for (double sz : {-0.5, 0.5})
+      if (plant.body_to_world(Vec2d(sx * b.torso_length_m, sz * b.torso_height_m)).y() < ground) return true;
+  return false;
+}
+
 TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* sink) {
   TrialSimulation t = make_trial_simulation(s, seed);
   untangle::sim::Simulation& sim = *t.sim;
@@ -114,7 +124,17 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
   std::string outcome = "timeout";
   while (sim.tick() < max_ticks) {
     sim.step();
+    if (sim.fault()) {
+      // The state left physics during this tick: it is not observed (no
+      // metrics, no log row from it); the fault says what broke.
+      outcome = "sim_fault";
+      break;
+    }
     const int cleared = observe();
+    if (has_fallen(sim.plant())) {
+      outcome = "fall";
+      break;
+    }
     const double progress_m = d * sim.state().body_position_m.x();
     if (progress_m >= d * s.sim.course_length_m && cleared == total) {
       outcome = "success";
@@ -130,6 +150,7 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
     }
   }
   TrialMetrics m = recorder.finish(outcome);
+  m.fault = sim.fault();
   m.trial = trial;
   m.seed = seed;
   return m;
