@@ -31,15 +31,17 @@ struct Rig {
     plant.set_body(body0, Vec2d::Zero());
     for (int i = 0; i < untangle::sim::kLegCount; ++i) plant.set_leg(i, q, Vec2d::Zero());
   }
-  void move_body(const Vec2d& to) { plant.set_body(to, Vec2d::Zero()); }
+  void move_body(const Vec2d& to, double pitch_rad = 0.0) { plant.set_body(to, Vec2d::Zero(), pitch_rad); }
+  // World points through the body's pose (it may pitch).
   Vec2d knee(int leg = 0) const {
-    return plant.body_position() + plant.leg(leg).knee_position(plant.leg_state(leg).q);
+    return plant.body_to_world(plant.leg(leg).knee_position(plant.leg_state(leg).q));
   }
   Vec2d foot(int leg = 0) const {
-    return plant.body_position() + plant.leg(leg).foot_position(plant.leg_state(leg).q);
+    return plant.body_to_world(plant.leg(leg).foot_position(plant.leg_state(leg).q));
   }
   Vec2d hip(int leg = 0) const {
-    return plant.body_position() + plant.leg(leg).point_position(plant.leg_state(leg).q, 0, untangle::Vec3<double>::Zero());
+    return plant.body_to_world(
+        plant.leg(leg).point_position(plant.leg_state(leg).q, 0, untangle::Vec3<double>::Zero()));
   }
   /// One plant step of the field on the current state.
   untangle::sim::ExternalLoadSet ask(untangle::sim::ExternalLoads& loads) {

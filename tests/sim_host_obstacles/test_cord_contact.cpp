@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "obstacle_rig.hpp"
 #include "sim_obstacles/cord_contact.hpp"
@@ -24,7 +25,8 @@ using rig::Rig;
 
 namespace {
 
-constexpr double kShinRadius_m = 0.013;
+constexpr double kShinRadius_m = 0.013;   // Spirit-40 URDF lower link cylinder
+constexpr double kUpperRadius_m = 0.0275;  // half the URDF upper link box's 0.055 m
 constexpr double kBungee_Npm = 250.0;
 
 /// A bungee in front of the FL shin's middle, `gap` clear of its surface.
@@ -115,7 +117,7 @@ TEST(CordContact, JointTorqueIsTheVirtualWorkOfTheCord) {
     Rig r;
     Vec2d along, front;
     rig::frame(r.hip(), r.knee(), along, front);
-    const Vec2d rest = r.hip() + 0.6 * 0.206 * along + (kShinRadius_m + 0.002) * front;
+    const Vec2d rest = r.hip() + 0.6 * 0.206 * along + (kUpperRadius_m + 0.002) * front;
     ObstacleField field({rig::cord_at(ObstacleType::kBungee, rest)}, ObstacleFieldConfig{});
     const ExternalLoadSet out = push(r, field, 0.02 * front, 40);
     const Vec2d fd = virtual_work_torque(r, field);
@@ -128,21 +130,30 @@ TEST(CordContact, JointTorqueIsTheVirtualWorkOfTheCord) {
 }
 
 // A cord in the crook of the knee: both links hold it at the corner of their
-// surfaces; each gets its share, and J^T F is still the virtual work.
+// surfaces (the upper link 0.0275 m thick each side, the lower 0.013 m); each
+// gets its share, and J^T F is still the virtual work.
 TEST(CordContact, CordInTheCrookOfTheKneeIsHeldByBothLinks) {
   Rig r;
   const Vec2d to_hip = (r.hip() - r.knee()).normalized();
   const Vec2d to_foot = (r.foot() - r.knee()).normalized();
   const Vec2d bisector = (to_hip + to_foot).normalized();  // into the concave side
-  const Vec2d rest = r.knee() + 0.03 * bisector;           // 18 mm from either centreline: free
+  const Vec2d rest = r.knee() + 0.06 * bisector;           // 43 mm from either centreline: free
   ObstacleField field({rig::cord_at(ObstacleType::kBungee, rest)}, ObstacleFieldConfig{});
   CHECK(r.ask(field).leg_force_N[0].norm() == 0.0);
-  const ExternalLoadSet out = push(r, field, 0.02 * bisector, 40);
+  const ExternalLoadSet out = push(r, field, 0.05 * bisector, 100);  // the upper link meets it first, then the lower
   LONGS_EQUAL(3, out.links_touched[0]);
-  // The corner of the two offset lines is r / sin(half angle) from the knee on the bisector.
-  const double half_angle = 0.5 * std::acos(to_hip.dot(to_foot));
+  // The corner: the point kUpperRadius_m off the upper centreline and
+  // kShinRadius_m off the lower one, on the concave side.
   const Vec2d knee_now = r.knee();
-  const Vec2d corner = knee_now + (kShinRadius_m / std::sin(half_angle)) * bisector;
+  Vec2d n_upper(-to_hip.y(), to_hip.x());
+  Vec2d n_lower(-to_foot.y(), to_foot.x());
+  if (n_upper.dot(bisector) < 0.0) n_upper = -n_upper;
+  if (n_lower.dot(bisector) < 0.0) n_lower = -n_lower;
+  Mat2d lines;
+  lines.row(0) = n_upper.transpose();
+  lines.row(1) = n_lower.transpose();
+  const Vec2d corner =
+      lines.inverse() * Vec2d(n_upper.dot(knee_now) + kUpperRadius_m, n_lower.dot(knee_now) + kShinRadius_m);
   DOUBLES_EQUAL(kBungee_Npm * (corner - rest).norm(), out.leg_force_N[0].norm(), 1e-9);
   DOUBLES_EQUAL(1.0, out.leg_force_N[0].normalized().dot((rest - corner).normalized()), 1e-9);
   const Vec2d fd = virtual_work_torque(r, field);

@@ -19,6 +19,19 @@ double law_force_N(const ForceLaw& law, double deflection_m, double deflection_r
   return std::max(0.0, f);
 }
 
+double law_energy_J(const ForceLaw& law, double deflection_m) {
+  const double n = static_cast<double>(law.series_count);
+  const double e = deflection_m / n - law.slack_m;
+  if (e <= 0.0) return 0.0;
+  // F(x) = f(x / n - slack), dx = n de: the series stores n times one element's energy.
+  const double knee = law.knee_deflection_m;
+  const double element_J =
+      e <= knee ? 0.5 * law.stiffness_Npm * e * e
+                : 0.5 * law.stiffness_Npm * knee * knee + law.stiffness_Npm * knee * (e - knee) +
+                      0.5 * law.beyond_knee_Npm * (e - knee) * (e - knee);
+  return n * element_J;
+}
+
 ForceLaw cord_force_law(const ObstacleSpec& s) {
   ForceLaw law;
   const double k = s.stiffness_Npm.value_or(0.0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace untangle {
@@ -108,38 +109,118 @@ void ObstacleField::start_tick(int64_t tick) {
     l.obstacles[1].clear();
   }
   truth_.torso_obstacles.clear();
+  truth_.contacts.clear();  // keeps its capacity: no allocation once the busiest tick has been seen
   for (ObstacleStatus& s : status_) s.in_contact = false;
+}
+
+std::vector<std::string> describe_contact_geometry(const ContactGeometry& g) {
+  auto mm = [](double m) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", m);
+    return std::string(b);
+  };
+  std::vector<std::string> lines;
+  lines.push_back(g.torso_contact ? "torso: box " + mm(g.torso_length_m) + " x " + mm(g.torso_height_m) +
+                                        " m (side view), centred on the body, pitching with it"
+                                  : "torso: no contact");
+  lines.push_back(g.hip_pod_radius_m > 0.0 ? "hip pod: disk r " + mm(g.hip_pod_radius_m) +
+                                                 " m round each hip joint, rigid with the body (no joint torque)"
+                                           : "hip pod: none");
+  lines.push_back("upper link: capsule r " + mm(g.upper_link_radius_m) + " m hip -> knee (box " +
+                  mm(2.0 * g.upper_link_radius_m) + " m thick with round ends)");
+  lines.push_back("knee: sphere r " + mm(g.upper_link_radius_m) + " m (the upper link's round end)");
+  lines.push_back("lower link: capsule r " + mm(g.lower_link_radius_m) + " m knee -> foot");
+  lines.push_back("toe: sphere r " + mm(g.toe_radius_m) + " m");
+  return lines;
+}
+
+namespace {
+
+/// Leg i's surfaces in the world: every point through the body's pose (it pitches).
+LegSurfaces leg_surfaces(const Plant& plant, int i, const ContactGeometry& g) {
+  const LegKinematics& kin = plant.kinematics(i);
+  LegSurfaces s;
+  s.hip = plant.body_to_world(kin.hip);
+  s.knee = plant.body_to_world(kin.point(1, Vec3<double>::Zero()));
+  s.foot = plant.body_to_world(kin.point(1, plant.leg(i).params().foot_m));
+  s.pod_radius_m = g.hip_pod_radius_m;
+  s.upper_radius_m = g.upper_link_radius_m;
+  s.lower_radius_m = g.lower_link_radius_m;
+  s.toe_radius_m = g.toe_radius_m;
+  return s;
+}
+
+/// Farther than this from the hip, no surface of the leg side can reach a
+/// strand within a step; 5 cm margin for the side tracking to see it coming.
+double reach_m(const LegSurfaces& s) {
+  const double largest_radius = std::max({s.upper_radius_m, s.lower_radius_m, s.toe_radius_m});
+  const double chain = (s.knee - s.hip).norm() + (s.foot - s.knee).norm() + largest_radius;
+  return std::max(chain, s.pod_radius_m) + 0.05;
+}
+
+bool before(const ContactRecord& a, int obstacle, int leg, ContactFeature feature) {
+  if (a.obstacle != obstacle) return a.obstacle < obstacle;
+  if (a.leg != leg) return a.leg < leg;
+  return a.feature < feature;
+}
+
+}  // namespace
+
+void ObstacleField::record_contact(int obstacle, int leg, ContactFeature feature, double force_N, double bound_N) {
+  std::vector<ContactRecord>& c = truth_.contacts;
+  auto it = std::lower_bound(c.begin(), c.end(), 0, [&](const ContactRecord& r, int) {
+    return before(r, obstacle, leg, feature);
+  });
+  if (it == c.end() || it->obstacle != obstacle || it->leg != leg || it->feature != feature)
+    it = c.insert(it, ContactRecord{obstacle, leg, feature, 0.0});
+  it->peak_force_N = std::max(it->peak_force_N, force_N);
+  const FeatureReport report{obstacle, leg, feature, force_N, bound_N};
+  if (largest_.obstacle < 0 || !(force_N <= largest_.force_N)) largest_ = report;
+  // The bound with a rounding margin: the split is exact to a few ulps.
+  const bool allowed = std::isfinite(force_N) && force_N <= bound_N * (1.0 + 1e-9) + 1e-12;
+  if (!allowed && violation_.obstacle < 0) violation_ = report;
+}
+
+std::string ObstacleField::describe(const FeatureReport& r) const {
+  const char* where = r.leg < 0 ? "" : leg_name(r.leg);
+  char b[160];
+  std::snprintf(b, sizeof b, "obstacle %d (%s) on %s%s%s, %.3g N", r.obstacle,
+                obstacle_type_name(specs_[static_cast<size_t>(r.obstacle)].type), where, r.leg < 0 ? "" : " ",
+                contact_feature_name(r.feature), r.force_N);
+  return b;
+}
+
+std::string ObstacleField::largest_contact() const { return largest_.obstacle < 0 ? std::string() : describe(largest_); }
+
+std::string ObstacleField::law_violation() const {
+  if (violation_.obstacle < 0) return {};
+  char b[96];
+  std::snprintf(b, sizeof b, " above its bound %.3g N (%s)", violation_.bound_N,
+                std::isfinite(violation_.force_N) ? "law force x the feature factor" : "not finite");
+  return describe(violation_) + b;
 }
 
 void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSet& out) {
   const int64_t tick = plant_step / config_.plant_steps_per_tick;
   if (tick != truth_.tick) start_tick(tick);
   const double dt = plant.config().step_s;
-  const Vec2d body = plant.body_position();
+  const ContactGeometry& g = config_.geometry;
 
   std::array<LegSurfaces, kLegCount> legs;
   std::array<double, kLegCount> reach_sq{};
   std::array<Vec3<double>, kLegCount> knee_offset{};  // the knee in the upper link's frame: the upper link's end
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
-    const Leg& leg = plant.leg(i);
-    const LegKinematics& kin = plant.kinematics(i);
-    knee_offset[k] = leg.params().joints[1].origin_m;
-    LegSurfaces& s = legs[k];
-    s.hip = body + kin.point(0, Vec3<double>::Zero());
-    s.knee = body + kin.point(1, Vec3<double>::Zero());
-    s.foot = body + kin.point(1, leg.params().foot_m);
-    s.link_radius_m = config_.link_radius_m > 0.0 ? config_.link_radius_m : leg.params().shin_radius_m;
-    s.toe_radius_m = leg.params().foot_radius_m;
-    // Farther than this from the hip, no surface of the leg can reach a strand
-    // within a step; 5 cm margin for the side tracking to see it coming.
-    const double reach = (s.knee - s.hip).norm() + (s.foot - s.knee).norm() + s.toe_radius_m + 0.05;
+    knee_offset[k] = plant.leg(i).params().joints[1].origin_m;
+    legs[k] = leg_surfaces(plant, i, g);
+    const double reach = reach_m(legs[k]);
     reach_sq[k] = reach * reach;
   }
   TorsoBox torso;
-  torso.centre = body;
-  torso.half_length_m = 0.5 * config_.torso_length_m;
-  torso.half_height_m = 0.5 * config_.torso_height_m;
+  torso.centre = plant.body_position();
+  torso.rotation = plant.body_rotation();
+  torso.half_length_m = 0.5 * g.torso_length_m;
+  torso.half_height_m = 0.5 * g.torso_height_m;
 
   for (LegObstacleTruth& l : truth_.legs) {
     l.torque_Nm.setZero();
@@ -149,6 +230,9 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
   for (ObstacleStatus& s : status_) s.force_N = 0.0;
   std::vector<uint8_t>& touching = touching_;  // member buffer: no allocation per plant step
   std::fill(touching.begin(), touching.end(), 0);
+  stored_energy_J_ = 0.0;
+  largest_ = FeatureReport{};
+  violation_ = FeatureReport{};
 
   for (size_t j = 0; j < strands_.size(); ++j) {
     const Strand& strand = strands_[j];
@@ -167,7 +251,7 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
       peak_N = std::max(peak_N, leg_contact[k].force_N);
     }
     TorsoContact torso_contact;
-    if (config_.torso_contact) {
+    if (g.torso_contact) {
       torso_contact = cord_torso_contact(strand.rest_m, torso, strand.law, dt, torso_memory_[j]);
       any = any || torso_contact.touching;
       peak_N = std::max(peak_N, torso_contact.force_N);
@@ -186,39 +270,65 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
     st.in_contact = true;
     st.force_N = std::max(st.force_N, peak_N);
     for (int i = 0; i < kLegCount; ++i) {
-      const size_t k = static_cast<size_t>(i);
-      const CordContact& c = leg_contact[k];
+      const CordContact& c = leg_contact[static_cast<size_t>(i)];
       if (!c.touching) continue;
-      LegObstacleTruth& truth = truth_.legs[k];
-      for (const FeatureForce& f : c.features) {
-        if (!f.active) continue;
-        const Vec3<double> end = f.link == 0 ? knee_offset[k] : plant.leg(i).params().foot_m;
-        const Vec3<double> offset = f.along * end;  // the centreline point: same torque as the surface point
-        const Vec2d before = out.leg_torque_Nm[k];
-        out.add_link_force(plant, i, f.link, offset, f.force_N);
-        truth.torque_Nm += out.leg_torque_Nm[k] - before;
-        truth.force_N += f.force_N;
-        truth.links = static_cast<uint8_t>(truth.links | (1u << f.link));
-        insert_sorted_unique(truth.obstacles[static_cast<size_t>(f.link)], strand.obstacle);
-      }
+      stored_energy_J_ += law_energy_J(strand.law, c.deflection_m);
+      apply_leg_contact(plant, strand.obstacle, i, c, knee_offset[static_cast<size_t>(i)], out);
     }
     if (torso_contact.touching) {
+      stored_energy_J_ += law_energy_J(strand.law, torso_contact.deflection_m);
       out.add_body_force(plant, torso_contact.force_on_torso_N, torso_contact.point_m);
       truth_.torso_force_N += torso_contact.force_on_torso_N;
       insert_sorted_unique(truth_.torso_obstacles, strand.obstacle);
+      // The torso is one face: the law's force itself is its bound.
+      record_contact(strand.obstacle, -1, ContactFeature::kTorso, torso_contact.force_on_torso_N.norm(),
+                     torso_contact.force_N);
     }
   }
+  update_cleared(legs, torso);
+}
 
-  // Cleared: the obstacle's foremost strand behind every leg's rearmost
-  // surface point and the torso's rear, and nothing touching it.
-  const double t = config_.travel_sign;
-  double rearmost = t * body.x() - torso.half_length_m;
-  for (const LegSurfaces& s : legs) {
-    rearmost = std::min(rearmost, t * s.hip.x() - s.link_radius_m);
-    rearmost = std::min(rearmost, t * s.knee.x() - s.link_radius_m);
-    rearmost = std::min(rearmost, t * s.foot.x() - s.toe_radius_m);
+void ObstacleField::apply_leg_contact(const Plant& plant, int obstacle, int leg, const CordContact& c,
+                                      const Vec3<double>& knee_offset, ExternalLoadSet& out) {
+  const size_t k = static_cast<size_t>(leg);
+  LegObstacleTruth& truth = truth_.legs[k];
+  const double bound_N = kFeatureForceFactor * c.force_N;
+  for (int f = 0; f < kLegFeatureCount; ++f) {
+    const FeatureForce& ff = c.features[static_cast<size_t>(f)];
+    if (!ff.active) continue;
+    record_contact(obstacle, leg, contact_feature_of(f), ff.force_N.norm(), bound_N);
+    if (ff.link < 0) {
+      // The hip pod: rigid with the body.
+      out.add_body_force(plant, ff.force_N, ff.point_m);
+      truth_.torso_force_N += ff.force_N;
+      insert_sorted_unique(truth_.torso_obstacles, obstacle);
+      continue;
+    }
+    const Vec3<double> end = ff.link == 0 ? knee_offset : plant.leg(leg).params().foot_m;
+    const Vec3<double> offset = ff.along * end;  // the centreline point: on the force's line, same torque
+    const Vec2d torque_before = out.leg_torque_Nm[k];
+    out.add_link_force(plant, leg, ff.link, offset, ff.force_N);
+    truth.torque_Nm += out.leg_torque_Nm[k] - torque_before;
+    truth.force_N += ff.force_N;
+    truth.links = static_cast<uint8_t>(truth.links | (1u << ff.link));
+    insert_sorted_unique(truth.obstacles[static_cast<size_t>(ff.link)], obstacle);
   }
-  for (size_t o = 0; o < specs_.size(); ++o) cleared_[o] = front_extent_[o] < rearmost && touching[o] == 0 ? 1 : 0;
+}
+
+void ObstacleField::update_cleared(const std::array<LegSurfaces, kLegCount>& legs, const TorsoBox& torso) {
+  // Cleared: the obstacle's foremost strand behind every surface's rearmost
+  // point (travel coordinate) and nothing touching it.
+  const double t = config_.travel_sign;
+  // The pitched box's rearmost corner: its centre minus the projections of the half extents.
+  const double box_reach = torso.half_length_m * std::fabs(torso.rotation.cos) +
+                           torso.half_height_m * std::fabs(torso.rotation.sin);
+  double rearmost = t * torso.centre.x() - box_reach;
+  for (const LegSurfaces& s : legs) {
+    rearmost = std::min(rearmost, t * s.hip.x() - std::max(s.pod_radius_m, s.upper_radius_m));
+    rearmost = std::min(rearmost, t * s.knee.x() - s.upper_radius_m);
+    rearmost = std::min(rearmost, t * s.foot.x() - std::max(s.lower_radius_m, s.toe_radius_m));
+  }
+  for (size_t o = 0; o < specs_.size(); ++o) cleared_[o] = front_extent_[o] < rearmost && touching_[o] == 0 ? 1 : 0;
 }
 
 }  // namespace sim

@@ -30,6 +30,10 @@ struct ForceLaw {
 /// Restoring force magnitude (>= 0) at deflection d (>= 0) and deflection rate dd.
 double law_force_N(const ForceLaw& law, double deflection_m, double deflection_rate_mps = 0.0);
 
+/// The elastic energy stored at deflection d (J): the integral of the spring
+/// force (no damping) from 0 to d, in closed form.
+double law_energy_J(const ForceLaw& law, double deflection_m);
+
 /// The law of one cord-like obstacle (every type but net and vines, whose
 /// strands get their laws in the field), from a spec with defaults filled.
 ForceLaw cord_force_law(const ObstacleSpec& filled);

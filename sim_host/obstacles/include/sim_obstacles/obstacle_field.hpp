@@ -19,6 +19,8 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "sim_obstacles/contact_feature.hpp"
@@ -30,18 +32,39 @@
 namespace untangle {
 namespace sim {
 
+/// The robot's surfaces an obstacle meets, in side view. Defaults: the
+/// Spirit-40 URDF's collision shapes.
+struct ContactGeometry {
+  /// Torso: the URDF `body` box 0.335 x 0.24 x 0.104 m, centred on the body
+  /// frame; in side view a 0.335 x 0.104 m rectangle that pitches with the body.
+  double torso_length_m = 0.335;
+  double torso_height_m = 0.104;
+  bool torso_contact = true;
+  /// Hip pod: the URDF ab/ad link's cylinder, r 0.055 m with its axis along y,
+  /// centred on the ab/ad joint (x = +-0.2263 m, where the planar hip is). It
+  /// holds the hip motor and is rigid with the body: its force makes no hip or
+  /// knee torque. <= 0: no pods.
+  double hip_pod_radius_m = 0.055;
+  /// Upper link: the URDF box 0.206 x 0.022 x 0.055 m centred half-way along
+  /// the link; in side view a strip 0.055 m thick, modelled as a capsule of
+  /// half that (round ends instead of square, so a cord slides over an end
+  /// without a corner). The knee sphere has the same radius.
+  double upper_link_radius_m = 0.0275;
+  /// Lower link: the URDF cylinder r 0.013 m; a capsule in side view.
+  double lower_link_radius_m = 0.013;
+  /// Toe: the URDF sphere r 0.02 m (the plant's ground contact uses the same).
+  double toe_radius_m = 0.02;
+};
+
+/// One line per surface, for printing beside results ("hip pod: disk r 0.055 m ...").
+std::vector<std::string> describe_contact_geometry(const ContactGeometry& geometry);
+
 struct ObstacleFieldConfig {
   double aisle_origin_x_m = 0.0;    ///< world x of the body centre at the start
   double travel_sign = 1.0;         ///< +1 walking toward +x, -1 backward ("behind" is then +x)
   int64_t plant_steps_per_tick = 10;
   uint64_t seed = 1;                ///< vines tangle (sim.seed)
-  /// Spirit-40 torso box (URDF `body` collision box 0.335 x 0.24 x 0.104 m,
-  /// centred on the body frame).
-  double torso_length_m = 0.335;
-  double torso_height_m = 0.104;
-  bool torso_contact = true;
-  /// Link capsule radius; <= 0: the leg's shin radius (0.013 m) for both links.
-  double link_radius_m = 0.0;
+  ContactGeometry geometry{};
 };
 
 /// One strand of an obstacle, in the world.
@@ -74,8 +97,8 @@ struct LegObstacleTruth {
 struct TickTruth {
   int64_t tick = -1;
   std::array<LegObstacleTruth, kLegCount> legs{};
-  std::vector<int> torso_obstacles;         ///< ids touching the torso during the tick
-  Vec2d torso_force_N = Vec2d::Zero();      ///< at the last plant step
+  std::vector<int> torso_obstacles;         ///< ids touching the body (torso or a hip pod) during the tick (sorted)
+  Vec2d torso_force_N = Vec2d::Zero();      ///< on the body (torso and hip pods), at the last plant step
   /// Every (obstacle, leg, feature) contact during the tick, one record each,
   /// sorted by (obstacle, leg, feature): the contact timeline's raw material.
   std::vector<ContactRecord> contacts;
@@ -98,9 +121,35 @@ class ObstacleField : public ExternalLoads {
   bool cleared(int i) const { return cleared_[static_cast<size_t>(i)] != 0; }
   int cleared_count() const;
   bool all_cleared() const { return cleared_count() == obstacle_count(); }
+  const ContactGeometry& geometry() const { return config_.geometry; }
+
+  // ---- the plant's invariant checks (plant.hpp), about the last apply()
+  /// The elastic energy (law_energy_J) of every engaged copy of every strand
+  /// (strand x leg side with its hip pod, strand x torso) at the deflections of
+  /// the last apply(), i.e. the state at the start of the last plant step. A
+  /// broken wire holds none.
+  std::optional<double> passive_stored_energy_J() const override { return stored_energy_J_; }
+  /// A feature force of the last apply() that is not finite or exceeds its
+  /// bound: kFeatureForceFactor x the law's force for a leg-side feature, the
+  /// law's force for the torso (cord_contact.hpp).
+  std::string law_violation() const override;
+  /// The contact of the last apply() with the largest force.
+  std::string largest_contact() const override;
 
  private:
+  /// One feature's force at one plant step, named for the reports.
+  struct FeatureReport {
+    int obstacle = -1;  ///< -1: none
+    int leg = -1;
+    ContactFeature feature = ContactFeature::kTorso;
+    double force_N = 0.0;
+    double bound_N = 0.0;
+  };
   void start_tick(int64_t tick);
+  void apply_leg_contact(const Plant& plant, int obstacle, int leg, const CordContact& contact,
+                         const Vec3<double>& knee_offset, ExternalLoadSet& out);
+  void record_contact(int obstacle, int leg, ContactFeature feature, double force_N, double bound_N);
+  std::string describe(const FeatureReport& r) const;
   void update_cleared(const std::array<LegSurfaces, kLegCount>& legs, const TorsoBox& torso);
 
   ObstacleFieldConfig config_;
@@ -113,6 +162,9 @@ class ObstacleField : public ExternalLoads {
   std::vector<uint8_t> cleared_;
   std::vector<uint8_t> touching_;      ///< per obstacle, this plant step
   TickTruth truth_;
+  double stored_energy_J_ = 0.0;       ///< last apply()
+  FeatureReport largest_{};            ///< last apply()
+  FeatureReport violation_{};          ///< last apply(): the first force over its bound, or not finite
 };
 
 }  // namespace sim
