@@ -10,9 +10,12 @@ untangle_add_suite(sim_runner_tests
     test_outputs.cpp
     test_warmup.cpp
     test_fixed_point_board.cpp
+    test_property.cpp
+    test_regressions.cpp
   LIBS sim_runner sim_cli)
 target_compile_definitions(sim_runner_tests PRIVATE
-  SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  REGRESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/data/regressions")
 
 # The real executable on a bad scenario: exit status 2, one error line, and no
 # output directory.

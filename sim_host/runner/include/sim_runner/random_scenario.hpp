@@ -1,0 +1,77 @@
+// A seeded random scenario: YAML text over the whole scenario schema
+// (scenario.hpp, scenario_reader.cpp), for property tests and `sim_host soak`.
+//
+// Every key of controller, gait, sensors and sim may appear (each is present
+// or left to its default at random), every obstacle type with every one of its
+// keys, 0 to 6 obstacles (overlapping ones on purpose), forward and backward
+// walking (negative speed and course_length), every strategy and both board
+// builds. Values are drawn over the whole range the reader accepts: its
+// boundaries, uniformly, across decades, and more often in the range where the
+// robot meets the obstacle. The cross-key rules (a trot's whole ticks, a swing
+// the joints can make, the thresholds' order, the times shorter than the
+// swing, the course's sign) are honoured with the defaults of the keys left
+// out, so every scenario is one the reader and check_runnable accept: a
+// refusal is a generator bug, or a reader that is wrong.
+//
+// Deterministic and the same on every platform: the draws are integers from
+// splitmix64 (seeded_value), numbers are written as decimal strings built from
+// integers (no libm, no printf of a computed double), and the reader's strtod
+// is correctly rounded.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim_runner/metrics.hpp"
+#include "sim_runner/scenario.hpp"
+
+namespace sim_runner {
+
+struct RandomScenarioOptions {
+  /// sim.duration is drawn in [min, max] s (whole hundredths of a second).
+  double min_duration_s = 1.0;
+  double max_duration_s = 4.0;
+  int max_obstacles = 6;  ///< 0 .. max obstacles (<= 6)
+  /// Strands (net: length/mesh + 1, vines: density x length, others 1) over
+  /// all obstacles, at most; the reader's own bound kMaxStrands applies too.
+  long max_strands = kMaxStrands;
+};
+
+struct RandomScenario {
+  uint64_t seed = 0;
+  std::string name;  ///< "random_<seed>"
+  std::string yaml;  ///< the whole file, rerunnable with `sim_host run`
+};
+
+/// The scenario of `seed`. Same seed and options, same text, on every host.
+RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& options = {});
+
+/// parse_scenario(r.yaml, r.name + ".yaml"), then check_runnable. Throws
+/// ScenarioError when refused (which the generator promises never happens).
+Scenario parse_random_scenario(const RandomScenario& r);
+
+// ---- what every trial must satisfy, whatever the scenario
+
+/// Body speeds (v_f, v_o, |distance| / duration) may exceed the commanded
+/// |speed| by this factor plus kSpeedSlack_mps: sway, the stance push and a
+/// stumble are not 50 % faster than the gait, a launch is.
+constexpr double kSpeedFactor = 1.5;
+constexpr double kSpeedSlack_mps = 0.15;
+/// Progress beyond |speed| x duration: one stride (|speed| x period: within a
+/// step the body can lead its reference by at most what the stance legs push
+/// it in one cycle) plus kProgressSlack_m for the legs' compliance and sway.
+constexpr double kProgressSlack_m = 0.05;
+
+/// The rules a trial of `s` broke, one line each ("" rules broken: empty):
+/// outcome sim_fault (with the invariant, values and contact) or unknown; a
+/// figure not finite; a body speed above kSpeedFactor x |speed| +
+/// kSpeedSlack_mps; |distance| above |speed| x duration + one stride +
+/// kProgressSlack_m; a success short of the course; a duration past
+/// sim.duration. A sim_fault trial is checked for finite figures only.
+std::vector<std::string> trial_violations(const Scenario& s, const TrialMetrics& m);
+
+/// One line of a trial's figures, for failure reports.
+std::string trial_figures(const TrialMetrics& m);
+
+}  // namespace sim_runner

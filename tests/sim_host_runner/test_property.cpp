@@ -1,0 +1,183 @@
+// Property test of the closed-loop simulator: random scenarios over the whole
+// scenario schema (sim_runner/random_scenario.hpp), each read by the real
+// reader and run for one trial. Whatever the scenario, a trial must end
+// without a sim_fault, with every figure finite and plausible for the
+// commanded gait (trial_violations: body speeds within 1.5 x |speed| +
+// 0.15 m/s, no more progress than |speed| x duration + one stride + 5 cm, a
+// success only past the course), and the generator must only write scenarios
+// the reader accepts.
+//
+// 200 scenarios (seeds 1..200) of 1-4 simulated seconds; four groups of 50 so
+// CTest can run them side by side. A failure prints the seed, the broken rules
+// and the whole YAML: save it as random_<seed>.yaml and rerun it with
+// `sim_host run random_<seed>.yaml` (trial 0 uses sim.seed, as here).
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "sim_runner/random_scenario.hpp"
+#include "sim_runner/scenario.hpp"
+#include "sim_runner/simulation_setup.hpp"
+#include "sim_runner/trial.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using sim_runner::RandomScenario;
+using sim_runner::Scenario;
+
+constexpr uint64_t kFirstSeed = 1;
+constexpr int kScenariosPerGroup = 50;
+/// FNV-1a of the text of seeds 1..100 (TextIsPinned).
+constexpr const char* kPinnedChecksum = "4acc75adc41d68d2";
+
+/// Runs seeds [first, first + count) and returns one report per failing scenario.
+std::vector<std::string> run_seeds(uint64_t first, int count) {
+  std::vector<std::string> reports;
+  const auto start = std::chrono::steady_clock::now();
+  double simulated_s = 0.0;
+  std::map<std::string, int> outcomes;
+  for (int i = 0; i < count; ++i) {
+    const uint64_t seed = first + static_cast<uint64_t>(i);
+    const RandomScenario r = sim_runner::random_scenario(seed);
+    std::vector<std::string> broken;
+    std::string figures;
+    try {
+      const Scenario s = sim_runner::parse_random_scenario(r);
+      const sim_runner::TrialMetrics m = sim_runner::run_trial(s, 0, s.sim.seed, nullptr);
+      simulated_s += m.duration_s;
+      ++outcomes[m.outcome];
+      broken = sim_runner::trial_violations(s, m);
+      figures = sim_runner::trial_figures(m);
+    } catch (const sim_runner::ScenarioError& e) {
+      broken.push_back(std::string("refused by the reader (a generator bug, or a wrong reader): ") + e.what());
+      ++outcomes["refused"];
+    } catch (const std::exception& e) {
+      broken.push_back(std::string("exception from the runner: ") + e.what());
+      ++outcomes["exception"];
+    }
+    if (broken.empty()) continue;
+    std::string report = "---- random scenario seed " + std::to_string(seed) + " (" + r.name + ".yaml)\n";
+    for (const std::string& b : broken) report += "  broken: " + b + "\n";
+    if (!figures.empty()) report += "  figures: " + figures + "\n";
+    report += "  rerun: save the YAML below as " + r.name + ".yaml; sim_host run " + r.name + ".yaml\n" + r.yaml;
+    reports.push_back(report);
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::string tally;
+  for (const auto& o : outcomes) tally += " " + o.first + " " + std::to_string(o.second);
+  std::fprintf(stderr, "\nproperty seeds %llu..%llu: %d scenarios, %.1f simulated s in %.1f s wall;%s; %zu failing\n",
+               static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + static_cast<uint64_t>(count) - 1),
+               count, simulated_s, wall_s, tally.c_str(), reports.size());
+  return reports;
+}
+
+void check_seeds(uint64_t first, int count) {
+  const std::vector<std::string> reports = run_seeds(first, count);
+  for (const std::string& r : reports) std::fprintf(stderr, "%s\n", r.c_str());
+  if (!reports.empty())
+    FAIL((std::to_string(reports.size()) + " of " + std::to_string(count) +
+          " random scenarios broke a rule (seeds and YAML above)").c_str());
+}
+
+}  // namespace
+
+// ---- the simulator's properties, 4 x 50 scenarios
+
+TEST_GROUP(RandomScenarioPropertyA){};
+TEST(RandomScenarioPropertyA, Seeds1To50) { check_seeds(kFirstSeed, kScenariosPerGroup); }
+
+TEST_GROUP(RandomScenarioPropertyB){};
+TEST(RandomScenarioPropertyB, Seeds51To100) { check_seeds(kFirstSeed + 50, kScenariosPerGroup); }
+
+TEST_GROUP(RandomScenarioPropertyC){};
+TEST(RandomScenarioPropertyC, Seeds101To150) { check_seeds(kFirstSeed + 100, kScenariosPerGroup); }
+
+TEST_GROUP(RandomScenarioPropertyD){};
+TEST(RandomScenarioPropertyD, Seeds151To200) { check_seeds(kFirstSeed + 150, kScenariosPerGroup); }
+
+// ---- the generator itself
+
+TEST_GROUP(RandomScenarioGenerator){};
+
+// Same seed, same text; neighbouring seeds differ.
+TEST(RandomScenarioGenerator, IsDeterministic) {
+  for (uint64_t seed : {0ull, 1ull, 2ull, 12345ull, 0xFFFFFFFFFFFFFFFFull}) {
+    STRCMP_EQUAL(sim_runner::random_scenario(seed).yaml.c_str(), sim_runner::random_scenario(seed).yaml.c_str());
+    CHECK_TRUE(sim_runner::random_scenario(seed).yaml != sim_runner::random_scenario(seed + 1).yaml);
+  }
+}
+
+// The text does not depend on the host: integer draws (splitmix64) and
+// decimals built from integers. A checksum of the first 100 scenarios pins it
+// (FNV-1a of the concatenated text; it changes only when the generator does).
+TEST(RandomScenarioGenerator, TextIsPinned) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (uint64_t seed = 1; seed <= 100; ++seed)
+    for (unsigned char c : sim_runner::random_scenario(seed).yaml) h = (h ^ c) * 0x100000001b3ull;
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  STRCMP_EQUAL(kPinnedChecksum, buf);
+}
+
+// Every scenario the generator writes is one the reader (and check_runnable)
+// accepts, and over 3000 seeds every key of the schema, every strategy, every
+// obstacle type, both boards, both directions and 0 to 6 obstacles appear.
+TEST(RandomScenarioGenerator, AcceptedAndCoversTheSchema) {
+  std::set<std::string> keys;
+  std::set<std::string> strategies;
+  std::set<int> obstacle_counts;
+  std::set<int> types;
+  bool backward = false, q20 = false, overlap = false;
+  std::vector<std::string> refused;
+  for (uint64_t seed = 1000; seed < 4000; ++seed) {
+    const RandomScenario r = sim_runner::random_scenario(seed);
+    try {
+      const Scenario s = sim_runner::parse_scenario(r.yaml, r.name + ".yaml");
+      sim_runner::check_runnable(s);
+      for (const auto& k : s.key_lines) {
+        std::string path = k.first;
+        // obstacles[3].height -> obstacles[].height
+        const size_t open = path.find('[');
+        if (open != std::string::npos) path.erase(open + 1, path.find(']') - open - 1);
+        keys.insert(path);
+      }
+      strategies.insert(sim_runner::strategy_name(s.controller.strategy));
+      obstacle_counts.insert(static_cast<int>(s.obstacles.size()));
+      for (size_t i = 0; i < s.obstacles.size(); ++i) {
+        types.insert(static_cast<int>(s.obstacles[i].type));
+        for (size_t j = 0; j < i; ++j)
+          if (std::fabs(s.obstacles[i].x_m - s.obstacles[j].x_m) < 0.05) overlap = true;
+      }
+      backward = backward || s.gait.speed_mps < 0.0;
+      q20 = q20 || s.controller.fixed_point_board;
+    } catch (const sim_runner::ScenarioError& e) {
+      if (refused.size() < 10) refused.push_back("seed " + std::to_string(seed) + ": " + e.what() + "\n" + r.yaml);
+    }
+  }
+  for (const std::string& r : refused) std::fprintf(stderr, "refused: %s\n", r.c_str());
+  CHECK_TRUE_TEXT(refused.empty(), "the generator wrote scenarios the reader refuses (above)");
+  const char* const expected[] = {
+      "robot", "controller", "controller.strategy", "controller.retract_vel", "controller.tau_push",
+      "controller.tau_contact_start", "controller.tau_contact_end", "controller.min_switch", "controller.t_down",
+      "controller.t_up", "controller.observer_gain", "controller.reset_window", "controller.entrapped_after",
+      "controller.free_on_knee_only", "controller.board", "controller.level3", "controller.level3_clearance",
+      "controller.level3_speed_factor", "gait", "gait.period", "gait.duty", "gait.speed", "gait.body_height",
+      "gait.ground_clearance", "sensors", "sensors.encoder_bits", "sensors.current_noise", "sim", "sim.duration",
+      "sim.seed", "sim.course_length", "obstacles", "obstacles[].type", "obstacles[].x", "obstacles[].height",
+      "obstacles[].length", "obstacles[].depth", "obstacles[].density", "obstacles[].mesh", "obstacles[].slack",
+      "obstacles[].break_force", "obstacles[].stiffness"};
+  for (const char* k : expected) CHECK_TRUE_TEXT(keys.count(k) == 1, (std::string("never generated: ") + k).c_str());
+  LONGS_EQUAL(5, strategies.size());
+  LONGS_EQUAL(7, types.size());
+  for (int n = 0; n <= 6; ++n) CHECK_TRUE_TEXT(obstacle_counts.count(n) == 1, ("never " + std::to_string(n) + " obstacles").c_str());
+  CHECK_TRUE(backward);
+  CHECK_TRUE(q20);
+  CHECK_TRUE(overlap);
+}
