@@ -54,7 +54,8 @@ constexpr const char* kLegNames[untangle::sim::kLegCount] = {"FL", "BL", "FR", "
 
 /// Which of validate_gait's whole-tick rules the gait breaks, said with its numbers.
 std::string whole_ticks_message(const Scenario& s, double dt) {
-  const untangle::sim::GaitParams& g = s.gait;
+  using untangle::sim::GaitParams;
+  const GaitParams& g = s.gait;
   const std::string tick = num(dt * 1e3) + " ms control ticks";
   const int64_t period = whole_ticks(g.period_s, dt);
   if (period <= 0)
@@ -80,9 +81,23 @@ std::string whole_ticks_message(const Scenario& s, double dt) {
                        (half ? std::string("the trot's half period") : num(o) + " x period") + " (" +
                        num(o * g.period_s) + " s) must be a whole number of " + tick;
     if (half) {
-      const int64_t below = period - 1;  // period is odd here: its even neighbours
-      rule += ": the period must be an even number of ticks (e.g. " + num(static_cast<double>(below) * dt) + " or " +
-              num(static_cast<double>(period + 1) * dt) + " s, if duty x period stays whole)";
+      // The nearest periods below and above that keep every rule at this duty.
+      auto fits = [&](int64_t n) {
+        GaitParams t = g;
+        t.period_s = static_cast<double>(n) * dt;
+        return n > 0 && untangle::sim::validate_gait(t, dt) == untangle::sim::GaitStatus::kOk;
+      };
+      int64_t below = -1, above = -1;
+      for (int64_t d = 1; d <= 1000 && (below < 0 || above < 0); ++d) {
+        if (below < 0 && fits(period - d)) below = period - d;
+        if (above < 0 && fits(period + d)) above = period + d;
+      }
+      rule += ": the period must be an even number of ticks";
+      if (below > 0 && above > 0)
+        rule += " (at duty " + num(g.duty) + ": e.g. " + num(static_cast<double>(below) * dt) + " or " +
+                num(static_cast<double>(above) * dt) + " s)";
+      else if (above > 0)
+        rule += " (at duty " + num(g.duty) + ": e.g. " + num(static_cast<double>(above) * dt) + " s)";
     }
     return s.message("gait.period", rule);
   }

@@ -466,11 +466,11 @@ void refuse_tags(const Reader& r, const YAML::Node& n, const std::string& path) 
   }
 }
 
-/// The 1-based line of the start of the second document: yaml-cpp's mark of
-/// the node when it has one, else the second document marker in the text.
+/// The 1-based line where the second document starts: its "---" marker in
+/// the text (the first marker when content comes before it, else the second),
+/// else yaml-cpp's mark of the node.
 int second_document_line(const std::vector<YAML::Node>& docs, const std::string& text) {
-  if (!docs[1].Mark().is_null()) return docs[1].Mark().line + 1;
-  int line = 1, markers = 0, last_marker = 0;
+  int line = 1, markers = 0;
   bool content_before_first = false;
   std::size_t start = 0;
   while (start <= text.size()) {
@@ -479,7 +479,6 @@ int second_document_line(const std::vector<YAML::Node>& docs, const std::string&
     const std::string l = text.substr(start, end - start);
     if (l.rfind("---", 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r')) {
       ++markers;
-      last_marker = line;
       if (markers == (content_before_first ? 1 : 2)) return line;
     } else if (markers == 0 && !l.empty() && l[0] != '#' && l[0] != '%') {
       content_before_first = true;
@@ -487,7 +486,7 @@ int second_document_line(const std::vector<YAML::Node>& docs, const std::string&
     start = end + 1;
     ++line;
   }
-  return last_marker;
+  return docs[1].Mark().is_null() ? 0 : docs[1].Mark().line + 1;
 }
 
 }  // namespace
