@@ -240,14 +240,19 @@ TEST(CordContact, ToeMeetsACordHeadOn) {
 }
 
 // The torso's front face (URDF box 0.335 x 0.104 m) meets a cord at its height,
-// and lets it go when the torso rises above it.
+// and lets it go when the torso rises above it. The hip pods stand out in
+// front of the face (0.2263 + 0.055 m against 0.1675 m) and would take the cord
+// first: they are left out here (the pods have their own test).
 TEST(CordContact, TorsoFrontMeetsACordAndItSlidesOffUnder) {
-  Rig r(Vec2d(0.0, 0.0));  // legs folded up out of the way
+  Rig r(Vec2d(-1.5, 2.5));  // legs folded up above the hips, out of the way
   const Vec2d rest = r.body0 + Vec2d(0.1675 + 0.01, 0.0);
-  ObstacleField field({rig::cord_at(ObstacleType::kBungee, rest)}, ObstacleFieldConfig{});
+  ObstacleFieldConfig config;
+  config.geometry.hip_pod_radius_m = 0.0;
+  ObstacleField field({rig::cord_at(ObstacleType::kBungee, rest)}, config);
   ExternalLoadSet out = push(r, field, Vec2d(0.03, 0.0), 60);  // 2 cm into the front face
   DOUBLES_EQUAL(-kBungee_Npm * 0.02, out.torso_force_N.x(), 1e-9);
   DOUBLES_EQUAL(0.0, out.torso_force_N.y(), 0.0);
+  for (int i = 0; i < kLegCount; ++i) CHECK(out.leg_force_N[static_cast<size_t>(i)].norm() == 0.0);
   out = push(r, field, Vec2d(0.0, 0.06), 120);  // the bottom edge (0.052 m below the centre) passes above the cord
   DOUBLES_EQUAL(0.0, out.torso_force_N.norm(), 0.0);
 }
