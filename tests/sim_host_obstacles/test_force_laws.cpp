@@ -157,3 +157,46 @@ TEST(ObstacleSpecs, AssumptionsNameTheAssumedValuesInUse) {
   CHECK(mentions(c, "sideways"));
   for (const std::string& l : a) CHECK(l.find("(assumed)") != std::string::npos);
 }
+
+namespace {
+
+/// Composite Simpson's rule of law_force_N (rate 0) over [0, d]: an
+/// integration independent of the closed form. Even interval count; the
+/// law's kinks (slack, knee) cost at most O(h^2) each.
+double integrated_energy_J(const ForceLaw& law, double d_m) {
+  const int n = 200000;
+  const double h = d_m / n;
+  double sum = law_force_N(law, 0.0) + law_force_N(law, d_m);
+  for (int i = 1; i < n; ++i) sum += (i % 2 == 1 ? 4.0 : 2.0) * law_force_N(law, i * h);
+  return sum * h / 3.0;
+}
+
+}  // namespace
+
+// law_energy_J against numerical integration of the force, and its derivative
+// against the force, for every shape of the law: linear, knee, series, slack.
+TEST(ForceLaws, EnergyIsTheIntegralOfTheSpringForce) {
+  ForceLaw rope_in_series = law_of(ObstacleType::kRope);
+  rope_in_series.series_count = 2;
+  ForceLaw damped = law_of(ObstacleType::kRigid);  // the damping is not stored
+  const struct {
+    const char* name;
+    ForceLaw law;
+  } laws[] = {{"bungee", law_of(ObstacleType::kBungee)}, {"soft bungee", law_of(ObstacleType::kSoftBungee)},
+              {"rope", law_of(ObstacleType::kRope)},     {"rope x2", rope_in_series},
+              {"rigid", damped},                          {"wire", law_of(ObstacleType::kWire)}};
+  for (const auto& l : laws) {
+    for (double d : {0.0, 0.01, 0.04, 0.08, 0.13, 0.3}) {
+      const double e = law_energy_J(l.law, d);
+      const double numeric = integrated_energy_J(l.law, d);
+      DOUBLES_EQUAL(numeric, e, 1e-9 * (1.0 + numeric));
+      const double h = 1e-7;
+      if (d > h) {
+        const double slope = (law_energy_J(l.law, d + h) - law_energy_J(l.law, d - h)) / (2.0 * h);
+        DOUBLES_EQUAL(law_force_N(l.law, d), slope, 1e-5 * (1.0 + law_force_N(l.law, d)));
+      }
+    }
+  }
+  // By hand: bungee 12 cm, 1/2 250 0.08^2 + 20 x 0.04 + 1/2 70 0.04^2 = 0.8 + 0.8 + 0.056 = 1.656 J.
+  DOUBLES_EQUAL(1.656, law_energy_J(law_of(ObstacleType::kBungee), 0.12), 1e-12);
+}
