@@ -1,5 +1,7 @@
 #include "sim_cli/args.hpp"
 
+#include "sim_runner/scenario.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -17,7 +19,8 @@ std::size_t skip_digits(std::string_view s, std::size_t i) {
   return i;
 }
 
-std::string quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
+/// Cut and escaped (sim_runner::shown_value): a 2 MB argument is not echoed whole.
+std::string quoted(std::string_view s) { return "\"" + sim_runner::shown_value(std::string(s)) + "\""; }
 
 }  // namespace
 

@@ -7,6 +7,8 @@
 #include "sim_cli/dynamics_command.hpp"
 #include "sim_cli/paper_command.hpp"
 #include "sim_cli/run_command.hpp"
+#include "sim_runner/scenario.hpp"
+#include "sim_cli/soak_command.hpp"
 
 namespace sim_cli {
 
@@ -17,6 +19,7 @@ const Subcommand kSubcommands[] = {
     {"dynamics", "print M, G, C qd and beta of one Spirit-40 leg at (q, qd) as JSON", &run_dynamics},
     {"run", "run the trials of a scenario file: summary.json, CSV logs, a summary table", &run_run},
     {"paper", "reproduce the paper's Tables I and II and Figs. 5 and 7; mark each claim HOLDS or DEVIATES", &run_paper},
+    {"soak", "run N random scenarios on every core; count sim_faults and implausible figures, keep their YAML", &run_soak},
 };
 
 }  // namespace
@@ -78,7 +81,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   const Subcommand* s = find_subcommand(first);
   if (s == nullptr) {
     const char* kind = (!first.empty() && first[0] == '-') ? "unknown option" : "unknown subcommand";
-    err << "sim_host: " << kind << " \"" << first << "\" (try sim_host --help)\n";
+    err << "sim_host: " << kind << " \"" << sim_runner::shown_value(first) << "\" (try sim_host --help)\n";
     return kExitUsage;
   }
   return run_subcommand(*s, std::vector<std::string>(args.begin() + 1, args.end()), out, err);

@@ -284,10 +284,10 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
     } else if (args[i] == "--board") {
       if (i + 1 >= args.size()) throw UsageError("--board: missing value (float or q20)");
       const std::string build = args[++i];
-      if (build != "float" && build != "q20") throw UsageError("--board: unknown board build \"" + build + "\" (float, q20)");
+      if (build != "float" && build != "q20") throw UsageError("--board: unknown board build \"" + sim_runner::shown_value(build) + "\" (float, q20)");
       g_board_key = build == "q20" ? ", board: q20" : "";
     } else {
-      throw UsageError("unexpected argument \"" + args[i] + "\"");
+      throw UsageError("unexpected argument \"" + sim_runner::shown_value(args[i]) + "\"");
     }
   }
   // Check every scenario before anything is written.

@@ -348,7 +348,7 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
     return r;
   }
   if (o.positionals.empty()) throw UsageError("missing the scenario file (sim_host run SCENARIO.yaml)");
-  if (o.positionals.size() > 1) throw UsageError("one scenario file at a time (got \"" + o.positionals[1] + "\" too)");
+  if (o.positionals.size() > 1) throw UsageError("one scenario file at a time (got \"" + sim_runner::shown_value(o.positionals[1]) + "\" too)");
   r.scenario_path = o.positionals.front();
   if (auto it = o.values.find("--trials"); it != o.values.end())
     r.trials = static_cast<int>(parse_unsigned(it->second, "--trials", 1, kMaxTrials));
@@ -363,7 +363,7 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
     } else if (it->second == "none") {
       r.log_csv = false;
     } else {
-      throw UsageError("--log: \"" + it->second + "\" is not csv or none");
+      throw UsageError("--log: \"" + sim_runner::shown_value(it->second) + "\" is not csv or none");
     }
   }
   return r;
@@ -448,7 +448,7 @@ int run_run(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   // firmware images check against (firmware/REPLAY_FORMAT.md); a Q20 run's
   // outputs would make the fixed-point image check itself.
   if (r.record && s.controller.fixed_point_board)
-    throw UsageError("--record: " + r.scenario_path +
+    throw UsageError("--record: " + sim_runner::shown_value(r.scenario_path, 1024) +
                      ": controller.board is q20; replay files record the float board (the reference), record with board: float");
   const uint64_t base_seed = r.seed.value_or(s.sim.seed);
   // Trial k runs seed + k: the last trial's seed must not wrap past 2^64 - 1.

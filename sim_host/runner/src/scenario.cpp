@@ -3,7 +3,9 @@
 #include "sim_runner/scenario.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <cstdio>
 #include <fstream>
@@ -276,10 +278,10 @@ Scenario load_scenario(const std::string& path) {
   // An ifstream opens a directory on Linux and reads nothing: every default.
   if (std::filesystem::is_directory(path, ec)) throw ScenarioError(shown_value(path) + ": is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open the scenario file");
+  if (!in) throw ScenarioError(shown_value(path, 1024) + ": cannot open the scenario file: " + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file");
+  if (in.bad()) throw ScenarioError(shown_value(path, 1024) + ": cannot read the scenario file");
   Scenario s = parse_scenario(text.str(), path);
   return s;
 }
