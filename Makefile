@@ -4,6 +4,8 @@
 #   make test       host tests (CTest) + the Cortex-M4F and Cortex-M3 core builds with their no-heap check
 #   make sanitize   the whole suite under AddressSanitizer and UBSan
 #   make bench      observer step vs Orocos KDL (Google Benchmark), simulator speed
+#   make soak       10,000 random scenarios on every core (sim_host soak): no sim_fault, every figure
+#                   finite and plausible; the ones that broke a rule land in out/soak/
 #   make demo       the main job: the paper reproduction (sim_host paper -> out/paper)
 #   make cross      the core libraries for Cortex-M4F (build/cortex-m4f) and for the FPU-less
 #                   Cortex-M3 (build/cortex-m3, soft-float)
@@ -21,7 +23,7 @@ DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libcpputest-dev \
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi \
   qemu-system-arm
 
-.PHONY: all deps build test sanitize bench demo cross firmware firmware-bench fixed-check clean
+.PHONY: all deps build test sanitize bench soak demo cross firmware firmware-bench fixed-check clean
 
 all: build
 
@@ -51,6 +53,9 @@ sanitize: firmware
 bench: build
 	./build/host-release/bench/observer_bench
 	./build/host-release/bench/sim_speed_bench
+
+soak: build
+	./build/host-release/bin/sim_host soak --count 10000
 
 demo: build
 	./build/host-release/bin/sim_host paper --out out/paper

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "sim_cli/soak_command.hpp"
 #include "sim_runner/random_scenario.hpp"
 #include "sim_runner/scenario.hpp"
 #include "sim_runner/simulation_setup.hpp"
@@ -180,4 +181,25 @@ TEST(RandomScenarioGenerator, AcceptedAndCoversTheSchema) {
   CHECK_TRUE(backward);
   CHECK_TRUE(q20);
   CHECK_TRUE(overlap);
+}
+
+// `sim_host soak`: the same counts and findings on one worker as on three.
+TEST(RandomScenarioGenerator, SoakResultsDoNotDependOnWorkers) {
+  sim_cli::SoakOptions o;
+  o.count = 12;
+  o.first_seed = 500;
+  o.min_duration_s = 0.5;
+  o.max_duration_s = 1.0;
+  o.jobs = 1;
+  const sim_cli::SoakResult one = sim_cli::run_soak_scenarios(o);
+  o.jobs = 3;
+  const sim_cli::SoakResult three = sim_cli::run_soak_scenarios(o);
+  STRCMP_EQUAL(sim_cli::soak_report(o, one).c_str(), sim_cli::soak_report(o, three).c_str());
+  LONGS_EQUAL(one.findings.size(), three.findings.size());
+  for (size_t i = 0; i < one.findings.size(); ++i) {
+    CHECK_EQUAL(one.findings[i].seed, three.findings[i].seed);
+    STRCMP_EQUAL(one.findings[i].yaml.c_str(), three.findings[i].yaml.c_str());
+  }
+  LONGS_EQUAL(12, one.scenarios);
+  LONGS_EQUAL(12, one.trials + one.refused);
 }
