@@ -251,6 +251,15 @@ TEST(ScenarioLimits, ADirectoryIsNotAScenario) {
   }
 }
 
+TEST(ScenarioLimits, AnEndlessFileIsRefusedNotReadForever) {
+  try {
+    sim_runner::load_scenario("/dev/zero");
+    FAIL("/dev/zero was read as a scenario");
+  } catch (const ScenarioError& e) {
+    STRCMP_EQUAL("/dev/zero: larger than 16 MB, not a scenario file", e.what());
+  }
+}
+
 // Every numeric key: 1e-300 (a typo for a real value) and 1e300 are refused,
 // each with its key and its bounds; only the keys whose physical minimum is 0
 // take the tiny value.

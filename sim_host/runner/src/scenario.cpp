@@ -279,10 +279,18 @@ Scenario load_scenario(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw ScenarioError(shown_value(path) + ": is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(shown_value(path, 1024) + ": cannot open the scenario file: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read at most kMaxScenarioBytes (+1 to tell): /dev/zero or a runaway pipe is not a scenario.
+  constexpr std::size_t kMaxScenarioBytes = 16u << 20;
+  std::string text;
+  char block[65536];
+  while (in && text.size() <= kMaxScenarioBytes) {
+    in.read(block, sizeof block);
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw ScenarioError(shown_value(path, 1024) + ": cannot read the scenario file");
-  Scenario s = parse_scenario(text.str(), path);
+  if (text.size() > kMaxScenarioBytes)
+    throw ScenarioError(shown_value(path, 1024) + ": larger than 16 MB, not a scenario file");
+  Scenario s = parse_scenario(text, path);
   return s;
 }
 
