@@ -7,8 +7,8 @@
 // success only past the course), and the generator must only write scenarios
 // the reader accepts.
 //
-// 200 scenarios (seeds 1..200) of 1-4 simulated seconds; four groups of 50 so
-// CTest can run them side by side. A failure prints the seed, the broken rules
+// 1000 scenarios (seeds 1..1000) of 1-4 simulated seconds; ten groups of 100
+// so CTest can run them side by side. A failure prints the seed, the broken rules
 // and the whole YAML: save it as random_<seed>.yaml and rerun it with
 // `sim_host run random_<seed>.yaml` (trial 0 uses sim.seed, as here).
 #include <chrono>
@@ -34,7 +34,7 @@ using sim_runner::RandomScenario;
 using sim_runner::Scenario;
 
 constexpr uint64_t kFirstSeed = 1;
-constexpr int kScenariosPerGroup = 50;
+constexpr int kScenariosPerGroup = 100;
 /// FNV-1a of the text of seeds 1..100 (TextIsPinned).
 constexpr const char* kPinnedChecksum = "4acc75adc41d68d2";
 
@@ -89,19 +89,24 @@ void check_seeds(uint64_t first, int count) {
 
 }  // namespace
 
-// ---- the simulator's properties, 4 x 50 scenarios
+// ---- the simulator's properties: 10 groups of 100 scenarios (seeds 1..1000)
 
-TEST_GROUP(RandomScenarioPropertyA){};
-TEST(RandomScenarioPropertyA, Seeds1To50) { check_seeds(kFirstSeed, kScenariosPerGroup); }
+#define PROPERTY_GROUP(name, index)                                                    \
+  TEST_GROUP(name){};                                                                  \
+  TEST(name, HundredRandomScenarios) {                                                 \
+    check_seeds(kFirstSeed + (index) * kScenariosPerGroup, kScenariosPerGroup);        \
+  }
 
-TEST_GROUP(RandomScenarioPropertyB){};
-TEST(RandomScenarioPropertyB, Seeds51To100) { check_seeds(kFirstSeed + 50, kScenariosPerGroup); }
-
-TEST_GROUP(RandomScenarioPropertyC){};
-TEST(RandomScenarioPropertyC, Seeds101To150) { check_seeds(kFirstSeed + 100, kScenariosPerGroup); }
-
-TEST_GROUP(RandomScenarioPropertyD){};
-TEST(RandomScenarioPropertyD, Seeds151To200) { check_seeds(kFirstSeed + 150, kScenariosPerGroup); }
+PROPERTY_GROUP(RandomScenarioProperty0, 0)
+PROPERTY_GROUP(RandomScenarioProperty1, 1)
+PROPERTY_GROUP(RandomScenarioProperty2, 2)
+PROPERTY_GROUP(RandomScenarioProperty3, 3)
+PROPERTY_GROUP(RandomScenarioProperty4, 4)
+PROPERTY_GROUP(RandomScenarioProperty5, 5)
+PROPERTY_GROUP(RandomScenarioProperty6, 6)
+PROPERTY_GROUP(RandomScenarioProperty7, 7)
+PROPERTY_GROUP(RandomScenarioProperty8, 8)
+PROPERTY_GROUP(RandomScenarioProperty9, 9)
 
 // ---- the generator itself
 
