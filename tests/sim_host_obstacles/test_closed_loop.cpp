@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -137,4 +138,45 @@ TEST(ClosedLoop, BungeeCatchesTheFrontLegsOnTheLowerLink) {
   }
   for (int i : {1, 3}) LONGS_EQUAL(0, lower_ticks[i] + upper_ticks[i]);  // the rear legs never reach it
   CHECK(w.x() < 1.0);  // held: free walking would be at ~1.4 m
+}
+
+// Overlapping strands (a net, a vines tangle over it, two ropes and a bungee
+// in the same 10 cm): the case that used to pinch a strand between the shin
+// and the toe and launch the robot. Every plant step's forces stay within
+// their bounds (the field's own report, read after every tick), the body
+// stays a walking body, and the simulator keeps its speed.
+TEST(ClosedLoop, OverlappingStrandsNeverExplode) {
+  ObstacleSpec net;
+  net.type = ObstacleType::kNet;
+  net.x_m = 0.5;
+  ObstacleSpec vines;
+  vines.type = ObstacleType::kVines;
+  vines.x_m = 0.45;
+  Walk w({net, vines, cord(ObstacleType::kRope, 0.6, 0.10), cord(ObstacleType::kRope, 0.62, 0.12),
+          cord(ObstacleType::kBungee, 0.65, 0.15)});
+  const auto t0 = std::chrono::steady_clock::now();
+  const int ticks = 6000;
+  std::string violation;
+  double fastest_mps = 0.0;
+  size_t most_records = 0;
+  for (int k = 0; k < ticks; ++k) {
+    w.sim.step();
+    if (violation.empty()) violation = w.field.law_violation();
+    fastest_mps = std::max(fastest_mps, w.sim.plant().body_velocity().norm());
+    most_records = std::max(most_records, w.field.tick_truth().contacts.size());
+  }
+  const double wall_s = seconds_since(t0);
+  Walk free_walk({});
+  const auto t1 = std::chrono::steady_clock::now();
+  free_walk.sim.run_ticks(ticks);
+  const double free_wall_s = seconds_since(t1);
+  double peak_N = 0.0;
+  for (int i = 0; i < w.field.obstacle_count(); ++i) peak_N = std::max(peak_N, w.field.status(i).max_force_N);
+  std::printf("\n  overlapping net + vines + ropes + bungee: body x %.3f m at %.0f s, fastest body %.3f m/s, peak strand "
+              "force %.1f N, at most %zu contact records in a tick, %.0fx real time (free walking %.0fx)\n",
+              w.x(), ticks * 1e-3, fastest_mps, peak_N, most_records, ticks * 1e-3 / wall_s, ticks * 1e-3 / free_wall_s);
+  STRCMP_EQUAL("", violation.c_str());
+  CHECK(std::isfinite(w.x()));
+  CHECK(fastest_mps < 3.0);  // walking is 0.5 m/s; 1,000 m/s was the failure
+  CHECK(peak_N < 500.0);     // the stiffest strand here, a 5000 N/m rope, at 10 cm
 }

@@ -150,12 +150,19 @@ LegSurfaces leg_surfaces(const Plant& plant, int i, const ContactGeometry& g) {
   return s;
 }
 
-/// Farther than this from the hip, no surface of the leg side can reach a
-/// strand within a step; 5 cm margin for the side tracking to see it coming.
-double reach_m(const LegSurfaces& s) {
-  const double largest_radius = std::max({s.upper_radius_m, s.lower_radius_m, s.toe_radius_m});
-  const double chain = (s.knee - s.hip).norm() + (s.foot - s.knee).norm() + largest_radius;
-  return std::max(chain, s.pod_radius_m) + 0.05;
+/// A box round every surface of a leg side: a free strand outside it is not
+/// looked at this step. The margin is 2 cm, ten plant steps of a foot at 6 m/s,
+/// so a strand is always seen (its side taken) before a surface reaches it.
+struct Bounds {
+  double min_x, max_x, min_z, max_z;
+  bool contains(const Vec2d& p) const { return p.x() >= min_x && p.x() <= max_x && p.y() >= min_z && p.y() <= max_z; }
+};
+constexpr double kSeeingMargin_m = 0.02;
+
+Bounds leg_bounds(const LegSurfaces& s) {
+  const double r = std::max({s.pod_radius_m, s.upper_radius_m, s.lower_radius_m, s.toe_radius_m}) + kSeeingMargin_m;
+  return {std::min({s.hip.x(), s.knee.x(), s.foot.x()}) - r, std::max({s.hip.x(), s.knee.x(), s.foot.x()}) + r,
+          std::min({s.hip.y(), s.knee.y(), s.foot.y()}) - r, std::max({s.hip.y(), s.knee.y(), s.foot.y()}) + r};
 }
 
 bool before(const ContactRecord& a, int obstacle, int leg, ContactFeature feature) {
@@ -207,20 +214,20 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
   const ContactGeometry& g = config_.geometry;
 
   std::array<LegSurfaces, kLegCount> legs;
-  std::array<double, kLegCount> reach_sq{};
+  std::array<Bounds, kLegCount> bounds{};
   std::array<Vec3<double>, kLegCount> knee_offset{};  // the knee in the upper link's frame: the upper link's end
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     knee_offset[k] = plant.leg(i).params().joints[1].origin_m;
     legs[k] = leg_surfaces(plant, i, g);
-    const double reach = reach_m(legs[k]);
-    reach_sq[k] = reach * reach;
+    bounds[k] = leg_bounds(legs[k]);
   }
   TorsoBox torso;
   torso.centre = plant.body_position();
   torso.rotation = plant.body_rotation();
   torso.half_length_m = 0.5 * g.torso_length_m;
   torso.half_height_m = 0.5 * g.torso_height_m;
+  const double box_radius_sq = torso.half_length_m * torso.half_length_m + torso.half_height_m * torso.half_height_m;
 
   for (LegObstacleTruth& l : truth_.legs) {
     l.torque_Nm.setZero();
@@ -239,19 +246,34 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
     const size_t o = static_cast<size_t>(strand.obstacle);
     ObstacleStatus& st = status_[o];
     if (st.broken) continue;
-    std::array<CordContact, kLegCount> leg_contact{};
+    // Which copies to look at: most strands are far from every surface, and
+    // are passed over without building any contact.
+    unsigned near_legs = 0;
+    for (int i = 0; i < kLegCount; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      CordLegMemory& mem = leg_memory_[j][k];
+      if (mem.any_engaged() || bounds[k].contains(strand.rest_m))
+        near_legs |= 1u << i;
+      else
+        mem.side.fill(0.0);  // out of sight: the side is taken afresh when it is seen again
+    }
+    // The box's circumscribed circle: a free strand outside it cannot be inside the box.
+    const bool torso_near = g.torso_contact && (torso_memory_[j].face >= 0 ||
+                                                (strand.rest_m - torso.centre).squaredNorm() < box_radius_sq);
+    if (near_legs == 0 && !torso_near) continue;
+    std::array<CordContact, kLegCount>& leg_contact = leg_contact_;  // reused: no zeroing of four contacts per strand
     double peak_N = 0.0;
     bool any = false;
     for (int i = 0; i < kLegCount; ++i) {
       const size_t k = static_cast<size_t>(i);
-      CordLegMemory& mem = leg_memory_[j][k];
-      if (!mem.any_engaged() && (strand.rest_m - legs[k].hip).squaredNorm() > reach_sq[k]) continue;
-      leg_contact[k] = cord_leg_contact(strand.rest_m, legs[k], strand.law, dt, mem);
+      leg_contact[k].touching = false;
+      if ((near_legs & (1u << i)) == 0) continue;
+      leg_contact[k] = cord_leg_contact(strand.rest_m, legs[k], strand.law, dt, leg_memory_[j][k]);
       any = any || leg_contact[k].touching;
       peak_N = std::max(peak_N, leg_contact[k].force_N);
     }
     TorsoContact torso_contact;
-    if (g.torso_contact) {
+    if (torso_near) {
       torso_contact = cord_torso_contact(strand.rest_m, torso, strand.law, dt, torso_memory_[j]);
       any = any || torso_contact.touching;
       peak_N = std::max(peak_N, torso_contact.force_N);

@@ -162,6 +162,7 @@ class ObstacleField : public ExternalLoads {
   std::vector<uint8_t> cleared_;
   std::vector<uint8_t> touching_;      ///< per obstacle, this plant step
   TickTruth truth_;
+  std::array<CordContact, kLegCount> leg_contact_{};  ///< one strand's copies, this plant step
   double stored_energy_J_ = 0.0;       ///< last apply()
   FeatureReport largest_{};            ///< last apply()
   FeatureReport violation_{};          ///< last apply(): the first force over its bound, or not finite
