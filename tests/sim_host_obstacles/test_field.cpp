@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -256,4 +257,25 @@ TEST(Field, GeometryIsDescribedLineByLine) {
   CHECK(contains(lines[5], "r 0.02"));
   for (const std::string& l : lines) std::printf("\n  %s", l.c_str());
   std::printf("\n");
+}
+
+// A law that gives no finite force (an infinitely stiff cord) is reported,
+// naming the obstacle, its type, the leg and the surface.
+TEST(Field, ANonFiniteForceIsReportedAsALawViolation) {
+  Rig r;
+  Vec2d along, front;
+  rig::frame(r.knee(), r.foot(), along, front);
+  ObstacleSpec stiff = rig::cord_at(ObstacleType::kRope, r.knee() + 0.1 * along + 0.014 * front);
+  stiff.stiffness_Npm = std::numeric_limits<double>::infinity();
+  stiff.slack_m = 0.0;
+  ObstacleField field({rig::cord_at(ObstacleType::kBungee, Vec2d(5.0, 0.1)), stiff}, ObstacleFieldConfig{});
+  const Vec2d start = r.plant.body_position();
+  for (int k = 1; k <= 6; ++k) {
+    r.move_body(start + (5e-4 * k) * front);
+    r.ask(field);
+  }
+  const std::string v = field.law_violation();
+  std::printf("\n  %s\n", v.c_str());
+  CHECK(contains(v, "obstacle 1 (rope) on FL lower_link"));
+  CHECK(contains(v, "not finite"));
 }

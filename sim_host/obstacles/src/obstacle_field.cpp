@@ -201,9 +201,12 @@ std::string ObstacleField::largest_contact() const { return largest_.obstacle < 
 
 std::string ObstacleField::law_violation() const {
   if (violation_.obstacle < 0) return {};
+  if (!std::isfinite(violation_.force_N)) return describe(violation_) + ": not finite";
   char b[96];
-  std::snprintf(b, sizeof b, " above its bound %.3g N (%s)", violation_.bound_N,
-                std::isfinite(violation_.force_N) ? "law force x the feature factor" : "not finite");
+  if (violation_.leg < 0)
+    std::snprintf(b, sizeof b, " above its bound %.3g N (the law's force)", violation_.bound_N);
+  else
+    std::snprintf(b, sizeof b, " above its bound %.3g N (%g x the law's force)", violation_.bound_N, kFeatureForceFactor);
   return describe(violation_) + b;
 }
 
