@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -57,6 +58,8 @@ struct ScenarioOutcome {
   std::vector<sim_runner::TrialMetrics> trials;
   std::vector<std::vector<std::string>> violations;  ///< per trial
   std::string message;                               ///< refusal or error
+  double speed_mps = 0.0;                            ///< the commanded gait
+  double period_s = 0.0;
 };
 
 ScenarioOutcome run_one(uint64_t seed, const SoakOptions& options) {
@@ -73,6 +76,8 @@ ScenarioOutcome run_one(uint64_t seed, const SoakOptions& options) {
     o.message = e.what();
     return o;
   }
+  o.speed_mps = s.gait.speed_mps;
+  o.period_s = s.gait.period_s;
   try {
     for (int k = 0; k < options.trials; ++k) {
       const sim_runner::TrialMetrics m = sim_runner::run_trial(s, k, sim_runner::trial_seed(s.sim.seed, k), nullptr);
@@ -159,6 +164,23 @@ SoakResult run_soak_scenarios(const SoakOptions& options, const std::function<vo
         f.lines.push_back("trial " + std::to_string(k) + ": " + line);
       }
       if (!v.empty()) f.lines.push_back("  " + sim_runner::trial_figures(m));
+      if (v.empty()) {
+        const double speed = std::fabs(o.speed_mps);
+        double fastest = std::fabs(m.v_f_mps.value_or(0.0));
+        fastest = std::max(fastest, std::fabs(m.v_o_mps.value_or(0.0)));
+        if (m.duration_s > 0.0) fastest = std::max(fastest, std::fabs(m.distance_m) / m.duration_s);
+        const double speed_share = fastest / (sim_runner::kSpeedFactor * speed + sim_runner::kSpeedSlack_mps);
+        const double progress_share =
+            std::fabs(m.distance_m) / (speed * m.duration_s + speed * o.period_s + sim_runner::kProgressSlack_m);
+        if (speed_share > r.max_speed_share) {
+          r.max_speed_share = speed_share;
+          r.max_speed_seed = seed;
+        }
+        if (progress_share > r.max_progress_share) {
+          r.max_progress_share = progress_share;
+          r.max_progress_seed = seed;
+        }
+      }
     }
     if (o.error) {
       ++r.errors;
@@ -207,6 +229,10 @@ std::string soak_report(const SoakOptions& options, const SoakResult& r) {
     std::snprintf(buf, sizeof buf, "  runner errors         %llu\n", static_cast<unsigned long long>(r.errors));
     t += buf;
   }
+  std::snprintf(buf, sizeof buf, "  closest passing trials: %.2f of the speed limit (seed %llu), %.2f of the progress limit (seed %llu)\n",
+                r.max_speed_share, static_cast<unsigned long long>(r.max_speed_seed), r.max_progress_share,
+                static_cast<unsigned long long>(r.max_progress_seed));
+  t += buf;
   if (!r.rules.empty()) {
     t += "  broken rules (trials):\n";
     std::vector<std::pair<uint64_t, std::string>> rules;

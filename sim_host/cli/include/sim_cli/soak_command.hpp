@@ -48,6 +48,14 @@ struct SoakResult {
   uint64_t errors = 0;              ///< scenarios whose run threw
   std::map<std::string, uint64_t> rules;  ///< broken rule -> trials (the rule's words before its numbers)
   double simulated_s = 0.0;
+  /// Over the trials that broke no rule: the largest share of the speed limit
+  /// (max of |v_f|, |v_o|, |distance| / duration over 1.5 |speed| + 0.15) and
+  /// of the progress limit (|distance| over |speed| T + stride + 5 cm) used,
+  /// and the seeds of those trials: how close healthy trials come to the rules.
+  double max_speed_share = 0.0;
+  double max_progress_share = 0.0;
+  uint64_t max_speed_seed = 0;
+  uint64_t max_progress_seed = 0;
   std::vector<SoakFinding> findings;  ///< in seed order
   bool passed() const;
 };
