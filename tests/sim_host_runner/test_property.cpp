@@ -20,6 +20,9 @@
 #include <string>
 #include <vector>
 
+#include <sstream>
+
+#include "sim_cli/cli.hpp"
 #include "sim_cli/soak_command.hpp"
 #include "sim_runner/random_scenario.hpp"
 #include "sim_runner/scenario.hpp"
@@ -27,6 +30,7 @@
 #include "sim_runner/trial.hpp"
 
 #include <CppUTest/TestHarness.h>
+#include <CppUTest/MemoryLeakWarningPlugin.h>
 
 namespace {
 
@@ -190,6 +194,11 @@ TEST(RandomScenarioGenerator, AcceptedAndCoversTheSchema) {
 
 // `sim_host soak`: the same counts and findings on one worker as on three.
 TEST(RandomScenarioGenerator, SoakResultsDoNotDependOnWorkers) {
+  // The workers allocate at once: the leak detector's thread-safe overloads.
+  struct ThreadSafeLeakDetector {
+    ThreadSafeLeakDetector() { MemoryLeakWarningPlugin::turnOnThreadSafeNewDeleteOverloads(); }
+    ~ThreadSafeLeakDetector() { MemoryLeakWarningPlugin::turnOnDefaultNotThreadSafeNewDeleteOverloads(); }
+  } guard;
   sim_cli::SoakOptions o;
   o.count = 12;
   o.first_seed = 500;
@@ -207,4 +216,21 @@ TEST(RandomScenarioGenerator, SoakResultsDoNotDependOnWorkers) {
   }
   LONGS_EQUAL(12, one.scenarios);
   LONGS_EQUAL(12, one.trials + one.refused);
+}
+
+// `sim_host soak` on a bad command line: one line naming the option, exit 2.
+TEST(RandomScenarioGenerator, SoakRefusesABadCommandLine) {
+  const std::vector<std::vector<std::string>> bad = {{"soak", "--count", "0"},       {"soak", "--count", "x"},
+                                                     {"soak", "-j", "0"},            {"soak", "--duration", "4,1"},
+                                                     {"soak", "--duration", "0.01,1"}, {"soak", "extra"},
+                                                     {"soak", "--bogus", "1"}};
+  for (const auto& args : bad) {
+    std::ostringstream out, err;
+    LONGS_EQUAL(2, sim_cli::run_cli(args, out, err));
+    CHECK_TRUE(err.str().rfind("sim_host soak: ", 0) == 0);
+    CHECK_TRUE(out.str().empty());
+  }
+  std::ostringstream out, err;
+  LONGS_EQUAL(0, sim_cli::run_cli({"soak", "--help"}, out, err));
+  CHECK_TRUE(out.str().find("usage: sim_host soak") != std::string::npos);
 }
