@@ -8,7 +8,10 @@
 // the reader accepts.
 //
 // 1000 scenarios (seeds 1..1000) of 1-4 simulated seconds; ten groups of 100
-// so CTest can run them side by side. A failure prints the seed, the broken rules
+// so CTest can run them side by side. Measured on one core: ~24 s for all ten
+// (1,400 simulated seconds, while ~45 % of the trials still end early in a
+// fall); with every trial running to its end about twice that, and each group
+// (100 scenarios) a few seconds. A failure prints the seed, the broken rules
 // and the whole YAML: save it as random_<seed>.yaml and rerun it with
 // `sim_host run random_<seed>.yaml` (trial 0 uses sim.seed, as here).
 #include <chrono>
