@@ -186,3 +186,41 @@ TEST(ScalarMath, NaNArgumentsGiveDefinedValues) {
   DOUBLES_EQUAL(1.0, exp_neg_unit(nan), 0.0);
   CHECK_TRUE(exp_neg_unit(nanf) == 1.0f);
 }
+
+// atan2_value for float and double against libm's atan2 (of the same inputs,
+// in double): every quadrant and octant, the table's eighths and the points
+// half-way between them (where the series argument is largest), the axes,
+// and magnitudes from 1e-6 to 1e3.
+namespace {
+
+template <typename T> double atan2_worst_error(int n) {
+  double worst = 0.0;
+  const double radii[] = {1e-6, 0.013, 0.4, 1.0, 1e3};
+  for (double r : radii)
+    for (int i = 0; i < n; ++i) {
+      const double angle = -legtest::kPi + 2.0 * legtest::kPi * static_cast<double>(i) / static_cast<double>(n);
+      const T y = static_cast<T>(r * std::sin(angle));
+      const T x = static_cast<T>(r * std::cos(angle));
+      const double got = static_cast<double>(untangle::atan2_value(y, x));
+      worst = std::fmax(worst, std::fabs(got - std::atan2(static_cast<double>(y), static_cast<double>(x))));
+    }
+  for (int k = 0; k <= 16; ++k) {  // t = k / 16: the eighths and the midpoints between them
+    const T t = static_cast<T>(k) / T(16);
+    worst = std::fmax(worst, std::fabs(static_cast<double>(untangle::atan2_value(t, T(1))) -
+                                       std::atan2(static_cast<double>(t), 1.0)));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(ScalarMath, Atan2AgainstLibm) {
+  const double d = atan2_worst_error<double>(20000);
+  const double f = atan2_worst_error<float>(20000);
+  std::printf("\n  atan2_value: worst error %.2e rad (double), %.2e rad (float)\n", d, f);
+  CHECK(d < 1e-15);  // a few ulp of pi
+  CHECK(f < 5e-7);   // a few float ulp of pi
+  DOUBLES_EQUAL(legtest::kPi, untangle::atan2_value(0.0, -1.0), 0.0);  // +pi on the negative axis, not -pi
+  DOUBLES_EQUAL(-legtest::kPi / 2, untangle::atan2_value(-2.0, 0.0), 0.0);
+  DOUBLES_EQUAL(0.0, untangle::atan2_value(0.0, 0.0), 0.0);
+}

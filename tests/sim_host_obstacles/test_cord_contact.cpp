@@ -247,7 +247,7 @@ TEST(CordContact, TorsoFrontMeetsACordAndItSlidesOffUnder) {
   Rig r(Vec2d(-1.5, 2.5));  // legs folded up above the hips, out of the way
   const Vec2d rest = r.body0 + Vec2d(0.1675 + 0.01, 0.0);
   ObstacleFieldConfig config;
-  config.geometry.hip_pod_radius_m = 0.0;
+  config.geometry.hip_pods = false;
   ObstacleField field({rig::cord_at(ObstacleType::kBungee, rest)}, config);
   ExternalLoadSet out = push(r, field, Vec2d(0.03, 0.0), 60);  // 2 cm into the front face
   DOUBLES_EQUAL(-kBungee_Npm * 0.02, out.torso_force_N.x(), 1e-9);

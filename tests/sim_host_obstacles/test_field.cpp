@@ -198,7 +198,7 @@ TEST(Field, PitchedTorsoFacePushesAlongItsOwnNormal) {
   const Vec2d body_z(std::sin(pitch), std::cos(pitch));
   const Vec2d rest = r.body0 + (0.1675 + 0.01) * body_x + 0.03 * body_z;
   ObstacleFieldConfig config;
-  config.geometry.hip_pod_radius_m = 0.0;
+  config.geometry.hip_pods = false;
   ObstacleField field({rig::cord_at(ObstacleType::kBungee, rest)}, config);
   const ExternalLoadSet out = push_pitched(r, field, 0.03 * body_x, 60, pitch);  // 2 cm into the front face
   const Vec2d expected = -250.0 * 0.02 * body_x;
@@ -248,7 +248,8 @@ TEST(Field, ContactRecordsKeepThePeakOverTheTick) {
 }
 
 TEST(Field, GeometryIsDescribedLineByLine) {
-  const std::vector<std::string> lines = describe_contact_geometry(ContactGeometry{});
+  const Plant plant(PlantConfig{});
+  const std::vector<std::string> lines = describe_contact_geometry(plant, ContactGeometry{});
   LONGS_EQUAL(6, static_cast<long>(lines.size()));
   CHECK(contains(lines[0], "0.335 x 0.104"));
   CHECK(contains(lines[1], "r 0.055"));

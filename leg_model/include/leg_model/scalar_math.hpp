@@ -102,21 +102,28 @@ template <typename T, int Terms> struct Taylor {
   static constexpr TaylorTable<T, Terms> table{};
 };
 
-// Horner's rule in r^2.
+/// sum_{n=1..N} c[n] u^n as u A(u^2) + u^2 B(u^2), A over the odd n and B
+/// over the even n, each by Horner's rule: two chains of half the length,
+/// which a pipelined processor runs side by side (one chain of N multiply-adds
+/// was the latency of every sin_cos).
+template <typename T, int N>
+constexpr T power_series(const T* c, T u) {
+  const T w = u * u;
+  T odd = T(0);
+  T even = T(0);
+  for (int n = (N % 2 != 0) ? N : N - 1; n >= 1; n -= 2) odd = odd * w + c[n];
+  for (int n = (N % 2 != 0) ? N - 1 : N; n >= 2; n -= 2) even = even * w + c[n];
+  return u * odd + w * even;
+}
+
 template <typename T, int Terms>
 constexpr T sin_poly(T r) {
-  const T r2 = r * r;
-  T acc = T(0);
-  for (int n = Terms - 1; n >= 1; --n) acc = (acc + Taylor<T, Terms>::table.sin[n]) * r2;
-  return r + r * acc;
+  return r + r * power_series<T, Terms - 1>(Taylor<T, Terms>::table.sin, r * r);
 }
 
 template <typename T, int Terms>
 constexpr T cos_poly(T r) {
-  const T r2 = r * r;
-  T acc = T(0);
-  for (int n = Terms; n >= 1; --n) acc = (acc + Taylor<T, Terms>::table.cos[n]) * r2;
-  return T(1) + acc;
+  return T(1) + power_series<T, Terms>(Taylor<T, Terms>::table.cos, r * r);
 }
 
 }  // namespace detail
@@ -168,32 +175,47 @@ template <typename T, int Terms> struct AtanTable {
   }
 };
 template <typename T> struct AtanTerms {
-  static constexpr int kTerms = sizeof(T) >= 8 ? 12 : 6;  // 0.2^(2n+1)/(2n+1) below the type's epsilon
+  /// |u| <= 1/16 after the table step: 16^-(2n+1) / (2n+1) below the type's epsilon.
+  static constexpr int kTerms = sizeof(T) >= 8 ? 7 : 4;
   static constexpr AtanTable<T, kTerms> table{};
 };
 
-/// atan(t) for |t| <= tan(pi/16) ~ 0.199 by its Taylor series.
-template <typename T> T atan_small(T t) {
-  const T t2 = t * t;
+/// atan(k / 8), k = 0..8, to double precision (the nearest doubles), rounded
+/// once to T: the table step of atan2_value.
+template <typename T> struct AtanEighths {
+  static constexpr T value[9] = {T(0.0),
+                                 T(0.12435499454676144),
+                                 T(0.24497866312686414),
+                                 T(0.35877067027057225),
+                                 T(0.4636476090008061),
+                                 T(0.5585993153435624),
+                                 T(0.6435011087932844),
+                                 T(0.7188299996216245),
+                                 T(0.7853981633974483)};
+};
+
+/// atan(u) for |u| <= 1/16 by its Taylor series.
+template <typename T> T atan_small(T u) {
   constexpr int kTerms = AtanTerms<T>::kTerms;
-  T acc = T(0);
-  for (int n = kTerms - 1; n >= 1; --n) acc = (acc + AtanTerms<T>::table.c[n]) * t2;
-  return t + t * acc;
+  return u + u * power_series<T, kTerms - 1>(AtanTerms<T>::table.c, u * u);
 }
 
 }  // namespace detail
 
-/// atan2(y, x) in (-pi, pi], 0 for (0, 0). Reduction: the octant, then two
-/// half-angle steps atan(t) = 2 atan(t / (1 + sqrt(1 + t^2))), then a series.
+/// atan2(y, x) in (-pi, pi], 0 for (0, 0). Reduction: the octant (t in
+/// [0, 1]), then atan(t) = atan(c) + atan((t - c) / (1 + t c)) with c the
+/// nearest eighth (a table), leaving |u| <= 1/16 for a short series: two
+/// divisions, no square root.
 template <typename T> T atan2_value(T y, T x) {
   const T pi = T(3.14159265358979323846);
   const T ax = abs_value(x);
   const T ay = abs_value(y);
   if (!(ax > T(0)) && !(ay > T(0))) return T(0);
   const bool swap = ay > ax;
-  T t = swap ? ax / ay : ay / ax;  // in [0, 1]
-  for (int i = 0; i < 2; ++i) t = t / (T(1) + sqrt_value(T(1) + t * t));
-  T a = T(4) * detail::atan_small(t);  // atan of the ratio, in [0, pi/4]
+  const T t = swap ? ax / ay : ay / ax;  // in [0, 1]
+  const int k = static_cast<int>(t * T(8) + T(0.5));  // 0..8
+  const T c = static_cast<T>(k) * T(0.125);
+  T a = detail::AtanEighths<T>::value[k] + detail::atan_small((t - c) / (T(1) + t * c));  // in [0, pi/4]
   if (swap) a = T(0.5) * pi - a;
   if (x < T(0)) a = pi - a;
   return y < T(0) ? -a : a;

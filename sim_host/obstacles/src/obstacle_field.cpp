@@ -113,51 +113,72 @@ void ObstacleField::start_tick(int64_t tick) {
   for (ObstacleStatus& s : status_) s.in_contact = false;
 }
 
-std::vector<std::string> describe_contact_geometry(const ContactGeometry& g) {
+namespace {
+
+/// A strand is looked at from this far off a surface: 2 cm, ten plant steps of
+/// a foot at 6 m/s, so a strand is always seen (its side taken) before a
+/// surface reaches it.
+constexpr double kSeeingMargin_m = 0.02;
+
+/// The radii of one leg side's surfaces: the plant's body (pods) and leg
+/// model (shin, toe), and the contact geometry's upper link.
+struct SurfaceRadii {
+  double pod_m, upper_m, lower_m, toe_m;
+};
+
+SurfaceRadii surface_radii(const Plant& plant, const ContactGeometry& g) {
+  const auto& leg = plant.leg(0).params();  // the four legs share their link sizes
+  return {g.hip_pods ? plant.config().body.hip_pod_radius_m : 0.0, g.upper_link_radius_m, leg.shin_radius_m,
+          leg.foot_radius_m};
+}
+
+}  // namespace
+
+std::vector<std::string> describe_contact_geometry(const Plant& plant, const ContactGeometry& g) {
   auto mm = [](double m) {
     char b[32];
     std::snprintf(b, sizeof b, "%.4g", m);
     return std::string(b);
   };
+  const BodyParams& body = plant.config().body;
+  const SurfaceRadii r = surface_radii(plant, g);
   std::vector<std::string> lines;
-  lines.push_back(g.torso_contact ? "torso: box " + mm(g.torso_length_m) + " x " + mm(g.torso_height_m) +
+  lines.push_back(g.torso_contact ? "torso: box " + mm(body.torso_length_m) + " x " + mm(body.torso_height_m) +
                                         " m (side view), centred on the body, pitching with it"
                                   : "torso: no contact");
-  lines.push_back(g.hip_pod_radius_m > 0.0 ? "hip pod: disk r " + mm(g.hip_pod_radius_m) +
-                                                 " m round each hip joint, rigid with the body (no joint torque)"
-                                           : "hip pod: none");
-  lines.push_back("upper link: capsule r " + mm(g.upper_link_radius_m) + " m hip -> knee (box " +
-                  mm(2.0 * g.upper_link_radius_m) + " m thick with round ends)");
-  lines.push_back("knee: sphere r " + mm(g.upper_link_radius_m) + " m (the upper link's round end)");
-  lines.push_back("lower link: capsule r " + mm(g.lower_link_radius_m) + " m knee -> foot");
-  lines.push_back("toe: sphere r " + mm(g.toe_radius_m) + " m");
+  lines.push_back(r.pod_m > 0.0 ? "hip pod: disk r " + mm(r.pod_m) +
+                                      " m round each hip joint, rigid with the body (no joint torque)"
+                                : "hip pod: none");
+  lines.push_back("upper link: capsule r " + mm(r.upper_m) + " m hip -> knee (box " + mm(2.0 * r.upper_m) +
+                  " m thick with round ends)");
+  lines.push_back("knee: sphere r " + mm(r.upper_m) + " m (the upper link's round end)");
+  lines.push_back("lower link: capsule r " + mm(r.lower_m) + " m knee -> foot");
+  lines.push_back("toe: sphere r " + mm(r.toe_m) + " m");
   return lines;
 }
 
 namespace {
 
 /// Leg i's surfaces in the world: every point through the body's pose (it pitches).
-LegSurfaces leg_surfaces(const Plant& plant, int i, const ContactGeometry& g) {
+LegSurfaces leg_surfaces(const Plant& plant, int i, const SurfaceRadii& r) {
   const LegKinematics& kin = plant.kinematics(i);
   LegSurfaces s;
   s.hip = plant.body_to_world(kin.hip);
   s.knee = plant.body_to_world(kin.point(1, Vec3<double>::Zero()));
   s.foot = plant.body_to_world(kin.point(1, plant.leg(i).params().foot_m));
-  s.pod_radius_m = g.hip_pod_radius_m;
-  s.upper_radius_m = g.upper_link_radius_m;
-  s.lower_radius_m = g.lower_link_radius_m;
-  s.toe_radius_m = g.toe_radius_m;
+  s.pod_radius_m = r.pod_m;
+  s.upper_radius_m = r.upper_m;
+  s.lower_radius_m = r.lower_m;
+  s.toe_radius_m = r.toe_m;
   return s;
 }
 
-/// A box round every surface of a leg side: a free strand outside it is not
-/// looked at this step. The margin is 2 cm, ten plant steps of a foot at 6 m/s,
-/// so a strand is always seen (its side taken) before a surface reaches it.
+/// A box round every surface of a leg side, kSeeingMargin_m wide: a free
+/// strand outside it is not looked at this step.
 struct Bounds {
   double min_x, max_x, min_z, max_z;
   bool contains(const Vec2d& p) const { return p.x() >= min_x && p.x() <= max_x && p.y() >= min_z && p.y() <= max_z; }
 };
-constexpr double kSeeingMargin_m = 0.02;
 
 Bounds leg_bounds(const LegSurfaces& s) {
   const double r = std::max({s.pod_radius_m, s.upper_radius_m, s.lower_radius_m, s.toe_radius_m}) + kSeeingMargin_m;
@@ -215,21 +236,36 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
   if (tick != truth_.tick) start_tick(tick);
   const double dt = plant.config().step_s;
   const ContactGeometry& g = config_.geometry;
+  const SurfaceRadii radii = surface_radii(plant, g);
+  const BodyParams& body = plant.config().body;
+  const Vec2d centre = plant.body_position();
 
+  // The legs' surfaces are built only once a strand comes within the robot's
+  // reach: most plant steps of most trials have none there.
   std::array<LegSurfaces, kLegCount> legs;
   std::array<Bounds, kLegCount> bounds{};
   std::array<Vec3<double>, kLegCount> knee_offset{};  // the knee in the upper link's frame: the upper link's end
-  for (int i = 0; i < kLegCount; ++i) {
-    const size_t k = static_cast<size_t>(i);
-    knee_offset[k] = plant.leg(i).params().joints[1].origin_m;
-    legs[k] = leg_surfaces(plant, i, g);
-    bounds[k] = leg_bounds(legs[k]);
-  }
+  bool surfaces_built = false;
+  auto build_surfaces = [&]() {
+    if (surfaces_built) return;
+    for (int i = 0; i < kLegCount; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      knee_offset[k] = plant.leg(i).params().joints[1].origin_m;
+      legs[k] = leg_surfaces(plant, i, radii);
+      bounds[k] = leg_bounds(legs[k]);
+    }
+    surfaces_built = true;
+  };
+  // Farther than this from the body centre no surface of the robot reaches
+  // (hip offset + both links + the largest radius + the seeing margin).
+  const auto& lp = plant.leg(0).params();
+  const double reach_m = plant.hip_offset_m(0).norm() + lp.joints[1].origin_m.norm() + lp.foot_m.norm() +
+                         std::max({radii.pod_m, radii.upper_m, radii.lower_m, radii.toe_m}) + kSeeingMargin_m;
   TorsoBox torso;
-  torso.centre = plant.body_position();
+  torso.centre = centre;
   torso.rotation = plant.body_rotation();
-  torso.half_length_m = 0.5 * g.torso_length_m;
-  torso.half_height_m = 0.5 * g.torso_height_m;
+  torso.half_length_m = 0.5 * body.torso_length_m;
+  torso.half_height_m = 0.5 * body.torso_height_m;
   const double box_radius_sq = torso.half_length_m * torso.half_length_m + torso.half_height_m * torso.half_height_m;
 
   for (LegObstacleTruth& l : truth_.legs) {
@@ -251,6 +287,14 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
     if (st.broken) continue;
     // Which copies to look at: most strands are far from every surface, and
     // are passed over without building any contact.
+    std::array<CordLegMemory, kLegCount>& memory = leg_memory_[j];
+    const bool engaged = memory[0].any_engaged() || memory[1].any_engaged() || memory[2].any_engaged() ||
+                         memory[3].any_engaged() || torso_memory_[j].face >= 0;
+    if (!engaged && (strand.rest_m - centre).squaredNorm() > reach_m * reach_m) {
+      for (CordLegMemory& m : memory) m.side.fill(0.0);  // out of sight: the side is taken afresh when seen again
+      continue;
+    }
+    build_surfaces();
     unsigned near_legs = 0;
     for (int i = 0; i < kLegCount; ++i) {
       const size_t k = static_cast<size_t>(i);
@@ -310,7 +354,11 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
                      torso_contact.force_N);
     }
   }
-  update_cleared(legs, torso);
+  // Cleared is read once per tick: judged at its last plant step.
+  if ((plant_step + 1) % config_.plant_steps_per_tick == 0) {
+    build_surfaces();
+    update_cleared(legs, torso);
+  }
 }
 
 void ObstacleField::apply_leg_contact(const Plant& plant, int obstacle, int leg, const CordContact& c,

@@ -16,16 +16,6 @@ LegKinematics kinematics_of(const Leg& leg, const SagittalState<double>& chain) 
                        SinCos<double>{chain.body[1].sin_theta, chain.body[1].cos_theta});
 }
 
-/// A torso-frame point in the world, by the estimated pose.
-Vec2d torso_to_world(const BodyEstimate& b, const Vec2d& p_torso) {
-  return b.position_m + SagittalGeometry<double>::rotate(sin_cos(b.pitch_rad), p_torso);
-}
-
-/// A world vector in the torso frame.
-Vec2d world_to_torso(const BodyEstimate& b, const Vec2d& v_world) {
-  return SagittalGeometry<double>::rotate(sin_cos(-b.pitch_rad), v_world);
-}
-
 }  // namespace
 
 Vec2d joint_law(const std::array<JointCommand, kLegJoints>& cmd, const LegMeasurement& m, const Leg& leg) {
@@ -52,6 +42,14 @@ RobotModel robot_model_of(const Plant& plant) {
 
 NominalController::NominalController(const NominalControllerConfig& config, const RobotModel& model)
     : config_(config), model_(model) {}
+
+Vec2d NominalController::torso_to_world(const BodyEstimate& b, const Vec2d& p_torso) const {
+  return b.position_m + SagittalGeometry<double>::rotate(pitch_, p_torso);
+}
+
+Vec2d NominalController::world_to_torso(const Vec2d& v_world) const {
+  return SagittalGeometry<double>::rotate(SinCos<double>{-pitch_.sin, pitch_.cos}, v_world);
+}
 
 void NominalController::update_level3(const ControllerInput& in) {
   if (!config_.level3_enabled) return;
@@ -94,6 +92,10 @@ ControllerOutput NominalController::compute(const ControllerInput& in) {
   const double f_z = m * (model_.gravity_mps2 + config_.height_kp_per_s2 * (z_ref - b.position_m.y()) -
                           config_.height_kd_per_s * b.velocity_mps.y());
   const double f_x = m * (a_ref + config_.velocity_gain_per_s * (v_ref - b.velocity_mps.x()));
+  // Once per tick: the torso's rotation and each leg's chain at the measured q.
+  pitch_ = sin_cos(b.pitch_rad);
+  for (int i = 0; i < kLegCount; ++i)
+    model_.legs[static_cast<size_t>(i)].chain_state(in.legs[static_cast<size_t>(i)].q, chain_[static_cast<size_t>(i)]);
   const std::array<Vec2d, kLegCount> leg_forces = stance_forces(in, f_x, f_z);
 
   ControllerOutput out;
@@ -126,7 +128,7 @@ std::array<Vec2d, kLegCount> NominalController::stance_forces(const ControllerIn
   std::array<Vec2d, kLegCount> out{};
   for (Vec2d& f : out) f.setZero();
   const BodyEstimate& b = in.body;
-  const SinCos<double> pitch = sin_cos(b.pitch_rad);
+  const SinCos<double>& pitch = pitch_;
   int n = 0;
   std::array<Vec2d, kLegCount> lever{};  // torso centre -> foot (world)
   double mean_x = 0.0;
@@ -134,7 +136,7 @@ std::array<Vec2d, kLegCount> NominalController::stance_forces(const ControllerIn
     const size_t k = static_cast<size_t>(i);
     if (!in.gait[k].stance) continue;
     const Leg& leg = model_.legs[k];
-    lever[k] = SagittalGeometry<double>::rotate(pitch, leg.foot_position(in.legs[k].q));
+    lever[k] = SagittalGeometry<double>::rotate(pitch, kinematics_of(leg, chain_[k]).point(1, leg.params().foot_m));
     mean_x += lever[k].x();
     ++n;
   }
@@ -150,8 +152,7 @@ std::array<Vec2d, kLegCount> NominalController::stance_forces(const ControllerIn
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     const Leg& leg = model_.legs[k];
-    SagittalState<double> chain;
-    leg.chain_state(in.legs[k].q, chain);
+    const SagittalState<double>& chain = chain_[k];
     for (int l = 0; l < 2; ++l)
       weight_moment += leg.params().links[l].mass_kg * model_.gravity_mps2 *
                        SagittalGeometry<double>::rotate(pitch, chain.body[l].p).x();
@@ -188,8 +189,7 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   const BodyEstimate& b = in.body;
   // Remember where the stance began (for logs and strategies).
   // The chain at the measured q, evaluated once for everything below.
-  SagittalState<double> chain;
-  leg.chain_state(meas.q, chain);
+  const SagittalState<double>& chain = chain_[k];
   const LegKinematics kin = kinematics_of(leg, chain);
   const Vec2d foot_world = torso_to_world(b, kin.point(1, leg.params().foot_m));
   if (!mem.was_stance) mem.touchdown_m = foot_world;
@@ -217,8 +217,7 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   // the stance legs carry too: f includes it through m_total).
   Leg::Dynamics dyn;
   leg.dynamics_from(chain, meas.qd, dyn);
-  const SinCos<double> unpitch = sin_cos(-b.pitch_rad);
-  const Vec2d force_torso = SagittalGeometry<double>::rotate(unpitch, leg_force);
+  const Vec2d force_torso = world_to_torso(leg_force);
   Vec2d ff = dyn.gravity - kin.jacobian(1, leg.params().foot_m).transpose() * force_torso;
   // The stance joints turn at the body speed; their friction would act as a
   // drag on the body (about 1.6 N, 0.05 m/s of speed error through the
@@ -244,8 +243,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const GaitPhase& g = in.gait[k];
   const double dt = in.control_period_s;
   // Swing starts at the planned lift-off, from wherever the toe is.
-  SagittalState<double> chain;
-  leg.chain_state(meas.q, chain);
+  const SagittalState<double>& chain = chain_[k];
   if (mem.was_stance) mem.liftoff_m = torso_to_world(b, kinematics_of(leg, chain).point(1, leg.params().foot_m));
 
   // Foothold (Raibert): under the hip at mid-stance of the coming stance,
@@ -266,10 +264,10 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   out.foothold_m = Vec2d(foothold_x, toe_z);
   // Relative to the torso (its acceleration is not known to the planner; taken as zero).
   // In the torso frame: the toe target relative to the torso, and its velocity as the torso sees it.
-  const Vec2d p_rel = world_to_torso(b, p_world - b.position_m);
-  const Vec2d v_rel = world_to_torso(b, Vec2d(s.x.v, s.z.v) - b.velocity_mps) -
+  const Vec2d p_rel = world_to_torso(p_world - b.position_m);
+  const Vec2d v_rel = world_to_torso(Vec2d(s.x.v, s.z.v) - b.velocity_mps) -
                       b.pitch_rate_radps * SagittalGeometry<double>::perp(p_rel);
-  const Vec2d a_rel = world_to_torso(b, Vec2d(s.x.a, s.z.a));
+  const Vec2d a_rel = world_to_torso(Vec2d(s.x.a, s.z.a));
   const IkResult ik = leg_inverse_kinematics(leg, p_rel);
   out.ik = ik.status;
   if (ik.status == IkStatus::kOk) mem.q_des = ik.q;

@@ -174,20 +174,6 @@ void Plant::set_body(const Vec2d& position_m, const Vec2d& velocity_mps, double 
   ledger_ = EnergyLedger{};  // a new state: the balance starts again
 }
 
-Vec2d Plant::body_to_world(const Vec2d& body_point_m) const {
-  return body_pos_ + SagittalGeometry<double>::rotate(body_rot_, body_point_m);
-}
-
-Vec2d Plant::world_to_body_direction(const Vec2d& v) const {
-  // The inverse rotation: rotate by -pitch.
-  return SagittalGeometry<double>::rotate(SinCos<double>{-body_rot_.sin, body_rot_.cos}, v);
-}
-
-Vec2d Plant::body_point_velocity(const Vec2d& body_point_m) const {
-  using G = SagittalGeometry<double>;
-  return body_vel_ + pitch_rate_ * G::perp(G::rotate(body_rot_, body_point_m));
-}
-
 void Plant::set_leg(int i, const Vec2d& q, const Vec2d& qd) {
   joints_[static_cast<size_t>(i)].q = q;
   joints_[static_cast<size_t>(i)].qd = qd;

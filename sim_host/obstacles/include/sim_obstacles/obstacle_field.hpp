@@ -35,29 +35,26 @@ namespace sim {
 /// The robot's surfaces an obstacle meets, in side view. Defaults: the
 /// Spirit-40 URDF's collision shapes.
 struct ContactGeometry {
-  /// Torso: the URDF `body` box 0.335 x 0.24 x 0.104 m, centred on the body
-  /// frame; in side view a 0.335 x 0.104 m rectangle that pitches with the body.
-  double torso_length_m = 0.335;
-  double torso_height_m = 0.104;
+  /// Torso: the plant's box (PlantConfig::body, from the URDF `body` box
+  /// 0.335 x 0.24 x 0.104 m, centred on the body frame); in side view a
+  /// 0.335 x 0.104 m rectangle that pitches with the body.
   bool torso_contact = true;
-  /// Hip pod: the URDF ab/ad link's cylinder, r 0.055 m with its axis along y,
-  /// centred on the ab/ad joint (x = +-0.2263 m, where the planar hip is). It
-  /// holds the hip motor and is rigid with the body: its force makes no hip or
-  /// knee torque. <= 0: no pods.
-  double hip_pod_radius_m = 0.055;
+  /// Hip pods: the plant's (PlantConfig::body, the URDF ab/ad link's cylinder,
+  /// r 0.055 m with its axis along y, centred on the ab/ad joint at x =
+  /// +-0.2263 m, where the planar hip is). A pod holds the hip motor and is
+  /// rigid with the body: its force makes no hip or knee torque.
+  bool hip_pods = true;
   /// Upper link: the URDF box 0.206 x 0.022 x 0.055 m centred half-way along
   /// the link; in side view a strip 0.055 m thick, modelled as a capsule of
   /// half that (round ends instead of square, so a cord slides over an end
-  /// without a corner). The knee sphere has the same radius.
+  /// without a corner). The knee sphere has the same radius. The lower link
+  /// (the URDF cylinder r 0.013 m) and the toe (sphere r 0.02 m) are the leg
+  /// model's shin and foot radii (LegParams), which the ground contact uses too.
   double upper_link_radius_m = 0.0275;
-  /// Lower link: the URDF cylinder r 0.013 m; a capsule in side view.
-  double lower_link_radius_m = 0.013;
-  /// Toe: the URDF sphere r 0.02 m (the plant's ground contact uses the same).
-  double toe_radius_m = 0.02;
 };
 
 /// One line per surface, for printing beside results ("hip pod: disk r 0.055 m ...").
-std::vector<std::string> describe_contact_geometry(const ContactGeometry& geometry);
+std::vector<std::string> describe_contact_geometry(const Plant& plant, const ContactGeometry& geometry);
 
 struct ObstacleFieldConfig {
   double aisle_origin_x_m = 0.0;    ///< world x of the body centre at the start
@@ -117,7 +114,7 @@ class ObstacleField : public ExternalLoads {
   const ObstacleStatus& status(int i) const { return status_[static_cast<size_t>(i)]; }
   const TickTruth& tick_truth() const { return truth_; }
   /// Obstacle i is behind every leg's rearmost point and the torso's rear and
-  /// touches nothing (state at the start of the last plant step).
+  /// touches nothing (judged at the last plant step of each control tick).
   bool cleared(int i) const { return cleared_[static_cast<size_t>(i)] != 0; }
   int cleared_count() const;
   bool all_cleared() const { return cleared_count() == obstacle_count(); }

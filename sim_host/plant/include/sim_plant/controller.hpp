@@ -165,11 +165,17 @@ class NominalController : public Controller {
   void swing_leg(int i, const ControllerInput& in, LegCommand& out);
 
   void update_level3(const ControllerInput& in);
+  /// By this tick's estimated pose (pitch_).
+  Vec2d torso_to_world(const BodyEstimate& b, const Vec2d& p_torso) const;
+  Vec2d world_to_torso(const Vec2d& v_world) const;
 
   NominalControllerConfig config_;
   RobotModel model_;
   int64_t level3_ticks_left_ = 0;
   std::array<LegMemory, kLegCount> memory_{};
+  // This tick's evaluations, shared by every leg's computation.
+  SinCos<double> pitch_{0.0, 1.0};
+  std::array<SagittalState<double>, kLegCount> chain_{};
 };
 
 }  // namespace sim

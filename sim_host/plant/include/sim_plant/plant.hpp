@@ -255,11 +255,18 @@ class Plant {
   /// The torso's rotation (sin, cos of the pitch), as leg_model's rotate() takes it.
   const SinCos<double>& body_rotation() const { return body_rot_; }
   /// A point given in the torso frame (x forward, z up at zero pitch), in the world.
-  Vec2d body_to_world(const Vec2d& body_point_m) const;
-  /// A world direction (a force, a velocity) in the torso frame.
-  Vec2d world_to_body_direction(const Vec2d& world_vector) const;
+  Vec2d body_to_world(const Vec2d& body_point_m) const {
+    return body_pos_ + SagittalGeometry<double>::rotate(body_rot_, body_point_m);
+  }
+  /// A world direction (a force, a velocity) in the torso frame: rotated by -pitch.
+  Vec2d world_to_body_direction(const Vec2d& v) const {
+    return SagittalGeometry<double>::rotate(SinCos<double>{-body_rot_.sin, body_rot_.cos}, v);
+  }
   /// The world velocity of a point fixed in the torso frame.
-  Vec2d body_point_velocity(const Vec2d& body_point_m) const;
+  Vec2d body_point_velocity(const Vec2d& body_point_m) const {
+    using G = SagittalGeometry<double>;
+    return body_vel_ + pitch_rate_ * G::perp(G::rotate(body_rot_, body_point_m));
+  }
   void set_leg(int i, const Vec2d& q, const Vec2d& qd);
   const Vec2d& body_position() const { return body_pos_; }
   const Vec2d& body_velocity() const { return body_vel_; }
