@@ -276,7 +276,7 @@ void check_scenario(const Scenario& s) {
 Scenario load_scenario(const std::string& path) {
   std::error_code ec;
   // An ifstream opens a directory on Linux and reads nothing: every default.
-  if (std::filesystem::is_directory(path, ec)) throw ScenarioError(shown_value(path) + ": is a directory, not a scenario file");
+  if (std::filesystem::is_directory(path, ec)) throw ScenarioError(shown_value(path, 1024) + ": is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(shown_value(path, 1024) + ": cannot open the scenario file: " + std::strerror(errno));
   // Read at most kMaxScenarioBytes (+1 to tell): /dev/zero or a runaway pipe is not a scenario.
