@@ -5,6 +5,8 @@
 
 #include <Eigen/LU>
 
+#include "leg_model/planar_ik.hpp"
+
 namespace untangle {
 namespace sim {
 
@@ -40,8 +42,48 @@ RobotModel robot_model_of(const Plant& plant) {
   return m;
 }
 
+namespace {
+
+/// The largest toe offsets dx (5 mm steps) toward -x and +x such that every
+/// leg reaches hip + (dx, -(h - r_toe)) inside its joint limits and within
+/// `fraction` of its stretch: {toward -x, toward +x}, both >= 0.
+std::array<double, 2> reach_along_ground(const RobotModel& model, double body_height_m, double fraction) {
+  constexpr double kStep_m = 0.005;
+  constexpr double kMax_m = 1.0;
+  std::array<double, 2> limit{kMax_m, kMax_m};
+  for (const Leg& leg : model.legs) {
+    double nearest = 0.0;
+    double farthest = 0.0;
+    planar_reach_limits(leg, nearest, farthest);
+    const Vec2d hip(leg.params().joints[0].origin_m.x(), leg.params().joints[0].origin_m.z());
+    const double dz = -(body_height_m - leg.params().foot_radius_m) - hip.y();
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? -1.0 : 1.0;
+      double& lim = limit[static_cast<size_t>(side)];
+      double dx = 0.0;
+      while (dx + kStep_m <= lim) {
+        const Vec2d rel(sign * (dx + kStep_m), dz);
+        if (rel.norm() > fraction * farthest) break;
+        if (leg_inverse_kinematics(leg, hip + rel).status != IkStatus::kOk) break;
+        dx += kStep_m;
+      }
+      lim = dx;
+    }
+  }
+  return limit;
+}
+
+}  // namespace
+
 NominalController::NominalController(const NominalControllerConfig& config, const RobotModel& model)
-    : config_(config), model_(model) {}
+    : config_(config),
+      model_(model),
+      reach_m_(reach_along_ground(model, config.gait.body_height_m, config.stride_reach_fraction)),
+      half_stride_m_(std::min(reach_m_[0], reach_m_[1])) {}
+
+double NominalController::stride_speed_limit_mps() const {
+  return 2.0 * half_stride_m_ / (config_.gait.duty * config_.gait.period_s);
+}
 
 Vec2d NominalController::torso_to_world(const BodyEstimate& b, const Vec2d& p_torso) const {
   return b.position_m + SagittalGeometry<double>::rotate(pitch_, p_torso);
@@ -65,7 +107,8 @@ void NominalController::update_level3(const ControllerInput& in) {
 
 void NominalController::speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const {
   const double speed = config_.gait.speed_mps * (level3_active() ? config_.level3_speed_factor : 1.0);
-  const double target = config_.gait.stand_still ? 0.0 : speed;
+  const double reachable = std::clamp(speed, -stride_speed_limit_mps(), stride_speed_limit_mps());
+  const double target = config_.gait.stand_still ? 0.0 : reachable;
   const double accel = config_.start_acceleration_mps2;
   const double ramp = accel * static_cast<double>(tick) * dt;
   if (ramp < std::fabs(target)) {
@@ -77,7 +120,25 @@ void NominalController::speed_reference(int64_t tick, double dt, double& v_ref, 
   }
 }
 
-ControllerOutput NominalController::compute(const ControllerInput& in) {
+ControllerInput NominalController::filtered_input(const ControllerInput& raw) {
+  ControllerInput in = raw;
+  const int n = std::clamp(config_.joint_speed_window_ticks, 1, kMaxSpeedWindow);
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    SpeedWindow& w = speed_window_[k];
+    w.qd[static_cast<size_t>(w.next)] = raw.legs[k].qd;  // the oldest leaves
+    w.next = (w.next + 1) % n;
+    w.count = std::min(w.count + 1, n);
+    // Summed afresh (no running sum to gather rounding over a long run).
+    Vec2d sum = Vec2d::Zero();
+    for (int s = 0; s < w.count; ++s) sum += w.qd[static_cast<size_t>(s)];
+    in.legs[k].qd = sum / static_cast<double>(w.count);
+  }
+  return in;
+}
+
+ControllerOutput NominalController::compute(const ControllerInput& raw) {
+  const ControllerInput in = filtered_input(raw);
   const double dt = in.control_period_s;
   double v_ref = 0.0;
   double a_ref = 0.0;
@@ -91,11 +152,12 @@ ControllerOutput NominalController::compute(const ControllerInput& in) {
   const double z_ref = model_.ground_height_m + config_.gait.body_height_m;
   const double f_z = m * (model_.gravity_mps2 + config_.height_kp_per_s2 * (z_ref - b.position_m.y()) -
                           config_.height_kd_per_s * b.velocity_mps.y());
-  const double f_x = m * (a_ref + config_.velocity_gain_per_s * (v_ref - b.velocity_mps.x()));
   // Once per tick: the torso's rotation and each leg's chain at the measured q.
   pitch_ = sin_cos(b.pitch_rad);
   for (int i = 0; i < kLegCount; ++i)
     model_.legs[static_cast<size_t>(i)].chain_state(in.legs[static_cast<size_t>(i)].q, chain_[static_cast<size_t>(i)]);
+  stance_reach_guard(in, v_ref, a_ref);
+  const double f_x = m * (a_ref + config_.velocity_gain_per_s * (v_ref - b.velocity_mps.x()));
   const std::array<Vec2d, kLegCount> leg_forces = stance_forces(in, f_x, f_z);
 
   ControllerOutput out;
@@ -121,6 +183,32 @@ ControllerOutput NominalController::compute(const ControllerInput& in) {
     cmd.tau_Nm = joint_law(cmd.joints, in.legs[k], leg);
   }
   return out;
+}
+
+void NominalController::stance_reach_guard(const ControllerInput& in, double& v_ref, double& a_ref) const {
+  if (v_ref == 0.0) return;
+  // The stance feet move against the travel relative to their hips: toward -x
+  // walking forward, +x backward. Each must last to its lift-off.
+  const double travel = v_ref > 0.0 ? 1.0 : -1.0;
+  const double reach = travel > 0.0 ? reach_m_[0] : reach_m_[1];
+  double cap = std::fabs(v_ref);
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const GaitPhase& g = in.gait[k];
+    if (!g.stance) continue;
+    const Leg& leg = model_.legs[k];
+    const Vec2d hip(leg.params().joints[0].origin_m.x(), leg.params().joints[0].origin_m.z());
+    // Along the ground: the toe relative to the hip, in the world's x.
+    const double offset =
+        SagittalGeometry<double>::rotate(pitch_, kinematics_of(leg, chain_[k]).point(1, leg.params().foot_m) - hip).x();
+    const double left_m = std::max(0.0, reach + travel * offset);  // sweep left before the reach
+    const double left_s = static_cast<double>(std::max<int64_t>(1, g.mode_ticks - g.ticks_into_mode)) * in.control_period_s;
+    cap = std::min(cap, left_m / left_s);
+  }
+  if (cap < std::fabs(v_ref)) {
+    v_ref = travel * cap;
+    a_ref = 0.0;
+  }
 }
 
 std::array<Vec2d, kLegCount> NominalController::stance_forces(const ControllerInput& in, double f_x,
@@ -253,7 +341,9 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const double remaining_s = static_cast<double>(g.mode_ticks - g.ticks_into_mode) * dt;
   const double hip_x =
       torso_to_world(b, Vec2d(leg.params().joints[0].origin_m.x(), leg.params().joints[0].origin_m.z())).x();
-  const double foothold_x = hip_x + b.velocity_mps.x() * (remaining_s + 0.5 * stance_s);
+  const double half = half_stride_m_;
+  const double foothold_x =
+      hip_x + b.velocity_mps.x() * remaining_s + std::clamp(b.velocity_mps.x() * 0.5 * stance_s, -half, half);
 
   const double toe_z = model_.ground_height_m + leg.params().foot_radius_m;
   const double clearance_m = level3_active() ? config_.level3_clearance_m : config_.gait.ground_clearance_m;

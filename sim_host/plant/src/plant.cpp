@@ -172,6 +172,7 @@ void Plant::set_body(const Vec2d& position_m, const Vec2d& velocity_mps, double 
   pitch_rate_ = pitch_rate_radps;
   body_rot_ = sin_cos(pitch_);
   ledger_ = EnergyLedger{};  // a new state: the balance starts again
+  pending_ = StepWork{};
 }
 
 void Plant::set_leg(int i, const Vec2d& q, const Vec2d& qd) {
@@ -180,6 +181,7 @@ void Plant::set_leg(int i, const Vec2d& q, const Vec2d& qd) {
   contact_[static_cast<size_t>(i)] = FootContact{};
   refresh_kinematics(i);
   ledger_ = EnergyLedger{};
+  pending_ = StepWork{};
 }
 
 void Plant::refresh_kinematics(int i) {
@@ -406,7 +408,16 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
   schur.block<1, 2>(2, 0) += first_moment.transpose();
   schur(2, 2) += pitch_inertia;
 
-  // Ledger: the state at this step's start, before it moves.
+  // Ledger: the state at this step's start, before it moves, with the work
+  // of every step up to it.
+  ledger_.actuator_J += pending_.actuator_J;
+  ledger_.friction_J += pending_.friction_J;
+  ledger_.end_stop_J += pending_.end_stop_J;
+  ledger_.ground_J += pending_.ground_J;
+  ledger_.external_J += pending_.external_J;
+  ledger_.throughput_J += pending_.throughput_J;
+  ledger_.external_throughput_J += pending_.external_throughput_J;
+  pending_ = StepWork{};
   if (ledger_.steps == 0) ledger_.initial_J = stored_energy_J(terms);
   ledger_.current_J = ledger_.steps == 0 ? ledger_.initial_J : stored_energy_J(terms);
   ledger_.ground_stored_J = 0.0;
@@ -450,8 +461,9 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
   const double pitch_rate_mean = 0.5 * (pitch_rate_start + pitch_rate_);
   const Vec2d body_vel_mean_b = world_to_body_direction(body_vel_mean);
   const double body_load_J = dt * (loads_.total_force_N().dot(body_vel_mean) + loads_.body_moment_Nm * pitch_rate_mean);
-  ledger_.external_J += body_load_J;
+  pending_.external_J += body_load_J;
   double throughput_J = std::fabs(body_load_J);
+  double load_throughput_J = std::fabs(body_load_J);
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     const LegTerms& t = terms[k];
@@ -465,17 +477,19 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
     const double load_J = dt * loads_.leg_torque_Nm[k].dot(qd_mean);
     const double ground_J = dt * (ground_b[k].dot(body_vel_mean_b + pitch_rate_mean * G::perp(t.foot_m)) +
                                   ground_tau_[k].dot(qd_mean));
-    ledger_.actuator_J += motor_J;
-    ledger_.friction_J += friction_J;
-    ledger_.end_stop_J += stop_J;
-    ledger_.external_J += load_J;
-    ledger_.ground_J += ground_J;
+    pending_.actuator_J += motor_J;
+    pending_.friction_J += friction_J;
+    pending_.end_stop_J += stop_J;
+    pending_.external_J += load_J;
+    pending_.ground_J += ground_J;
     throughput_J += std::fabs(motor_J) + std::fabs(friction_J) + std::fabs(stop_J) + std::fabs(load_J) +
                     std::fabs(ground_J);
+    load_throughput_J += std::fabs(load_J);
     joints_[k].q += dt * joints_[k].qd;
     refresh_kinematics(i);
   }
-  ledger_.throughput_J += throughput_J;
+  pending_.throughput_J += throughput_J;
+  pending_.external_throughput_J += load_throughput_J;
   body_pos_ += dt * body_vel_;
   pitch_ += dt * pitch_rate_;
   body_rot_ = sin_cos(pitch_);

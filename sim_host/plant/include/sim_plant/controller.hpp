@@ -130,6 +130,25 @@ struct NominalControllerConfig {
   double planned_friction_coefficient = 0.5;
   /// Stance feed-forward cancels the model's joint friction at the planned joint speed.
   bool stance_friction_compensation = true;
+  /// The joint speeds the joint law damps with (and the dynamics take): the
+  /// mean of the board's last N per-tick speeds, (q_k - q_{k-N}) / (N T). The
+  /// board differences the encoder over one tick, so one count is a 2 pi /
+  /// (2^bits T) spike: 24.5 rad/s at 8 bits and 1 ms, 24.5 N m through kd = 1,
+  /// which saturates the joints and, with the torso free to pitch, throws the
+  /// robot over. The mean over N ticks bounds that error by one count / (N T)
+  /// at (N - 1) T / 2 of delay. 1 = the board's speed as it is.
+  int joint_speed_window_ticks = 8;
+  /// Stride limit. A stance foot sweeps v duty T under its hip (from +half to
+  /// -half of it about the hip), so a gait whose sweep does not fit the legs'
+  /// workspace at the body height cannot be walked: the stance legs straighten
+  /// (the body sags, the knee loses its lever on the vertical force) and the
+  /// swing's foothold leaves the reach, and the torso, free to pitch, falls.
+  /// The half stride is the largest toe offset from the hip, along the ground
+  /// at the commanded height, with every leg's IK inside its joint limits and
+  /// the hip-toe distance within this share of the stretched leg (the knee
+  /// kept bent enough to push). The speed command is capped at
+  /// 2 half / (duty T) and the Raibert foothold kept within half of the hip.
+  double stride_reach_fraction = 0.9;
   /// The speed command ramps from 0 at this acceleration (start-up).
   double start_acceleration_mps2 = 1.0;
   /// Escalation, the paper's level 3: while the board reports a leg ENTRAPPED
@@ -147,6 +166,10 @@ class NominalController : public Controller {
   /// The ramped speed and acceleration reference at a tick.
   void speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const;
   const NominalControllerConfig& config() const { return config_; }
+  /// The largest toe offset from the hip along the ground the stride may use (stride_reach_fraction).
+  double half_stride_m() const { return half_stride_m_; }
+  /// The fastest the gait's stride allows: 2 half_stride / (duty T).
+  double stride_speed_limit_mps() const;
   /// True while the level-3 response (higher clearance, slower body) runs.
   bool level3_active() const { return level3_ticks_left_ > 0; }
 
@@ -158,7 +181,21 @@ class NominalController : public Controller {
     Vec2d touchdown_m = Vec2d::Zero();  ///< world toe position at touchdown
     Vec2d q_des = Vec2d::Zero();        ///< last valid IK result
   };
+  static constexpr int kMaxSpeedWindow = 64;
+  /// The board's last speeds (ring), for the windowed mean (joint_speed_window_ticks).
+  struct SpeedWindow {
+    std::array<Vec2d, kMaxSpeedWindow> qd{};
+    int count = 0;
+    int next = 0;
+  };
+  /// The input with each joint speed replaced by its windowed mean.
+  ControllerInput filtered_input(const ControllerInput& in);
   void stance_leg(int i, const ControllerInput& in, const Vec2d& leg_force, double v_ref, LegCommand& out);
+  /// Start-up and disturbances: caps |v_ref| so that no stance toe is swept
+  /// past the legs' reach behind its hip before its planned lift-off (a leg
+  /// that stood under its hip at the start has a whole stance, not half of
+  /// one, to sweep: at the full speed it would straighten).
+  void stance_reach_guard(const ControllerInput& in, double& v_ref, double& a_ref) const;
   /// Each stance foot's force on the robot (world): the body force shared
   /// equally, the vertical shares shifted front to back for the pitch moment.
   std::array<Vec2d, kLegCount> stance_forces(const ControllerInput& in, double f_x, double f_z) const;
@@ -172,7 +209,10 @@ class NominalController : public Controller {
   NominalControllerConfig config_;
   RobotModel model_;
   int64_t level3_ticks_left_ = 0;
+  std::array<double, 2> reach_m_{};  ///< toe offset from the hip the legs reach toward -x, +x
+  double half_stride_m_ = 0.0;
   std::array<LegMemory, kLegCount> memory_{};
+  std::array<SpeedWindow, kLegCount> speed_window_{};
   // This tick's evaluations, shared by every leg's computation.
   SinCos<double> pitch_{0.0, 1.0};
   std::array<SagittalState<double>, kLegCount> chain_{};

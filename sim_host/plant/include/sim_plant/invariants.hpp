@@ -14,11 +14,15 @@
 //   energy_balance      |(E - E0) - (work of motors, friction, end stops,
 //                       ground and obstacles)| <= tol_abs + tol_rel x the
 //                       energy that has flowed through (the sum of every
-//                       step's |work| of each source). Semi-implicit Euler
-//                       keeps this residual first order in the step (measured:
-//                       it halves with the step, tests/sim_host_plant); the
-//                       tolerances sit far above the walking residual and far
-//                       below any blow-up (measured figures in the README).
+//                       step's |work| of each source). Energy and work are
+//                       taken at the same instant (the ledger folds a step's
+//                       work in at the next step's start). Semi-implicit Euler
+//                       keeps this residual first order in the step: on a 3 s
+//                       walk 0.004 J at 1/3 ms, 0.002 J at 1/6 ms (ratio 2.0,
+//                       tests/sim_host_plant); the worst of 1,000 random
+//                       scenarios of the whole schema was 0.43 J. Tolerance
+//                       1 J + 1 % of the throughput: above every physical
+//                       trial, far below a blow-up (10^2 - 10^9 J).
 //   ground_passivity    the ground's cumulative work on the robot plus the
 //                       change of the energy its springs hold <= tol: a spring-damper
 //                       with Coulomb slip cannot be a net source of energy.
@@ -39,8 +43,11 @@ struct InvariantLimits {
   bool enabled = true;
   double joint_speed_factor = 2.0;
   double body_speed_mps = 3.8;           ///< see body_speed_limit_mps()
-  double energy_tolerance_J = 2.0;       ///< absolute part
-  double energy_tolerance_fraction = 0.02;  ///< of the energy throughput
+  double energy_tolerance_J = 1.0;       ///< absolute part
+  double energy_tolerance_fraction = 0.01;  ///< of the energy throughput
+  /// The ground's contact gives back at most 1e-4 J over 1,000 random
+  /// scenarios; an obstacle's discretised contact (a surface engaging a held
+  /// cord) may store up to ~1 J it was not given.
   double passivity_tolerance_J = 2.0;
 };
 

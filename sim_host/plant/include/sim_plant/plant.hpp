@@ -316,13 +316,16 @@ class Plant {
     double ground_given_J() const { return ground_J + ground_stored_J - ground_stored_initial_J; }
     double end_stop_stored_J = 0.0;  ///< elastic energy in the end stops at that instant
     double throughput_J = 0.0;     ///< sum over steps of every source's |work|: the energy that flowed
+    double external_throughput_J = 0.0;  ///< the same for the load source alone
     int64_t steps = 0;             ///< steps whose start the ledger has seen
     /// (E - E_0) - sum of work: zero for exact integration.
     double residual_J() const {
       return (current_J - initial_J) - (actuator_J + friction_J + end_stop_J + ground_J + external_J);
     }
   };
-  /// As of the start of the last step (the state before its integration).
+  /// As of the start of the last step (the state before its integration):
+  /// energies of that state, and the work of every step before it, so that
+  /// the balance compares quantities of one instant.
   const EnergyLedger& energy_ledger() const { return ledger_; }
   const ExternalLoads* external_load_source() const { return load_source_; }
 
@@ -363,6 +366,12 @@ class Plant {
   Vec2d body_mass_moment_ = Vec2d::Zero();   ///< sum m p over the pods
   double body_pitch_inertia_kgm2_ = 0.0;     ///< torso + pods about the centre
   EnergyLedger ledger_{};
+  /// The last step's work, folded into the ledger at the next step's start.
+  struct StepWork {
+    double actuator_J = 0.0, friction_J = 0.0, end_stop_J = 0.0, ground_J = 0.0, external_J = 0.0, throughput_J = 0.0,
+           external_throughput_J = 0.0;
+  };
+  StepWork pending_{};
 };
 
 
