@@ -16,6 +16,7 @@
 #include <optional>
 #include <ostream>
 #include <sstream>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,6 +46,7 @@ using sim_runner::TrialMetrics;
 // Common part: Spirit-40 at 0.5 m/s, T = 0.54 s, body 0.27 m (DESIGN.md s.3).
 const char* kGait = "gait: {period: 0.54, duty: 0.5, speed: 0.5, body_height: 0.27, ground_clearance: 0.07}\n";
 const char* kNetGait = "gait: {period: 0.54, duty: 0.5, speed: 0.4, body_height: 0.35, ground_clearance: 0.07}\n";
+const char* kVinesGait = "gait: {period: 0.54, duty: 0.5, speed: 0.4, body_height: 0.27, ground_clearance: 0.07}\n";
 const char* kSensors = "sensors: {encoder_bits: 16, current_noise: 0.05}\n";
 
 // The board build every scenario of this run names (`--board`): empty for the
@@ -161,6 +163,17 @@ std::string fmt(const std::optional<double>& v, const char* format) {
   std::snprintf(buf, sizeof buf, format, *v);
   return buf;
 }
+
+/// "default: distance 0.41 m, 2 falls, 1 stall of 3" for a reported row.
+std::string vines_text(const RowResult& r) {
+  std::map<std::string, int> outcomes;
+  for (const TrialMetrics& m : r.trials) ++outcomes[m.outcome];
+  std::string t = r.row.name.substr(r.row.name.find('_') + 1) + ": mean distance " +
+                  (r.total.distance_m ? fmt(*r.total.distance_m, "%.2f") + " m" : std::string("-"));
+  for (const auto& [outcome, count] : outcomes) t += ", " + std::to_string(count) + " " + outcome;
+  return t + " of " + std::to_string(r.total.trials);
+}
+
 
 std::string ratio(int a, int b) { return std::to_string(a) + "/" + std::to_string(b); }
 
@@ -328,6 +341,16 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
                                       ", level3: true"),
           4},
       logs, false);
+  // Outdoors in vines (the paper: ours advanced 1.65 m in 6.5 s, the default
+  // controller 0.33 m before falling): reported, not required. A 2 m tangle
+  // of the default density and depth at 0.4 m/s, the time the paper gives.
+  std::vector<RowResult> vines;
+  for (const char* strategy : {"default", "ours"})
+    vines.push_back(run_row(Row{std::string("vines_") + strategy,
+                                scenario_text(strategy, kVinesGait, "sim: {duration: 6.5, seed: 1, course_length: 2.8}\n",
+                                              "  - {type: vines, x: 0.50, length: 2.0}\n"),
+                                3},
+                            logs, false));
   const int fig5 = run_plot("fig5 " + dir + "/fig5_reset.png " + logs + "/fig5_no_reset.csv " + logs + "/fig5_reset.csv " + logs +
                                 "/fig5_wire.csv", err);
   const int fig7 = run_plot("fig7 " + dir + "/fig7_stiffness.png " + logs + "/table2_soft.csv " + logs + "/table2_rope.csv " + logs +
@@ -406,7 +429,9 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
   std::vector<const RowResult*> every_row;
   for (const std::vector<RowResult>* rows : {&r1, &rf, &r2})
     for (const RowResult& r : *rows) every_row.push_back(&r);
-  for (const RowResult* r : {&no_reset, &reset, &wire, &free_no_reset, &free_reset, &net_level3}) every_row.push_back(r);
+  for (const RowResult* r : std::initializer_list<const RowResult*>{&no_reset, &reset, &wire, &free_no_reset, &free_reset,
+                                                                   &net_level3, &vines[0], &vines[1]})
+    every_row.push_back(r);
   int sim_faults = 0;
   for (const RowResult* r : every_row) sim_faults += r->total.sim_faults;
 
@@ -419,8 +444,9 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
   report += "Escalation (level 3: on ENTRAPPED, clearance 0.12 m and 0.6 x speed, assumed) on the net: " +
             success_text(net_level3) + " with it, " + success_text(r2[4]) + " without; mean distance " +
             fmt(net_level3.total.distance_m, "%.2f") + " vs " + fmt(r2[4].total.distance_m, "%.2f") + " m\n";
-  report += "Not reproducible in the planar simulator: a robot falling over (it stalls or times out instead), a net\n"
-            "caught sideways.\n";
+  report += "Vines (reported; paper: ours 1.65 m in 6.5 s, default 0.33 m then a fall): " + vines_text(vines[0]) + "; " +
+            vines_text(vines[1]) + "\n";
+  report += "Not reproducible in the planar simulator: a net caught sideways.\n";
   JsonWriter w;
   w.begin_object();
   auto write_rows = [&w](const char* key, const std::vector<RowResult>& rows) {
@@ -445,6 +471,7 @@ int run_paper(const std::vector<std::string>& args, std::ostream& out, std::ostr
   write_rows("table1", r1);
   write_rows("free_walks", rf);
   write_rows("table2", r2);
+  write_rows("vines_reported", vines);
   w.key("claims").begin_array();
   for (const Claim& c : claims) {
     w.begin_object();
