@@ -8,6 +8,7 @@ add_library(sim_runner STATIC
   src/scenario.cpp
   src/scenario_reader.cpp
   src/simulation_setup.cpp
+  src/board_limits.cpp
   src/metrics.cpp
   src/trial.cpp
   src/trial_log.cpp

@@ -43,7 +43,7 @@ using sim_runner::Scenario;
 constexpr uint64_t kFirstSeed = 1;
 constexpr int kScenariosPerGroup = 100;
 /// FNV-1a of the text of seeds 1..100 (TextIsPinned).
-constexpr const char* kPinnedChecksum = "4acc75adc41d68d2";
+constexpr const char* kPinnedChecksum = "99cc61cee667b513";
 
 /// Runs seeds [first, first + count) and returns one report per failing scenario.
 std::vector<std::string> run_seeds(uint64_t first, int count) {

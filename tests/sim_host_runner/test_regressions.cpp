@@ -40,11 +40,14 @@ const std::vector<Regression> kRegressions = {
     {"nan_distance_internal_error.yaml", nullptr, {}},
     {"r10303.yaml", nullptr, {}},
     {"r10093.yaml", nullptr, {}},
-    {"r10153.yaml", nullptr, {}},
+    // Vines drawn over x -0.74 .. 0.60 m, through the standing robot's legs
+    // (it once came out at v_f 7.7 m/s): now refused, the tangle must start clear.
+    {"r10153.yaml", "obstacles[0]", {"vines", "inside the standing robot", "start it at x <="}},
     // A 1e8 N/m bungee: the 1/3 ms plant step cannot integrate it.
     {"stiff_bungee_1e8.yaml", "obstacles[0].stiffness", {"1e+08 N/m", "stiffest", "plant step"}},
-    // A 575-tick trot: half a period is not whole ticks.
-    {"oddperiod.yaml", "gait.period", {"half period", "whole number", "even number of ticks"}},
+    // A 575-tick trot at duty 0.4: refused for the duty now (a flight phase);
+    // the half-period rule itself is ScenarioRejects.OddPeriodNamesTheTrotsHalfPeriod.
+    {"oddperiod.yaml", "gait.duty", {"0.4", "[0.5, 0.99]", "flight phase"}},
 };
 
 std::string path_of(const char* file) { return std::string(REGRESSIONS_DIR) + "/" + file; }
@@ -162,10 +165,10 @@ TEST_GROUP(RegressionR10093){};
 TEST(RegressionR10093, RunsFiniteAndPlausible) { check("r10093.yaml"); }
 
 TEST_GROUP(RegressionR10153){};
-TEST(RegressionR10153, RunsFiniteAndPlausible) { check("r10153.yaml"); }
+TEST(RegressionR10153, RefusedVinesInsideTheStandingRobot) { check("r10153.yaml"); }
 
 TEST_GROUP(RegressionStiffBungee){};
 TEST(RegressionStiffBungee, RefusedNamingTheStiffness) { check("stiff_bungee_1e8.yaml"); }
 
 TEST_GROUP(RegressionOddPeriod){};
-TEST(RegressionOddPeriod, RefusedNamingTheHalfPeriodRule) { check("oddperiod.yaml"); }
+TEST(RegressionOddPeriod, RefusedNamingTheDuty) { check("oddperiod.yaml"); }

@@ -100,38 +100,38 @@ TEST(ScenarioRejects, PeriodNotWholeTicks) {
                   parse_error("gait: {period: 0.5405}\n").c_str());
 }
 
-// 575 ticks and a 230-tick stance are whole; the rule broken is the trot's:
+// 575 ticks and a 345-tick stance are whole; the rule broken is the trot's:
 // BL and FR are offset by half a period, 287.5 ticks.
 TEST(ScenarioRejects, OddPeriodNamesTheTrotsHalfPeriod) {
-  const std::string m = parse_error("gait: {period: 0.575, duty: 0.4}\n");
+  const std::string m = parse_error("gait: {period: 0.575, duty: 0.6}\n");
   check_one_line(m);
   STRCMP_CONTAINS("scenarios/x.yaml:1: gait.period: 0.575 s (575 ticks): the BL/FR pair is offset by half a period, so the "
                   "trot's half period (0.2875 s) must be a whole number of 1 ms control ticks",
                   m.c_str());
-  // The nearest periods that keep every rule at duty 0.4 (whole stance too): 0.57 and 0.58 s.
-  STRCMP_CONTAINS("the period must be an even number of ticks (at duty 0.4: e.g. 0.57 or 0.58 s)", m.c_str());
+  // The nearest periods that keep every rule at duty 0.6 (whole stance too): 0.57 and 0.58 s.
+  STRCMP_CONTAINS("the period must be an even number of ticks (at duty 0.6: e.g. 0.57 or 0.58 s)", m.c_str());
   CHECK(m.find("stance") == std::string::npos);
-  STRCMP_EQUAL("", parse_error("gait: {period: 0.57, duty: 0.4}\n").c_str());
-  STRCMP_EQUAL("", parse_error("gait: {period: 0.58, duty: 0.4}\n").c_str());
+  STRCMP_EQUAL("", parse_error("gait: {period: 0.57, duty: 0.6}\n").c_str());
+  STRCMP_EQUAL("", parse_error("gait: {period: 0.58, duty: 0.6}\n").c_str());
   // The file's line of the period, not of the gait.
   STRCMP_CONTAINS("scenarios/x.yaml:3: gait.period: 0.575 s (575 ticks): the BL/FR pair",
                   parse_error("gait:\n  duty: 0.6\n  period: 0.575\n").c_str());
 }
 
 TEST(ScenarioRejects, StanceNotWholeTicksNamesTheStance) {
-  const std::string m = parse_error("gait:\n  period: 0.54\n  duty: 0.4005\n");
-  STRCMP_CONTAINS("scenarios/x.yaml:3: gait.duty: the stance time duty x period = 0.4005 x 0.54 s = 0.21627 s must be a whole "
+  const std::string m = parse_error("gait:\n  period: 0.54\n  duty: 0.6005\n");
+  STRCMP_CONTAINS("scenarios/x.yaml:3: gait.duty: the stance time duty x period = 0.6005 x 0.54 s = 0.32427 s must be a whole "
                   "number (at least 1) of 1 ms control ticks",
                   m.c_str());
 }
 
 TEST(ScenarioRejects, OutOfRangeValues) {
-  STRCMP_CONTAINS("gait.duty: 1 is too large: must be in [0.01, 0.99]", parse_error("gait: {duty: 1.0}\n").c_str());
+  STRCMP_CONTAINS("gait.duty: 1 is too large: must be in [0.5, 0.99]", parse_error("gait: {duty: 1.0}\n").c_str());
   STRCMP_CONTAINS("gait.speed: 3 m/s is too large: |speed| must be in [0.01, 2] m/s", parse_error("gait: {speed: 3}\n").c_str());
   STRCMP_CONTAINS("controller.retract_vel: 40 rad/s is too large", parse_error("controller: {retract_vel: 40}\n").c_str());
   STRCMP_CONTAINS("controller.tau_contact_end: 3 N m is above tau_contact_start",
                   parse_error("controller: {tau_contact_start: 2.0, tau_contact_end: 3.0}\n").c_str());
-  STRCMP_CONTAINS("controller.observer_gain: 1000 1/s is too high: K_O T must be < 1",
+  STRCMP_CONTAINS("controller.observer_gain: 1000 1/s is too large: must be in [0.1, 999.9999] 1/s",
                   parse_error("controller: {observer_gain: 1000}\n").c_str());
   STRCMP_CONTAINS("sim.course_length: -3 m has the wrong sign", parse_error("sim: {course_length: -3}\n").c_str());
 }
@@ -321,7 +321,7 @@ TEST(ScenarioLimits, EveryNumberHasAPhysicalMinimumAndMaximum) {
   // The edges themselves are accepted; a time may be 0 (off) but not under a tick.
   STRCMP_EQUAL("", parse_error("sim: {duration: 0.1, course_length: 0.05}\ngait: {speed: 0.01}\n").c_str());
   STRCMP_EQUAL("", parse_error("controller: {min_switch: 0}\n").c_str());
-  STRCMP_CONTAINS("controller.min_switch: 0.0005 s is too small: must be 0 or in [0.001, 10] s",
+  STRCMP_CONTAINS("controller.min_switch: 0.0005 s is too small: must be 0 or in [0.001, 2] s",
                   parse_error("controller: {min_switch: 0.0005}\n").c_str());
 }
 

@@ -194,6 +194,159 @@ bool before(const ContactRecord& a, int obstacle, int leg, ContactFeature featur
 
 }  // namespace
 
+std::vector<RobotSurface> robot_surfaces(const Plant& plant, const ContactGeometry& g) {
+  const SurfaceRadii r = surface_radii(plant, g);
+  const BodyParams& body = plant.config().body;
+  std::vector<RobotSurface> out;
+  if (g.torso_contact) {
+    RobotSurface t;
+    t.leg = -1;
+    t.feature = ContactFeature::kTorso;
+    t.a = t.b = plant.body_position();
+    t.box = true;
+    t.half_length_m = 0.5 * body.torso_length_m;
+    t.half_height_m = 0.5 * body.torso_height_m;
+    t.rotation = plant.body_rotation();
+    out.push_back(t);
+  }
+  for (int i = 0; i < kLegCount; ++i) {
+    const LegSurfaces s = leg_surfaces(plant, i, r);
+    auto capsule = [&](ContactFeature f, const Vec2d& a, const Vec2d& b, double radius) {
+      RobotSurface c;
+      c.leg = i;
+      c.feature = f;
+      c.a = a;
+      c.b = b;
+      c.radius_m = radius;
+      out.push_back(c);
+    };
+    // The round parts first: a strand at a joint or the foot is named by it.
+    if (s.pod_radius_m > 0.0) capsule(ContactFeature::kHipPod, s.hip, s.hip, s.pod_radius_m);
+    capsule(ContactFeature::kKnee, s.knee, s.knee, s.upper_radius_m);
+    capsule(ContactFeature::kToe, s.foot, s.foot, s.toe_radius_m);
+    capsule(ContactFeature::kUpperLink, s.hip, s.knee, s.upper_radius_m);
+    capsule(ContactFeature::kLowerLink, s.knee, s.foot, s.lower_radius_m);
+  }
+  return out;
+}
+
+namespace {
+
+/// The largest value of a concave function on [lo, hi] (golden-section
+/// search: a capsule's reach along x at a height is concave in the
+/// parameter along its segment).
+template <typename F> double concave_max(F f, double lo, double hi) {
+  const double g = 0.6180339887498949;
+  double a = lo, b = hi;
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int k = 0; k < 120 && b - a > 1e-15; ++k) {
+    if (fc < fd) {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + g * (b - a);
+      fd = f(d);
+    } else {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - g * (b - a);
+      fc = f(c);
+    }
+  }
+  return std::max({f(lo), f(hi), fc, fd});
+}
+
+}  // namespace
+
+bool surface_band_extent(const RobotSurface& s, double z_lo, double z_hi, double margin_m, XInterval& out) {
+  if (z_hi < z_lo) std::swap(z_lo, z_hi);
+  if (s.box) {
+    // The box grown by the margin on every side (a rectangle: a little more
+    // than the rounded grown box at its corners, never less).
+    const double hl = s.half_length_m + margin_m, hh = s.half_height_m + margin_m;
+    const Vec2d local[4] = {Vec2d(hl, hh), Vec2d(-hl, hh), Vec2d(-hl, -hh), Vec2d(hl, -hh)};
+    Vec2d corner[4];
+    for (int k = 0; k < 4; ++k)
+      corner[k] = s.a + Vec2d(s.rotation.cos * local[k].x() + s.rotation.sin * local[k].y(),
+                              -s.rotation.sin * local[k].x() + s.rotation.cos * local[k].y());
+    bool any = false;
+    auto take = [&](double x) {
+      if (!any) out = {x, x};
+      out.lo = std::min(out.lo, x);
+      out.hi = std::max(out.hi, x);
+      any = true;
+    };
+    for (int k = 0; k < 4; ++k) {
+      const Vec2d& p = corner[k];
+      const Vec2d& q = corner[(k + 1) % 4];
+      if (p.y() >= z_lo && p.y() <= z_hi) take(p.x());
+      for (double z : {z_lo, z_hi}) {
+        if ((p.y() - z) * (q.y() - z) < 0.0) take(p.x() + (q.x() - p.x()) * (z - p.y()) / (q.y() - p.y()));
+      }
+    }
+    return any;
+  }
+  // A capsule: the points within r of the segment a + t (b - a), t in [0, 1].
+  const double r = s.radius_m + margin_m;
+  const Vec2d ab = s.b - s.a;
+  // The part of the segment within r of the band (in t).
+  double t0 = 0.0, t1 = 1.0;
+  if (ab.y() == 0.0) {
+    if (s.a.y() < z_lo - r || s.a.y() > z_hi + r) return false;
+  } else {
+    double ta = (z_lo - r - s.a.y()) / ab.y(), tb = (z_hi + r - s.a.y()) / ab.y();
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(0.0, ta);
+    t1 = std::min(1.0, tb);
+    if (t0 > t1) return false;
+  }
+  // Half the chord the disk at t cuts from the band: r where its centre is in
+  // the band, sqrt(r^2 - d^2) at a distance d from it (concave in t).
+  auto half_width = [&](double t) {
+    const double z = s.a.y() + t * ab.y();
+    const double d = z < z_lo ? z_lo - z : z > z_hi ? z - z_hi : 0.0;
+    return std::sqrt(std::max(0.0, r * r - d * d));
+  };
+  out.hi = concave_max([&](double t) { return s.a.x() + t * ab.x() + half_width(t); }, t0, t1);
+  out.lo = -concave_max([&](double t) { return -(s.a.x() + t * ab.x()) + half_width(t); }, t0, t1);
+  return true;
+}
+
+std::vector<XInterval> robot_band_cover(const std::vector<RobotSurface>& surfaces, double z_lo, double z_hi,
+                                        double margin_m) {
+  std::vector<XInterval> all;
+  for (const RobotSurface& s : surfaces) {
+    XInterval e;
+    if (surface_band_extent(s, z_lo, z_hi, margin_m, e)) all.push_back(e);
+  }
+  std::sort(all.begin(), all.end(), [](const XInterval& a, const XInterval& b) { return a.lo < b.lo; });
+  std::vector<XInterval> merged;
+  for (const XInterval& e : all) {
+    if (!merged.empty() && e.lo <= merged.back().hi)
+      merged.back().hi = std::max(merged.back().hi, e.hi);
+    else
+      merged.push_back(e);
+  }
+  return merged;
+}
+
+std::vector<StrandOverlap> ObstacleField::strands_inside_robot(const Plant& plant, double margin_m) const {
+  const std::vector<RobotSurface> surfaces = robot_surfaces(plant, config_.geometry);
+  std::vector<StrandOverlap> out;
+  for (size_t j = 0; j < strands_.size(); ++j) {
+    const Vec2d& c = strands_[j].rest_m;
+    for (const RobotSurface& s : surfaces) {
+      XInterval e;
+      // Strictly inside: a strand exactly on the grown boundary is clear.
+      if (!surface_band_extent(s, c.y(), c.y(), margin_m, e) || !(c.x() > e.lo && c.x() < e.hi)) continue;
+      out.push_back({static_cast<int>(j), strands_[j].obstacle, s.leg, s.feature, c.x(), c.y()});
+    }
+  }
+  return out;
+}
+
 void ObstacleField::record_contact(int obstacle, int leg, ContactFeature feature, double force_N, double bound_N) {
   std::vector<ContactRecord>& c = truth_.contacts;
   auto it = std::lower_bound(c.begin(), c.end(), 0, [&](const ContactRecord& r, int) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "sim_runner/board_limits.hpp"
 #include "sim_runner/simulation_setup.hpp"
 
 namespace sim_runner {
@@ -194,6 +195,52 @@ NumSpec obstacle_key_spec(const std::string& key) {
   return {1.0, k_max, false, false, -1, 50.0, std::fmin(30000.0, k_max), 0, 6};
 }
 
+/// An obstacle's keys, drawn; rendered once its x is final.
+struct ObstacleDraft {
+  std::vector<Entry> entries;
+  size_t x_entry = 0;
+  bool flow = true;
+};
+
+std::string render_obstacles(const std::vector<ObstacleDraft>& drafts) {
+  if (drafts.empty()) return "";
+  std::string out = "obstacles:\n";
+  for (const ObstacleDraft& d : drafts) {
+    if (d.flow) {
+      out += "  - {";
+      for (size_t i = 0; i < d.entries.size(); ++i) out += (i ? ", " : "") + d.entries[i].key + ": " + d.entries[i].value;
+      out += "}\n";
+    } else {
+      // Block style: the first key after the dash, the others under it.
+      for (size_t i = 0; i < d.entries.size(); ++i)
+        out += (i == 0 ? "  - " : "    ") + d.entries[i].key + ": " + d.entries[i].value + "\n";
+    }
+  }
+  return out;
+}
+
+/// An obstacle's x. Along travel: mostly on the way (from just behind the
+/// start to past the course's end), sometimes on top of an earlier one
+/// (`along_x`, which this adds to), rarely anywhere within +-1000 m.
+std::string draw_x(Rng& rng, std::vector<double>& along_x, double course_abs, bool backward) {
+  const int64_t where = rng.between(0, 9);
+  if (where == 0) {
+    std::string x_text = draw_number(rng, {-1000.0, 1000.0, false, false, -3, -1000.0, 1000.0, -3, 3});
+    if (rng.chance(50) && x_text[0] != '-' && value_of(x_text) != 0.0) x_text = "-" + x_text;
+    return x_text;
+  }
+  double along = 0.0;
+  if (where <= 3 && !along_x.empty()) {
+    along = rng.pick(along_x) + static_cast<double>(rng.between(-50, 50)) * 1e-3;
+  } else {
+    const double far = std::fmin(course_abs + 0.5, 3.0);
+    along = static_cast<double>(rng.between(-300, grid_index(far, -3))) * 1e-3;
+  }
+  const int64_t n = std::llround(along * 1e3);
+  along_x.push_back(static_cast<double>(n) * 1e-3);
+  return decimal_text(backward ? -n : n, -3, false);
+}
+
 }  // namespace
 
 RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& options) {
@@ -215,7 +262,9 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
   // ---- gait next: the swing bounds the controller's times.
   // Period P and stance S in control ticks (1 ms). The trot's legs start half
   // a period apart, so P is even (the half period whole ticks); the stance is
-  // whole ticks; the swing (P - S) ticks must allow pi / swing <= 20 rad/s.
+  // whole ticks; the swing (P - S) ticks must allow pi / swing <= 20 rad/s;
+  // P at most the reader's kMaxGaitPeriod_s, the duty at least kMinTrotDuty.
+  const int64_t max_P = std::llround(kMaxGaitPeriod_s * 1e3);
   std::vector<Entry> gait;
   int64_t P = 540;
   int64_t S = 270;
@@ -223,34 +272,34 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
   const bool nice_duty = rng.chance(50);
   if (period_given) {
     const int64_t mode = rng.between(0, 5);
-    if (mode == 0) P = nice_duty ? 320 : 160;          // the shortest a swing allows (at a small duty)
-    else if (mode == 1) P = 10000;                     // the reader's 10 s
-    else if (mode == 2) P = 2 * rng.between(80, 5000);  // uniform over the range
-    else P = 2 * rng.between(150, 600);                // typical: 0.3 .. 1.2 s
-    if (nice_duty) P = (P + 19) / 20 * 20;             // duty in 0.05 steps: P a multiple of 20 ticks
-    if (P > 10000) P = 10000;
+    if (mode == 0) P = nice_duty ? 320 : 316;            // the shortest a swing allows (at duty 0.5)
+    else if (mode == 1) P = max_P;                       // the reader's longest
+    else if (mode == 2) P = 2 * rng.between(158, max_P / 2);  // uniform over the range
+    else P = 2 * rng.between(158, 600);                  // typical: 0.316 .. 1.2 s
+    if (nice_duty) P = (P + 19) / 20 * 20;               // duty in 0.05 steps: P a multiple of 20 ticks
+    if (P > max_P) P = max_P / 20 * 20;
   }
   std::string duty_text;
   const double pi = 3.14159265358979323846;
   auto swing_ok = [&](int64_t stance) {
     const double period_s = value_of(decimal_text(P, -3, false));
     const double duty = static_cast<double>(stance) / static_cast<double>(P);
-    // duty in [0.01, 0.99] (the reader), the swing within the joint speed (validate_gait)
-    return stance >= 1 && stance < P && duty >= 0.01 && duty <= 0.99 && period_s >= pi / ((1.0 - duty) * 20.0);
+    // duty in [kMinTrotDuty, 0.99] (the reader), the swing within the joint speed (validate_gait)
+    return stance >= 1 && stance < P && duty >= kMinTrotDuty && duty <= 0.99 && period_s >= pi / ((1.0 - duty) * 20.0);
   };
   // Without a duty the default 0.5 must give a swing the joints can make.
   const bool duty_given = rng.chance(70) || !swing_ok(P / 2);
   if (duty_given) {
     for (int attempt = 0; attempt < 64; ++attempt) {
       if (nice_duty && P % 20 == 0) {
-        const int64_t k = rng.chance(20) ? rng.pick(std::vector<int64_t>{1, 19}) : rng.between(1, 19);  // 0.05 .. 0.95
+        const int64_t k = rng.chance(20) ? rng.pick(std::vector<int64_t>{10, 19}) : rng.between(10, 19);  // 0.5 .. 0.95
         S = P / 20 * k;
       } else {
-        S = rng.chance(15) ? rng.pick(std::vector<int64_t>{(P + 99) / 100, P - 158}) : rng.between(1, P - 1);
+        S = rng.chance(15) ? rng.pick(std::vector<int64_t>{P / 2, P - 158}) : rng.between(P / 2, P - 1);
       }
       if (swing_ok(S)) break;
     }
-    if (!swing_ok(S)) S = 1;
+    if (!swing_ok(S)) S = P / 2;
     const double duty = static_cast<double>(S) / static_cast<double>(P);
     duty_text = (nice_duty && P % 20 == 0) ? decimal_text(S * 20 / P * 5, -2, false) : shortest_text(duty);
   } else {
@@ -303,34 +352,36 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
     if (start_given) controller.push_back({"tau_contact_start", start_text});
     if (end_given) controller.push_back({"tau_contact_end", end_text});
   }
-  // The reader takes min_switch, t_down and reset_window up to 10 s, but the
-  // board's reaction refuses min_switch and t_down above 2 s and its observer
-  // a reset window above 1 s (check_runnable: "board: ... refused"): the
-  // generator keeps to what runs.
-  constexpr double kBoardMaxReactionTime_s = 2.0;
-  constexpr double kBoardMaxResetWindow_s = 1.0;
+  // min_switch, t_down, t_up and reset_window: at most the board's own
+  // limits (board_limits.hpp, which the reader uses too), on the 1 ms grid.
+  auto board_hi = [](const char* key, bool q20) { return board_max(*board_key(key), q20); };
+  auto on_grid_below = [](double v, int q) { return std::floor(v * pow10_of(-q) + 1e-9) * pow10_of(q); };
+  const double max_min_switch = on_grid_below(board_hi("min_switch", false), -3);
+  const double max_t_down = on_grid_below(board_hi("t_down", false), -3);
+  const double max_t_up = on_grid_below(board_hi("t_up", false), -3);
+  const double max_reset_window = on_grid_below(board_hi("reset_window", false), -3);
   if (rng.chance(50))
-    controller.push_back({"min_switch", draw_number(rng, {0.0, kBoardMaxReactionTime_s, false, false, -3, 0.0, 0.3, -3, 0})});
+    controller.push_back({"min_switch", draw_number(rng, {0.0, max_min_switch, false, false, -3, 0.0, 0.3, -3, 0})});
   // The times must be shorter than the swing (check_scenario).
-  const bool swing_below_2 = swing_s <= kBoardMaxReactionTime_s;
+  const bool swing_below_t_down = swing_s <= max_t_down;
   if (rng.chance(50))
-    controller.push_back({"t_down", draw_number(rng, {0.0, swing_below_2 ? swing_s : kBoardMaxReactionTime_s, false, swing_below_2,
+    controller.push_back({"t_down", draw_number(rng, {0.0, swing_below_t_down ? swing_s : max_t_down, false, swing_below_t_down,
                                                       -3, 0.0, std::fmin(0.3, 0.9 * swing_s), -3, 0})});
-  const bool swing_below_1 = swing_s <= 1.0;
+  const bool swing_below_t_up = swing_s <= max_t_up;
   if (rng.chance(50))
-    controller.push_back({"t_up", draw_number(rng, {0.0, swing_below_1 ? swing_s : 1.0, false, swing_below_1, -3, 0.0,
+    controller.push_back({"t_up", draw_number(rng, {0.0, swing_below_t_up ? swing_s : max_t_up, false, swing_below_t_up, -3, 0.0,
                                                     std::fmin(0.1, 0.5 * swing_s), -3, 0})});
-  // K_O T < 1 at the 1 ms tick: the gain below 1000 1/s (the reader's 1e4 is
-  // the single-key bound). The Q20 board holds T as 1049 / 2^20 s (1.0004 ms),
-  // so there K_O T reaches 1 at 999.6 1/s: check_runnable refuses more.
+  // K_O T < 1: at most the board's limit for its build (the Q20 build holds
+  // T as 1049 / 2^20 s, so its limit is a little lower), on the 0.1 1/s grid.
   const bool board_given = rng.chance(40);
   const bool q20 = board_given && rng.chance(50);
   if (rng.chance(50))
-    controller.push_back({"observer_gain", draw_number(rng, {0.1, q20 ? 999.0 : 1000.0, false, !q20, -1, 5.0, 100.0, -1, 2})});
-  const bool swing_below_1s = swing_s <= kBoardMaxResetWindow_s;
+    controller.push_back({"observer_gain", draw_number(rng, {0.1, on_grid_below(board_hi("observer_gain", q20), -1), false,
+                                                             false, -1, 5.0, 100.0, -1, 2})});
+  const bool swing_below_reset = swing_s <= max_reset_window;
   if (rng.chance(50))
-    controller.push_back({"reset_window", draw_number(rng, {0.0, swing_below_1s ? swing_s : kBoardMaxResetWindow_s, false,
-                                                            swing_below_1s, -3, 0.0, std::fmin(0.06, 0.5 * swing_s), -3, 0})});
+    controller.push_back({"reset_window", draw_number(rng, {0.0, swing_below_reset ? swing_s : max_reset_window, false,
+                                                            swing_below_reset, -3, 0.0, std::fmin(0.06, 0.5 * swing_s), -3, 0})});
   if (rng.chance(40)) {
     const int64_t n = rng.chance(20) ? rng.pick(std::vector<int64_t>{1, 255}) : rng.chance(50) ? rng.between(1, 255) : rng.between(1, 6);
     controller.push_back({"entrapped_after", std::to_string(n)});
@@ -374,7 +425,7 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
   }
 
   // ---- obstacles: 0 .. max, of every type, overlapping ones on purpose.
-  std::vector<std::string> items;
+  std::vector<ObstacleDraft> drafts;
   const int max_obstacles = options.max_obstacles < 0 ? 0 : (options.max_obstacles > 6 ? 6 : options.max_obstacles);
   const int count = rng.chance(10) ? 0 : static_cast<int>(rng.between(max_obstacles > 0 ? 1 : 0, max_obstacles));
   std::vector<double> along_x;  // along travel, for overlaps
@@ -387,24 +438,7 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
     entries.push_back({"type", kind.type});
     // Along travel: mostly on the way (from just behind the start to past the
     // course's end), sometimes on top of an earlier one, rarely anywhere.
-    std::string x_text;
-    const int64_t where = rng.between(0, 9);
-    if (where == 0) {
-      x_text = draw_number(rng, {-1000.0, 1000.0, false, false, -3, -1000.0, 1000.0, -3, 3});
-      if (rng.chance(50) && x_text[0] != '-' && value_of(x_text) != 0.0) x_text = "-" + x_text;
-    } else {
-      double along = 0.0;
-      if (where <= 3 && !along_x.empty()) {
-        along = rng.pick(along_x) + static_cast<double>(rng.between(-50, 50)) * 1e-3;
-      } else {
-        const double far = std::fmin(course_abs + 0.5, 3.0);
-        along = static_cast<double>(rng.between(-300, grid_index(far, -3))) * 1e-3;
-      }
-      const int64_t n = std::llround(along * 1e3);
-      along_x.push_back(static_cast<double>(n) * 1e-3);
-      x_text = decimal_text(backward ? -n : n, -3, false);
-    }
-    entries.push_back({"x", x_text});
+    entries.push_back({"x", draw_x(rng, along_x, course_abs, backward)});
     // Nets and vines are built strand by strand: the strands of all obstacles
     // together stay within the reader's kMaxStrands (and options.max_strands).
     const size_t keyed = entries.size();
@@ -432,16 +466,12 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
       for (size_t k = entries.size(); k > 1; --k)
         std::swap(entries[k - 1], entries[static_cast<size_t>(rng.between(0, static_cast<int64_t>(k) - 1))]);
     }
-    bool flow = true;
-    const std::string body = render_map(rng, entries, "    ", flow);
-    if (flow) {
-      items.push_back("  - " + body + "\n");
-    } else {
-      // Block style: the first key after the dash, the others under it.
-      std::string block = body.substr(1);  // drop the leading newline
-      block.replace(0, 4, "  - ");
-      items.push_back(block + "\n");
-    }
+    ObstacleDraft d;
+    d.entries = entries;
+    for (size_t k = 0; k < d.entries.size(); ++k)
+      if (d.entries[k].key == "x") d.x_entry = k;
+    d.flow = rng.chance(60);
+    drafts.push_back(d);
   }
 
   // Sections in the usual order, sometimes another one.
@@ -452,12 +482,31 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
   std::vector<Section> order = {{"controller", &controller}, {"gait", &gait}, {"sensors", &sensors}, {"sim", &sim}};
   if (rng.chance(20)) std::swap(order[static_cast<size_t>(rng.between(0, 3))], order[static_cast<size_t>(rng.between(0, 3))]);
   for (const Section& s : order) section(rng, yaml, s.name, *s.entries);
-  if (!items.empty()) {
-    yaml += "obstacles:\n";
-    for (const std::string& item : items) yaml += item;
-  } else if (rng.chance(30)) {
-    yaml += rng.chance(50) ? "obstacles: []\n" : "obstacles:\n";
+  // An obstacle must start clear of the standing robot (check_runnable): one
+  // that starts inside it is drawn again where it stands, up to
+  // kObstacleRedraws times, and then left out. The robot's pose depends only
+  // on what is written above, so each redraw is judged on the final file.
+  constexpr int kObstacleRedraws = 8;
+  const std::string head = yaml;
+  for (int round = 0; !drafts.empty(); ++round) {
+    yaml = head + render_obstacles(drafts);
+    std::vector<ObstacleStartConflict> conflicts;
+    try {
+      conflicts = obstacles_inside_standing_robot(parse_scenario(yaml, out.name + ".yaml"));
+    } catch (const std::exception&) {
+      break;  // refused for another reason: left for the tests and the soak to report
+    }
+    if (conflicts.empty()) break;
+    if (round == kObstacleRedraws) {
+      for (size_t k = conflicts.size(); k-- > 0;)
+        drafts.erase(drafts.begin() + static_cast<std::ptrdiff_t>(conflicts[k].obstacle));
+      continue;  // rendered and checked again without them
+    }
+    for (const ObstacleStartConflict& c : conflicts)
+      drafts[c.obstacle].entries[drafts[c.obstacle].x_entry].value = draw_x(rng, along_x, course_abs, backward);
   }
+  yaml = head + render_obstacles(drafts);
+  if (drafts.empty() && rng.chance(30)) yaml += rng.chance(50) ? "obstacles: []\n" : "obstacles:\n";
   return out;
 }
 

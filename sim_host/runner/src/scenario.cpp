@@ -14,6 +14,7 @@
 #include "leg_model/spirit40_params.hpp"
 #include "sim_obstacles/force_law.hpp"
 #include "sim_plant/plant.hpp"
+#include "sim_runner/board_limits.hpp"
 #include "sim_runner/simulation_setup.hpp"
 
 namespace sim_runner {
@@ -230,6 +231,18 @@ void check_scenario(const Scenario& s) {
   const double dt = kControlPeriod_s;
   const untangle::sim::GaitStatus gs = untangle::sim::validate_gait(s.gait, dt);
   if (gs != untangle::sim::GaitStatus::kOk) throw ScenarioError(gait_refusal_message(s, gs, dt));
+  // high_step swings at its own clearance whatever ground_clearance says: the
+  // same height rule (validate_gait's), with that clearance, names the strategy.
+  if (s.controller.strategy == Strategy::kHighStep) {
+    untangle::sim::GaitParams high = s.gait;
+    high.ground_clearance_m = kHighStepClearance_m;
+    if (untangle::sim::validate_gait(high, dt) == untangle::sim::GaitStatus::kBadHeight)
+      throw ScenarioError(s.message(
+          "controller.strategy", "high_step swings " + num(kHighStepClearance_m) + " m high, which needs gait.body_height > " +
+                                     num(kHighStepClearance_m + untangle::sim::kMinApexBelowHip_m) + " m (the swing apex " +
+                                     num(untangle::sim::kMinApexBelowHip_m) + " m below the hips); gait.body_height is " +
+                                     num(s.gait.body_height_m) + " m"));
+  }
   // A run needs somewhere to go: a walk with no speed never ends in success.
   if (s.gait.speed_mps == 0.0) throw ScenarioError(s.message("gait.speed", "0 m/s: a run needs a non-zero speed"));
   if ((s.sim.course_length_m > 0.0) != (s.gait.speed_mps > 0.0))
@@ -241,6 +254,24 @@ void check_scenario(const Scenario& s) {
     throw ScenarioError(s.message("controller.tau_contact_end", num(c.tau_contact_end_Nm) +
                                                                     " N m is above tau_contact_start (" +
                                                                     num(c.tau_contact_start_Nm) + " N m): the free threshold must not exceed the stuck threshold"));
+  // The board's own limits for the build in the loop (the reader holds each
+  // key to the float board's; the Q20 build holds the tick as 1049 / 2^20 s,
+  // so K_O T reaches 1 below 1000 1/s there).
+  if (c.fixed_point_board) {
+    int count = 0;
+    const BoardKey* keys = board_keys(count);
+    for (int k = 0; k < count; ++k) {
+      const double v = c.*keys[k].member;
+      const double hi = board_max(keys[k], true);
+      if (v > hi)
+        throw ScenarioError(s.message(std::string("controller.") + keys[k].key,
+                                      num(v) + " " + keys[k].unit + " is above " + number_at_most(hi) + " " + keys[k].unit +
+                                          ", the most the Q20 board (board: q20) " + keys[k].part + " accepts" +
+                                          (std::string(keys[k].key) == "observer_gain"
+                                               ? " (K_O T < 1 with the 1 ms tick as Q20 holds it, 1049 / 2^20 s)"
+                                               : "")));
+    }
+  }
   // The observer's discrete update is refused at K_O T >= 1 (DESIGN.md section 2).
   if (c.observer_gain_per_s * dt >= 1.0)
     throw ScenarioError(s.message("controller.observer_gain", num(c.observer_gain_per_s) + " 1/s is too high: K_O T must be < 1 at the " +

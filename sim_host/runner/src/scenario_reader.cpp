@@ -11,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "sim_runner/board_limits.hpp"
 #include "sim_runner/scenario.hpp"
 
 namespace sim_runner {
@@ -82,7 +83,6 @@ bool is_unsigned_integer(const std::string& s) {
   return true;
 }
 
-/// One accepted range of a number, and how to say it.
 /// One accepted range of a number, and how to say it. Every quantity has a
 /// physical minimum (a value below it means nothing to the robot or the plant
 /// and only hides a typo such as 1e-300) and, where one exists, a maximum.
@@ -90,29 +90,39 @@ struct Range {
   double lo;
   double hi;
   const char* unit;
-  const char* rule;        ///< the range and why, in words: "a cord's height must be in [0.005, 1] m (...)"
+  std::string rule;        ///< the range and why, in words: "a cord's height must be in [0.005, 1] m (...)"
   bool magnitude = false;  ///< the bounds hold for |value| (a signed quantity: speed, course length)
   bool zero_ok = false;    ///< 0 itself is accepted too (a time that may be off)
 };
 
 // The rule texts are part of the messages.
-constexpr Range kCordHeight{0.005, 1.0, "m",
+const Range kCordHeight{0.005, 1.0, "m",
                             "a height must be in [0.005, 1] m (lower, a cord lies on the ground; above 1 m "
                             "nothing of the robot reaches it)"};
-constexpr Range kVinesDepth{0.005, 1.0, "m", "a tangle's depth must be in [0.005, 1] m (the robot is under 1 m tall)"};
+const Range kVinesDepth{0.005, 1.0, "m", "a tangle's depth must be in [0.005, 1] m (the robot is under 1 m tall)"};
 // A net finer than 2 cm is a sheet, not strands: its strand count would grow
 // without bound (1e-7 m took gigabytes).
-constexpr Range kNetMesh{0.02, 1.0, "m", "a net's mesh must be in [0.02, 1] m"};
-constexpr Range kSlack{0.0, 1.0, "m", "a rope's slack must be in [0, 1] m (with more it never goes taut under the 0.4 m legs)"};
-constexpr Range kBreakForce{0.1, 1e4, "N",
+const Range kNetMesh{0.02, 1.0, "m", "a net's mesh must be in [0.02, 1] m"};
+const Range kSlack{0.0, 1.0, "m", "a rope's slack must be in [0, 1] m (with more it never goes taut under the 0.4 m legs)"};
+const Range kBreakForce{0.1, 1e4, "N",
                             "a break force must be in [0.1, 10000] N (the 12 kg robot exerts nowhere near 10 kN: "
                             "for an unbreakable cord use a rope or a rigid bar)"};
-constexpr Range kDensity{0.1, 200.0, "1/m", "strands per metre must be in [0.1, 200]"};
+const Range kDensity{0.1, 200.0, "1/m", "strands per metre must be in [0.1, 200]"};
 // Nets and tangles are built strand by strand: bound their extent too.
-constexpr Range kObstacleExtent{0.05, 20.0, "m", "an obstacle's length must be in [0.05, 20] m"};
-constexpr Range kAnyPosition{-1e3, 1e3, "m", "a position must be within +-1000 m"};
+const Range kObstacleExtent{0.05, 20.0, "m", "an obstacle's length must be in [0.05, 20] m"};
+const Range kAnyPosition{-1e3, 1e3, "m", "a position must be within +-1000 m"};
 /// A time that may be 0 (off) and otherwise lasts at least one control tick.
-constexpr Range time_range(double hi, const char* rule) { return Range{1e-3, hi, "s", rule, false, true}; }
+Range time_range(double hi, const std::string& rule) { return Range{1e-3, hi, "s", rule, false, true}; }
+
+/// A time the board also bounds: 0 (off) or at least one control tick, and at
+/// most the board's own limit for that key (board_limits.hpp), found from the board.
+Range board_time_range(const char* key) {
+  const BoardKey* k = board_key(key);
+  const double hi = board_max(*k, false);
+  const std::string max = number_at_most(hi);
+  return time_range(hi, "must be 0 or in [0.001, " + max + "] s (at least one 1 ms control tick; at most " + max +
+                            " s, the longest the board's " + k->part + " accepts)");
+}
 
 class Reader {
  public:
@@ -242,11 +252,21 @@ class Reader {
 
 // ---- one function per section
 
+/// K_O: at least 0.1 1/s, at most what the (float) board's observer accepts
+/// (K_O T < 1 as it holds T); the Q20 build's lower limit is check_scenario's.
+Range observer_gain_range() {
+  const double hi = board_max(*board_key("observer_gain"), false);
+  return Range{0.1, hi, "1/s",
+               "must be in [0.1, " + number_at_most(hi) +
+                   "] 1/s (0.1: a 10 s time constant, longer than any swing; at most the board observer's limit, "
+                   "K_O T < 1 at the 1 ms control tick)"};
+}
+
 void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
   ControllerSettings& c = s.controller;
   // Below 0.01 N m a threshold is under a sixth of the estimate's free-walk
   // noise (~0.064 N m): it detects noise, nothing else.
-  constexpr Range kThreshold{0.01, 100.0, "N m", "a threshold must be in [0.01, 100] N m"};
+  const Range kThreshold{0.01, 100.0, "N m", "a threshold must be in [0.01, 100] N m"};
   auto in = [&r](double& target, Range range) {
     return [&r, &target, range](const YAML::Node& v, const std::string& p) { target = r.number_in(v, p, range); };
   };
@@ -265,13 +285,11 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
               {"tau_push", in(c.tau_push_Nm, {0.0, 32.0, "N m", "must be in [0, 32] N m (the knee torque limit)"})},
               {"tau_contact_start", in(c.tau_contact_start_Nm, kThreshold)},
               {"tau_contact_end", in(c.tau_contact_end_Nm, kThreshold)},
-              {"min_switch", in(c.min_switch_s, time_range(10.0, "must be 0 or in [0.001, 10] s (one 1 ms control tick at least)"))},
-              {"t_down", in(c.t_down_s, time_range(10.0, "must be 0 or in [0.001, 10] s (one 1 ms control tick at least)"))},
-              {"t_up", in(c.t_up_s, time_range(1.0, "must be 0 or in [0.001, 1] s (one 1 ms control tick at least)"))},
-              {"observer_gain", in(c.observer_gain_per_s, {0.1, 1e4, "1/s",
-                                                          "must be at least 0.1 1/s (a 10 s time constant, longer than "
-                                                          "any swing) and K_O T < 1"})},
-              {"reset_window", in(c.reset_window_s, time_range(10.0, "must be 0 or in [0.001, 10] s (one 1 ms control tick at least)"))},
+              {"min_switch", in(c.min_switch_s, board_time_range("min_switch"))},
+              {"t_down", in(c.t_down_s, board_time_range("t_down"))},
+              {"t_up", in(c.t_up_s, board_time_range("t_up"))},
+              {"observer_gain", in(c.observer_gain_per_s, observer_gain_range())},
+              {"reset_window", in(c.reset_window_s, board_time_range("reset_window"))},
               {"entrapped_after",
                [&](const YAML::Node& v, const std::string& p) {
                  // The board counts stuck swings in 8 bits (saturating at 255).
@@ -299,8 +317,15 @@ void read_gait(Reader& r, Scenario& s, const YAML::Node& n, const std::string& p
   // reach) is sim_plant's validate_gait, in check_scenario.
   r.read_map(n, path,
   // (the period's minimum is the joint speed's, the duty's the whole stance tick)
-             {{"period", in(g.period_s, {1e-3, 10.0, "s", "a period must be in [0.001, 10] s"})},
-              {"duty", in(g.duty, {0.01, 0.99, "", "must be in [0.01, 0.99] (stance and swing each at least 1% of the period)"})},
+             {{"period", in(g.period_s, {1e-3, kMaxGaitPeriod_s, "s",
+                                         "a period must be in [0.001, " + num(kMaxGaitPeriod_s) +
+                                             "] s (a trot at walking speeds steps every 0.3-1 s; a longer period is a "
+                                             "quasi-static gait the trot controller does not model)"})},
+              {"duty", in(g.duty, {kMinTrotDuty, 0.99, "",
+                                   "must be in [" + num(kMinTrotDuty) +
+                                       ", 0.99]: below 0.5 the trot has a flight phase (no foot on the ground), which "
+                                       "the stance controller, a walking trot, does not support; above 0.99 the swing "
+                                       "is under 1% of the period"})},
               {"speed", in(g.speed_mps, {0.01, 2.0, "m/s",
                                          "|speed| must be in [0.01, 2] m/s (under 1 cm/s the body's progress is lost in "
                                          "its sway and the trial can only stall)",

@@ -1,7 +1,10 @@
 #include "sim_runner/simulation_setup.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
+
+#include "sim_runner/board_limits.hpp"
 
 // Defined by CMake when sim_host/obstacles is built.
 #ifndef SIM_RUNNER_HAVE_OBSTACLE_FIELD
@@ -55,9 +58,6 @@ untangle::SwingStrategy swing_strategy_of(Strategy s) {
   }
   return untangle::SwingStrategy::kDefault;
 }
-
-/// The paper's high-step baseline: the default swing with this clearance.
-constexpr double kHighStepClearance_m = 0.20;
 
 }  // namespace
 
@@ -132,6 +132,135 @@ void attach_obstacle_field(const Scenario& s, uint64_t seed, TrialSimulation& t)
 #endif
 }
 
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+/// Millimetres, rounded away from the robot: a value the user can write back.
+std::string mm_up(double v) { return num(std::ceil(v * 1e3 - 1e-9) / 1e3); }
+std::string mm_down(double v) { return num(std::floor(v * 1e3 + 1e-9) / 1e3); }
+
+#if SIM_RUNNER_HAVE_OBSTACLE_FIELD
+std::string surface_name(int leg, untangle::sim::ContactFeature f) {
+  using untangle::sim::ContactFeature;
+  if (leg < 0) return "the torso box";
+  const std::string l = std::string("the ") + untangle::sim::leg_name(leg) + " ";
+  switch (f) {
+    case ContactFeature::kHipPod: return l + "hip pod";
+    case ContactFeature::kUpperLink: return l + "upper link";
+    case ContactFeature::kKnee: return l + "knee";
+    case ContactFeature::kLowerLink: return l + "lower link";
+    case ContactFeature::kToe: return l + "toe";
+    case ContactFeature::kTorso: break;
+  }
+  return "the torso box";
+}
+
+std::string obstacle_words(untangle::sim::ObstacleType t) {
+  using untangle::sim::ObstacleType;
+  switch (t) {
+    case ObstacleType::kBungee: return "the bungee";
+    case ObstacleType::kSoftBungee: return "the soft bungee";
+    case ObstacleType::kRope: return "the rope";
+    case ObstacleType::kRigid: return "the rigid bar";
+    case ObstacleType::kWire: return "the wire";
+    case ObstacleType::kNet: return "the net";
+    case ObstacleType::kVines: return "the vines";
+  }
+  return "the obstacle";
+}
+
+/// "ahead of x = A m ..., or behind x = B m" for a robot covering [lo, hi] (world x = aisle x).
+std::string clear_sides(double lo, double hi, double travel_sign, const std::string& what_ahead,
+                        const std::string& what_behind) {
+  const std::string ahead = travel_sign > 0.0 ? what_ahead + " x = " + mm_up(hi) : what_ahead + " x = " + mm_down(lo);
+  const std::string behind = travel_sign > 0.0 ? what_behind + " x = " + mm_down(lo) : what_behind + " x = " + mm_up(hi);
+  return ahead + " m, or " + behind + " m";
+}
+#endif
+
+}  // namespace
+
+std::vector<ObstacleStartConflict> obstacles_inside_standing_robot(const Scenario& s) {
+  std::vector<ObstacleStartConflict> out;
+#if SIM_RUNNER_HAVE_OBSTACLE_FIELD
+  using namespace untangle::sim;
+  if (s.obstacles.empty()) return out;
+  // The robot as a trial stands it (the Simulation constructor's stand-up),
+  // and the field a trial builds (world x = aisle x: the body starts at 0).
+  const Simulation sim(simulation_config(s, s.sim.seed));
+  const Plant& plant = sim.plant();
+  ObstacleFieldConfig config;
+  config.aisle_origin_x_m = 0.0;
+  config.travel_sign = s.gait.speed_mps < 0.0 ? -1.0 : 1.0;
+  config.plant_steps_per_tick = sim.plant_steps_per_tick();
+  config.seed = s.sim.seed;
+  const ObstacleField field(s.obstacles, config);
+  const std::vector<RobotSurface> surfaces = robot_surfaces(plant, field.geometry());
+  const double margin = kStartClearance_m;
+  const std::string margin_words = " (clear by " + num(margin * 100.0) + " cm of every surface)";
+  const std::vector<StrandOverlap> inside = field.strands_inside_robot(plant, margin);
+  for (int i = 0; i < field.obstacle_count(); ++i) {
+    const ObstacleSpec& o = field.spec(i);
+    if (o.type == ObstacleType::kVines) {
+      if (strand_count(o) == 0) continue;
+      const double z_lo = *o.depth_m * kVinesLowestFraction, z_hi = *o.depth_m;
+      const double x0 = o.x_m, x1 = o.x_m + *o.length_m;
+      // The surface the region meets first (in robot_surfaces' order).
+      const RobotSurface* hit = nullptr;
+      for (const RobotSurface& r : surfaces) {
+        XInterval e;
+        if (surface_band_extent(r, z_lo, z_hi, margin, e) && e.hi > x0 && e.lo < x1) {
+          hit = &r;
+          break;
+        }
+      }
+      if (hit == nullptr) continue;
+      const std::vector<XInterval> cover = robot_band_cover(surfaces, z_lo, z_hi, margin);
+      const double lo = cover.front().lo, hi = cover.back().hi;
+      const std::string ahead = config.travel_sign > 0.0 ? "start it at x >= " + mm_up(hi) + " m (ahead of the robot)"
+                                                         : "start it at x <= " + mm_down(lo - *o.length_m) +
+                                                               " m (its far end ahead of the robot)";
+      const std::string behind = config.travel_sign > 0.0 ? "x <= " + mm_down(lo - *o.length_m) + " m (behind it)"
+                                                          : "x >= " + mm_up(hi) + " m (behind it)";
+      out.push_back({static_cast<std::size_t>(i),
+                     "the vines over x " + num(x0) + " to " + num(x1) + " m, " + num(z_lo) + " to " + num(z_hi) +
+                         " m high, reach inside the standing robot (" + surface_name(hit->leg, hit->feature) +
+                         "): their strands are drawn at random over that region for each trial's seed, so the whole "
+                         "tangle is refused; it must start clear of the robot" + margin_words +
+                         ", which covers x " + mm_down(lo) + " to " + mm_up(hi) + " m at these heights: " + ahead +
+                         ", or " + behind});
+      continue;
+    }
+    for (const StrandOverlap& v : inside) {
+      if (v.obstacle != i) continue;
+      // The stretch of robot round the strand at its height: the nearest clear x either side.
+      double lo = v.x_m, hi = v.x_m;
+      for (const XInterval& e : robot_band_cover(surfaces, v.z_m, v.z_m, margin))
+        if (e.lo < v.x_m && v.x_m < e.hi) lo = e.lo, hi = e.hi;
+      std::string what;
+      if (o.type == ObstacleType::kNet)
+        what = "the net's strand at x " + num(v.x_m) + " m, height " + num(v.z_m) + " m (strands every " +
+               num(*o.mesh_m) + " m from x " + num(o.x_m) + " m)";
+      else
+        what = obstacle_words(o.type) + " at x " + num(v.x_m) + " m, height " + num(v.z_m) + " m";
+      out.push_back({static_cast<std::size_t>(i),
+                     what + " starts inside the standing robot (" + surface_name(v.leg, v.feature) + "); " +
+                         (o.type == ObstacleType::kNet ? "every strand" : "obstacles") + " must start clear of it" +
+                         margin_words + ": " + clear_sides(lo, hi, config.travel_sign, "ahead of", "behind") +
+                         " at this height"});
+      break;
+    }
+  }
+#else
+  (void)s;
+#endif
+  return out;
+}
+
 void check_runnable(const Scenario& s) {
   if (!s.obstacles.empty() && !obstacle_models_available())
     throw ScenarioError(s.message("obstacles", std::to_string(s.obstacles.size()) +
@@ -149,8 +278,30 @@ void check_runnable(const Scenario& s) {
     }
     throw ScenarioError(s.message("gait", e.what()));
   } catch (const std::invalid_argument& e) {
-    // The board or the obstacle models refused a value the reader let through.
-    throw ScenarioError(s.message(s.obstacles.empty() ? "controller" : "obstacles", e.what()));
+    // The board or the obstacle models refused a value the reader let through:
+    // named by the key it is about.
+    const std::string what = e.what();
+    if (what.rfind("board", 0) == 0) {
+      const BoardKey* k = board_refused_key(s);
+      if (k != nullptr) {
+        const double v = s.controller.*k->member;
+        throw ScenarioError(s.message(std::string("controller.") + k->key,
+                                      num(v) + " " + k->unit + " is refused by the board's " + k->part + " (" + what +
+                                          "): it accepts at most " +
+                                          number_at_most(board_max(*k, s.controller.fixed_point_board)) + " " + k->unit));
+      }
+      throw ScenarioError(s.message("controller", "the board refused this combination of settings (" + what + ")"));
+    }
+    if (what.rfind("sensors.", 0) == 0) throw ScenarioError(s.message(what.substr(0, what.find(' ')), what));
+    throw ScenarioError(s.message(s.obstacles.empty() ? "controller" : "obstacles", what));
+  }
+  const std::vector<ObstacleStartConflict> conflicts = obstacles_inside_standing_robot(s);
+  if (!conflicts.empty()) {
+    // On the obstacle's own line (its list item), not the `obstacles:` key's.
+    const std::size_t i = conflicts.front().obstacle;
+    const int line = s.obstacles[i].source_line > 0 ? s.obstacles[i].source_line : s.line_of("obstacles");
+    throw ScenarioError(shown_value(s.file, 1024) + ":" + std::to_string(line) + ": obstacles[" + std::to_string(i) +
+                        "]: " + conflicts.front().rule);
   }
 }
 

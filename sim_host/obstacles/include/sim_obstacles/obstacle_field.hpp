@@ -56,6 +56,61 @@ struct ContactGeometry {
 /// One line per surface, for printing beside results ("hip pod: disk r 0.055 m ...").
 std::vector<std::string> describe_contact_geometry(const Plant& plant, const ContactGeometry& geometry);
 
+/// How far outside every surface of the standing robot a strand must start
+/// (m). The standing pose is not exactly where the robot is at its first
+/// plant steps: the feet sink into the ground contact (~3 mm standing,
+/// PlantConfig::normal_stiffness_Npm) and the body settles and sways by
+/// millimetres as the first swing lifts a pair of legs. 1 cm covers that with
+/// a margin, so a strand that starts clear is met by a surface moving at walking
+/// speed (a contact that builds up step by step), never found already deep
+/// inside one at tick 0 (where forces of 1e3-1e4 N build in a few steps).
+constexpr double kStartClearance_m = 0.01;
+
+/// A strand found inside a surface of the robot (grown by a margin).
+struct StrandOverlap {
+  int strand = 0;      ///< index into ObstacleField::strands()
+  int obstacle = 0;
+  int leg = -1;        ///< -1: the torso box
+  ContactFeature feature = ContactFeature::kTorso;
+  double x_m = 0.0;    ///< the strand's rest point (world)
+  double z_m = 0.0;
+};
+
+/// One surface of the robot in side view, as the contact code sees it: a
+/// capsule a -> b of radius r (a sphere when a == b), or the torso's pitched box.
+struct RobotSurface {
+  int leg = -1;        ///< -1: the torso box
+  ContactFeature feature = ContactFeature::kTorso;
+  Vec2d a = Vec2d::Zero();
+  Vec2d b = Vec2d::Zero();
+  double radius_m = 0.0;
+  bool box = false;    ///< the torso: a box centred on a, half sizes (half_length, half_height), pitched
+  double half_length_m = 0.0;
+  double half_height_m = 0.0;
+  SinCos<double> rotation{0.0, 1.0};
+};
+
+/// Every contact surface of the plant as it stands now (torso box, and per
+/// leg: hip pod, knee, toe, upper link, lower link), with the sizes the
+/// contact code uses (ContactGeometry, the plant's body, the leg model).
+std::vector<RobotSurface> robot_surfaces(const Plant& plant, const ContactGeometry& geometry);
+
+/// A closed interval along x (world).
+struct XInterval {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+/// Where `surface`, grown by margin_m, crosses the band of heights
+/// [z_lo, z_hi] (world), projected on x: an interval (exact: the surfaces are
+/// convex), or false if it does not reach the band. z_lo == z_hi: one height.
+bool surface_band_extent(const RobotSurface& surface, double z_lo, double z_hi, double margin_m, XInterval& out);
+
+/// The x the robot's surfaces (grown by margin_m) cover in the band
+/// [z_lo, z_hi], as merged, sorted, disjoint intervals (world x).
+std::vector<XInterval> robot_band_cover(const std::vector<RobotSurface>& surfaces, double z_lo, double z_hi,
+                                        double margin_m);
+
 struct ObstacleFieldConfig {
   double aisle_origin_x_m = 0.0;    ///< world x of the body centre at the start
   double travel_sign = 1.0;         ///< +1 walking toward +x, -1 backward ("behind" is then +x)
@@ -119,6 +174,12 @@ class ObstacleField : public ExternalLoads {
   int cleared_count() const;
   bool all_cleared() const { return cleared_count() == obstacle_count(); }
   const ContactGeometry& geometry() const { return config_.geometry; }
+  /// Every (strand, surface) pair where the strand's rest point lies inside a
+  /// surface of the robot as it stands in `plant` (robot_surfaces, each grown
+  /// by margin_m): strands that would start engaged, deep, at the first step.
+  /// Both leg sides of a pair (FL and FR share the sagittal plane) are listed.
+  /// Broken strands are included (nothing is broken before a trial runs).
+  std::vector<StrandOverlap> strands_inside_robot(const Plant& plant, double margin_m = kStartClearance_m) const;
 
   // ---- the plant's invariant checks (plant.hpp), about the last apply()
   /// The elastic energy (law_energy_J) of every engaged copy of every strand

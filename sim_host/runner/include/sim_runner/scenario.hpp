@@ -109,6 +109,22 @@ std::string gait_refusal_message(const Scenario& s, untangle::sim::GaitStatus st
 
 // ---- limits a scenario is held to (each message states its limit)
 
+/// The lowest trot duty: below 0.5 the two diagonal pairs are both in the air
+/// for part of each half period (a flight phase, a running trot), which the
+/// stance controller, a walking trot with a pair always on the ground, does
+/// not support.
+constexpr double kMinTrotDuty = 0.5;
+/// The longest gait period (s). A trot at walking speeds steps every
+/// 0.3-1 s (the paper's 0.54 s); at 2 s each diagonal pair already carries
+/// the body alone for a second or more. Longer is a quasi-static gait that the
+/// trot controller does not model (a 10 s period at 1 cm/s was seen to drift
+/// off its course), so it is refused rather than run.
+constexpr double kMaxGaitPeriod_s = 2.0;
+/// What `strategy: high_step` swings at instead of gait.ground_clearance (the
+/// paper's high-step baseline: the default swing with this clearance).
+constexpr double kHighStepClearance_m = 0.20;
+
+
 /// At most this many obstacles in one scenario.
 constexpr std::size_t kMaxObstacles = 64;
 /// At most this many strands over all obstacles (a net of length L and mesh m

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "sim_obstacles/contact_feature.hpp"
@@ -36,10 +37,26 @@ int64_t initial_phase_shift_ticks(uint64_t seed, int64_t period_ticks);
 untangle::sim::SimulationConfig simulation_config(const Scenario& s, uint64_t seed);
 
 /// Throws ScenarioError if the scenario cannot run with what is built today:
-/// a strategy other than `default` (the reaction, issue 4, has not landed),
 /// obstacles while the obstacle models are not built, a configuration the
-/// simulator refuses (validate_simulation_config), or a pose it cannot stand in.
+/// simulator refuses (validate_simulation_config), a pose it cannot stand in,
+/// a board refusal (named by the key it is about), or an obstacle that starts
+/// inside the standing robot (obstacles_inside_standing_robot).
 void check_runnable(const Scenario& s);
+
+/// An obstacle that starts inside the standing robot, and the rule it breaks
+/// (the text after "obstacles[i]: " in check_runnable's message).
+struct ObstacleStartConflict {
+  std::size_t obstacle = 0;
+  std::string rule;
+};
+
+/// Every obstacle of `s` with a strand inside a contact surface of the robot
+/// standing as a trial starts (torso box, hip pods, upper links, knees, lower
+/// links, toes, each grown by kStartClearance_m): a cord, bar, wire or net by
+/// its strands; a tangle of vines by the whole region its random strands are
+/// drawn from (x to x + length, kVinesLowestFraction x depth to depth), since
+/// each trial's seed draws them anew. Empty without the obstacle models.
+std::vector<ObstacleStartConflict> obstacles_inside_standing_robot(const Scenario& s);
 
 /// True once sim_host/obstacles provides the models (ObstacleField).
 bool obstacle_models_available();
