@@ -18,6 +18,13 @@ constexpr double kFeasibleTolerance_m = 1e-10;
 /// far off it (m): 0.1 mm, far below any deflection that matters and far above
 /// rounding, so a surface that just touches does not chatter on and off.
 constexpr double kReleaseGap_m = 1e-4;
+/// A cord already held moves only as far as the surfaces push it in a step:
+/// the fastest surface (a foot at 6 m/s) travels 2 mm in a 1/3 ms plant step.
+/// A surface that engages and would move the held point farther (its tangent
+/// plane, a stand-in for a round surface, claims the cord far from where it
+/// is) does not hold the cord this step: otherwise the contact would store
+/// energy no surface gave it (measured: 3 J in one step, a rope round a hip pod).
+constexpr double kMaxHeldPointStep_m = 2e-3;
 
 double side_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
 
@@ -345,7 +352,9 @@ bool project_onto_half_planes(const Vec2d& c, const HalfPlane* planes, int count
 CordContact cord_leg_contact(const Vec2d& rest, const LegSurfaces& leg, const ForceLaw& law, double dt_s,
                              CordLegMemory& mem) {
   CordContact out;
-  const Vec2d held = mem.any_engaged() ? mem.contact_point : rest;
+  const bool was_held = mem.any_engaged();
+  const std::array<bool, kLegFeatureCount> engaged_before = mem.engaged;
+  const Vec2d held = was_held ? mem.contact_point : rest;
   const std::array<Shape, kLegFeatureCount> shapes = leg_shapes(leg);
   for (int f = 0; f < kLegFeatureCount; ++f) {
     if (is_segment_feature(f))
@@ -363,7 +372,20 @@ CordContact cord_leg_contact(const Vec2d& rest, const LegSurfaces& leg, const Fo
   resolve_pinches(rest, mem, set);
   Vec2d p;
   double w[kLegFeatureCount];
-  if (!solve_on_surfaces(rest, shapes, mem, set, p, w)) {
+  bool solved = solve_on_surfaces(rest, shapes, mem, set, p, w);
+  if (solved && was_held && (p - held).norm() > kMaxHeldPointStep_m) {
+    // The held point jumped: the surfaces that engaged this step let it be.
+    bool dropped = false;
+    for (int i = set.count - 1; i >= 0; --i) {
+      const size_t f = static_cast<size_t>(set.feature[i]);
+      if (engaged_before[f]) continue;
+      mem.engaged[f] = false;
+      set.remove(i);
+      dropped = true;
+    }
+    if (dropped) solved = solve_on_surfaces(rest, shapes, mem, set, p, w);
+  }
+  if (!solved) {
     release_all(rest, mem);  // the cord is back at rest: nothing holds it
     return out;
   }
