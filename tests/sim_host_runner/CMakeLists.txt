@@ -12,6 +12,7 @@ untangle_add_suite(sim_runner_tests
     test_fixed_point_board.cpp
     test_property.cpp
     test_regressions.cpp
+    test_physical_limits.cpp
   LIBS sim_runner sim_cli)
 target_compile_definitions(sim_runner_tests PRIVATE
   SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
