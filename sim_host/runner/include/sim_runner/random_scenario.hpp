@@ -9,9 +9,13 @@
 // boundaries, uniformly, across decades, and more often in the range where the
 // robot meets the obstacle. The cross-key rules (a trot's whole ticks, a swing
 // the joints can make, the thresholds' order, the times shorter than the
-// swing, the course's sign) are honoured with the defaults of the keys left
-// out, so every scenario is one the reader and check_runnable accept: a
-// refusal is a generator bug, or a reader that is wrong.
+// swing, the course's sign, a trot duty >= kMinTrotDuty and a period <=
+// kMaxGaitPeriod_s, the board's own limits from board_limits.hpp, high_step's
+// body height) are honoured with the defaults of the keys left out, and an
+// obstacle drawn inside the standing robot (obstacles_inside_standing_robot)
+// is drawn again, up to 8 times, then left out; so every scenario is one the
+// reader and check_runnable accept: a refusal is a generator bug, or a reader
+// that is wrong.
 //
 // Deterministic and the same on every platform: the draws are integers from
 // splitmix64 (seeded_value), numbers are written as decimal strings built from
