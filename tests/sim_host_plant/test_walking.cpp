@@ -264,3 +264,167 @@ TEST(FreeWalking, EnergyResidualIsFirstOrderInTheStep) {
   CHECK(coarse.worst_residual_J < 0.25 * limits.energy_tolerance_J);
   CHECK(coarse.worst_ground_J < 0.25 * limits.passivity_tolerance_J);
 }
+
+// ---- The pitching body: free walks across the gait schema must not fall or drift.
+
+namespace {
+
+struct PitchWalk {
+  bool fell = false;
+  bool fault = false;
+  double fall_time_s = -1.0;
+  double mean_speed_mps = 0.0;  ///< after 1 s of start-up
+  double worst_pitch_rad = 0.0;
+};
+
+struct PitchWalkSpec {
+  double speed_mps = 0.5;
+  double period_s = 0.54;
+  double duty = 0.5;
+  double body_height_m = 0.27;
+  int encoder_bits = 16;
+  /// The runner's seeded start: every offset moved by this share of the period (whole ticks).
+  double phase_shift = 0.0;
+};
+
+/// The runner's fall rule (sim_host/runner/src/trial.cpp has_fallen): |pitch| > 0.5 rad or a torso corner below the ground.
+bool torso_fallen(const Plant& plant) {
+  if (std::fabs(plant.body_pitch_rad()) > 0.5) return true;
+  const BodyParams& b = plant.config().body;
+  for (double sx : {-0.5, 0.5})
+    for (double sz : {-0.5, 0.5})
+      if (plant.body_to_world(Vec2d(sx * b.torso_length_m, sz * b.torso_height_m)).y() < plant.config().contact.ground_height_m)
+        return true;
+  return false;
+}
+
+SimulationConfig pitch_walk_config(const PitchWalkSpec& w) {
+  SimulationConfig c;
+  c.controller.gait.speed_mps = w.speed_mps;
+  c.controller.gait.period_s = w.period_s;
+  c.controller.gait.duty = w.duty;
+  c.controller.gait.body_height_m = w.body_height_m;
+  const double period_ticks = std::round(w.period_s / c.control_period_s);
+  const double shift = std::round(w.phase_shift * period_ticks);
+  for (double& o : c.controller.gait.phase_offset) o = std::fmod(std::round(o * period_ticks) + shift, period_ticks) / period_ticks;
+  c.board.sensors.encoder_bits = w.encoder_bits;
+  // Backward: the mirrored posture, knees away from the travel (as the runner sets it).
+  if (w.speed_mps < 0.0) {
+    c.plant.posture = LegPosture::kKneeForward;
+    c.board.travel = TravelDirection::kBackward;
+  }
+  return c;
+}
+
+PitchWalk pitch_walk(const SimulationConfig& config, double seconds = 6.0) {
+  PitchWalk out;
+  Simulation sim(config);
+  const int64_t startup = 1000;
+  const int64_t end = static_cast<int64_t>(std::llround(seconds / config.control_period_s));
+  double v_sum = 0.0;
+  for (int64_t k = 0; k < end; ++k) {
+    sim.step();
+    if (sim.fault()) {
+      out.fault = true;
+      break;
+    }
+    out.worst_pitch_rad = std::max(out.worst_pitch_rad, std::fabs(sim.plant().body_pitch_rad()));
+    if (k >= startup) v_sum += sim.plant().body_velocity().x();
+    if (torso_fallen(sim.plant())) {
+      out.fell = true;
+      out.fall_time_s = sim.state().time_s;
+      break;
+    }
+  }
+  out.mean_speed_mps = v_sum / static_cast<double>(std::max<int64_t>(1, end - startup));
+  return out;
+}
+
+/// Walks, does not fall, does not run away or the wrong way, pitch within `pitch_bound_rad`.
+void check_walks(const PitchWalkSpec& w, double pitch_bound_rad, const char* what) {
+  const PitchWalk r = pitch_walk(pitch_walk_config(w));
+  std::printf("\n  %s: v %+.2f T %.2f duty %.2f h %.2f %d bit: %s, mean speed %+.3f m/s, worst pitch %.3f rad", what,
+              w.speed_mps, w.period_s, w.duty, w.body_height_m, w.encoder_bits,
+              r.fault ? "FAULT" : r.fell ? "FELL" : "walks", r.mean_speed_mps, r.worst_pitch_rad);
+  if (r.fell) std::printf(" (fell at %.3f s)", r.fall_time_s);
+  CHECK_FALSE(r.fault);
+  CHECK_FALSE(r.fell);
+  CHECK(std::fabs(r.mean_speed_mps) <= 1.5 * std::fabs(w.speed_mps) + 0.15);
+  // Not the other way: at the smallest speeds only the drift bound above applies.
+  if (std::fabs(w.speed_mps) >= 0.1) CHECK(r.mean_speed_mps * w.speed_mps > 0.0);
+  CHECK(r.worst_pitch_rad < pitch_bound_rad);
+}
+
+}  // namespace
+
+TEST_GROUP(PitchingWalk){};
+
+// Cause: the board's one-tick encoder difference (one 8-bit count in 1 ms =
+// 24.5 rad/s) through kd, and the board holding a reading whose current sat at
+// the rail. Without NominalControllerConfig::joint_speed_window_ticks (set it
+// to 0) every 8-bit walk of the sweep fell (188 of 189), the default gait at 0.6 s.
+TEST(PitchingWalk, EightBitEncodersDoNotThrowTheRobotOver) {
+  PitchWalkSpec w;
+  w.encoder_bits = 8;
+  check_walks(w, 0.05, "8-bit encoders, default gait");
+  w.period_s = 1.0;
+  w.phase_shift = 0.07;
+  check_walks(w, 0.05, "8-bit encoders, period 1 s");
+}
+
+// Cause: a stride the legs cannot sweep (v duty T beyond twice the reach at the
+// body height): without stride_limit_enabled the 2 s trot at 0.5 m/s and 0.2 m
+// falls (the stance toes straighten behind the hips).
+TEST(PitchingWalk, StrideBeyondReachWalksSlowerInsteadOfFalling) {
+  PitchWalkSpec w;
+  w.speed_mps = 0.5;
+  w.period_s = 2.0;
+  w.body_height_m = 0.2;
+  const SimulationConfig c = pitch_walk_config(w);
+  NominalController probe(c.controller, robot_model_of(Plant(c.plant)));
+  check_walks(w, 0.15, "stride beyond reach");
+  const PitchWalk r = pitch_walk(c);
+  CHECK(r.mean_speed_mps <= probe.stride_speed_limit_mps() + 0.05);
+  CHECK(probe.stride_speed_limit_mps() < w.speed_mps);
+}
+
+// Cause: at start-up a stance leg stands under its hip and has a whole
+// stance, not half of one, to sweep: at 1 m/s and 1 s it would reach 0.4 m
+// behind the hip. Without stance_reach_guard_enabled this walk falls.
+TEST(PitchingWalk, StartUpDoesNotSweepAStanceLegPastItsReach) {
+  PitchWalkSpec w;
+  w.speed_mps = 1.0;
+  w.period_s = 1.0;
+  check_walks(w, 0.1, "start-up at 1 m/s, period 1 s");
+  w.speed_mps = -1.5;
+  w.period_s = 0.54;
+  check_walks(w, 0.1, "start-up backward at 1.5 m/s");
+}
+
+// Points of the scenario schema (duty >= 0.5, period <= 2 s): backward,
+// 0.01 and 1.5 m/s, period 0.4 and 1.0 s, duty 0.5 and 0.8, height 0.2 and
+// 0.33 m, 8 and 16 bits, a seeded start. Pitch within 0.15 rad.
+TEST(PitchingWalk, SchemaPointsWalkWithoutFallingOrDrifting) {
+  const double speeds[] = {-0.5, 0.01, 1.5};
+  const double heights[] = {0.2, 0.33};
+  const int bits[] = {8, 16};
+  struct Gait {
+    double period_s, duty;
+  };
+  const Gait gaits[] = {{0.4, 0.5}, {1.0, 0.5}, {1.0, 0.8}};
+  int k = 0;
+  for (double v : speeds)
+    for (double h : heights)
+      for (int b : bits)
+        for (const Gait& g : gaits) {
+          PitchWalkSpec w;
+          w.speed_mps = v;
+          w.period_s = g.period_s;
+          w.duty = g.duty;
+          w.body_height_m = h;
+          w.encoder_bits = b;
+          w.phase_shift = 0.01 * static_cast<double>(k++ % 10);
+          check_walks(w, 0.15, "schema point");
+        }
+  std::printf("\n");
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/LU>
 
@@ -46,8 +47,12 @@ namespace {
 
 /// The largest toe offsets dx (5 mm steps) toward -x and +x such that every
 /// leg reaches hip + (dx, -(h - r_toe)) inside its joint limits and within
-/// `fraction` of its stretch: {toward -x, toward +x}, both >= 0.
-std::array<double, 2> reach_along_ground(const RobotModel& model, double body_height_m, double fraction) {
+/// `fraction` of its stretch, and no toe passes under the body centre closer
+/// than `support_margin_m` (in a trot's two-foot stance the centre must stay
+/// between the front and the back foot, or the pitch law has no foot left to
+/// push on: it tips over the front one): {toward -x, toward +x}, both >= 0.
+std::array<double, 2> reach_along_ground(const RobotModel& model, double body_height_m, double fraction,
+                                         double support_margin_m) {
   constexpr double kStep_m = 0.005;
   constexpr double kMax_m = 1.0;
   std::array<double, 2> limit{kMax_m, kMax_m};
@@ -69,6 +74,9 @@ std::array<double, 2> reach_along_ground(const RobotModel& model, double body_he
       }
       lim = dx;
     }
+    // A front toe may trail its hip by at most the hip's offset less the margin; a back toe lead it likewise.
+    const size_t trailing = hip.x() > 0.0 ? 0 : 1;
+    limit[trailing] = std::max(0.0, std::min(limit[trailing], std::fabs(hip.x()) - support_margin_m));
   }
   return limit;
 }
@@ -78,10 +86,12 @@ std::array<double, 2> reach_along_ground(const RobotModel& model, double body_he
 NominalController::NominalController(const NominalControllerConfig& config, const RobotModel& model)
     : config_(config),
       model_(model),
-      reach_m_(reach_along_ground(model, config.gait.body_height_m, config.stride_reach_fraction)),
+      reach_m_(reach_along_ground(model, config.gait.body_height_m, config.stride_reach_fraction,
+                                   config.support_margin_m)),
       half_stride_m_(std::min(reach_m_[0], reach_m_[1])) {}
 
 double NominalController::stride_speed_limit_mps() const {
+  if (!config_.stride_limit_enabled) return std::numeric_limits<double>::infinity();
   return 2.0 * half_stride_m_ / (config_.gait.duty * config_.gait.period_s);
 }
 
@@ -122,17 +132,22 @@ void NominalController::speed_reference(int64_t tick, double dt, double& v_ref, 
 
 ControllerInput NominalController::filtered_input(const ControllerInput& raw) {
   ControllerInput in = raw;
-  const int n = std::clamp(config_.joint_speed_window_ticks, 1, kMaxSpeedWindow);
+  if (config_.joint_speed_window_ticks <= 0) return in;
+  const int n = std::min(config_.joint_speed_window_ticks, kMaxSpeedWindow);
+  const int slots = n + 1;
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     SpeedWindow& w = speed_window_[k];
-    w.qd[static_cast<size_t>(w.next)] = raw.legs[k].qd;  // the oldest leaves
-    w.next = (w.next + 1) % n;
-    w.count = std::min(w.count + 1, n);
-    // Summed afresh (no running sum to gather rounding over a long run).
-    Vec2d sum = Vec2d::Zero();
-    for (int s = 0; s < w.count; ++s) sum += w.qd[static_cast<size_t>(s)];
-    in.legs[k].qd = sum / static_cast<double>(w.count);
+    w.q[static_cast<size_t>(w.next)] = raw.legs[k].q;
+    w.count = std::min(w.count + 1, slots);
+    const int newest = w.next;
+    w.next = (w.next + 1) % slots;
+    if (w.count < 2) continue;  // one angle: the board's speed (zero at rest)
+    // The oldest angle held: n ticks back once the window is full.
+    const int span = w.count - 1;
+    const int oldest = (newest - span + slots) % slots;
+    in.legs[k].qd = (w.q[static_cast<size_t>(newest)] - w.q[static_cast<size_t>(oldest)]) /
+                    (static_cast<double>(span) * raw.control_period_s);
   }
   return in;
 }
@@ -186,7 +201,7 @@ ControllerOutput NominalController::compute(const ControllerInput& raw) {
 }
 
 void NominalController::stance_reach_guard(const ControllerInput& in, double& v_ref, double& a_ref) const {
-  if (v_ref == 0.0) return;
+  if (v_ref == 0.0 || !config_.stance_reach_guard_enabled) return;
   // The stance feet move against the travel relative to their hips: toward -x
   // walking forward, +x backward. Each must last to its lift-off.
   const double travel = v_ref > 0.0 ? 1.0 : -1.0;
@@ -341,7 +356,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const double remaining_s = static_cast<double>(g.mode_ticks - g.ticks_into_mode) * dt;
   const double hip_x =
       torso_to_world(b, Vec2d(leg.params().joints[0].origin_m.x(), leg.params().joints[0].origin_m.z())).x();
-  const double half = half_stride_m_;
+  const double half = config_.stride_limit_enabled ? half_stride_m_ : std::numeric_limits<double>::infinity();
   const double foothold_x =
       hip_x + b.velocity_mps.x() * remaining_s + std::clamp(b.velocity_mps.x() * 0.5 * stance_s, -half, half);
 

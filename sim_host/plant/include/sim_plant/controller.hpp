@@ -130,13 +130,19 @@ struct NominalControllerConfig {
   double planned_friction_coefficient = 0.5;
   /// Stance feed-forward cancels the model's joint friction at the planned joint speed.
   bool stance_friction_compensation = true;
-  /// The joint speeds the joint law damps with (and the dynamics take): the
-  /// mean of the board's last N per-tick speeds, (q_k - q_{k-N}) / (N T). The
+  /// The joint speeds the controller damps with (and the dynamics take): its
+  /// own difference of the board's measured angles over N ticks, (q_k -
+  /// q_{k-N}) / (N T), not the board's one-tick speed. Two reasons. (1) The
   /// board differences the encoder over one tick, so one count is a 2 pi /
   /// (2^bits T) spike: 24.5 rad/s at 8 bits and 1 ms, 24.5 N m through kd = 1,
-  /// which saturates the joints and, with the torso free to pitch, throws the
-  /// robot over. The mean over N ticks bounds that error by one count / (N T)
-  /// at (N - 1) T / 2 of delay. 1 = the board's speed as it is.
+  /// which saturates the joints; over N ticks the error is one count / (N T).
+  /// (2) A saturated joint puts its phase current at the ADC rail, the board
+  /// flags the reading and holds the last good one (joint_sensor.hpp): angle
+  /// and speed frozen. A held 24.5 rad/s spike keeps the command saturated and
+  /// so the reading held: the hip pushed at its limit for a whole swing (8-bit
+  /// trot, period 1 s: FR hip at +21 N m from 0.89 s to 1.24 s, its toe
+  /// dragged on the ground, the robot fell at 5.1 s). A frozen angle gives a
+  /// zero difference instead, and the loop lets go. 0: the board's speed as it is.
   int joint_speed_window_ticks = 8;
   /// Stride limit. A stance foot sweeps v duty T under its hip (from +half to
   /// -half of it about the hip), so a gait whose sweep does not fit the legs'
@@ -149,6 +155,15 @@ struct NominalControllerConfig {
   /// kept bent enough to push). The speed command is capped at
   /// 2 half / (duty T) and the Raibert foothold kept within half of the hip.
   double stride_reach_fraction = 0.9;
+  /// ... and no stance toe closer than this to passing under the body centre
+  /// (a front toe trailing its hip by more than 0.226 m - this, a back toe
+  /// leading its hip likewise): in the two-foot stance of a trot the centre
+  /// must stay between the feet (2 s trot at 0.2 m: the front toe 1.5 cm behind
+  /// the centre, the back foot unloaded, pitched over at 0.96 s).
+  double support_margin_m = 0.05;
+  bool stride_limit_enabled = true;
+  /// stance_reach_guard (below) on.
+  bool stance_reach_guard_enabled = true;
   /// The speed command ramps from 0 at this acceleration (start-up).
   double start_acceleration_mps2 = 1.0;
   /// Escalation, the paper's level 3: while the board reports a leg ENTRAPPED
@@ -182,13 +197,13 @@ class NominalController : public Controller {
     Vec2d q_des = Vec2d::Zero();        ///< last valid IK result
   };
   static constexpr int kMaxSpeedWindow = 64;
-  /// The board's last speeds (ring), for the windowed mean (joint_speed_window_ticks).
+  /// The board's last angles (ring), for the speed over joint_speed_window_ticks.
   struct SpeedWindow {
-    std::array<Vec2d, kMaxSpeedWindow> qd{};
-    int count = 0;
-    int next = 0;
+    std::array<Vec2d, kMaxSpeedWindow + 1> q{};
+    int count = 0;  ///< angles held (at most window + 1)
+    int next = 0;   ///< slot of the next angle
   };
-  /// The input with each joint speed replaced by its windowed mean.
+  /// The input with each joint speed replaced by the controller's own (joint_speed_window_ticks).
   ControllerInput filtered_input(const ControllerInput& in);
   void stance_leg(int i, const ControllerInput& in, const Vec2d& leg_force, double v_ref, LegCommand& out);
   /// Start-up and disturbances: caps |v_ref| so that no stance toe is swept
