@@ -372,9 +372,12 @@ TEST(PitchingWalk, EightBitEncodersDoNotThrowTheRobotOver) {
   check_walks(w, 0.05, "8-bit encoders, period 1 s");
 }
 
-// Cause: a stride the legs cannot sweep (v duty T beyond twice the reach at the
-// body height): without stride_limit_enabled the 2 s trot at 0.5 m/s and 0.2 m
-// falls (the stance toes straighten behind the hips).
+// Cause: a stride the legs cannot sweep (v duty T beyond twice the half
+// stride at the body height), and in the trot's two-foot stance a front toe
+// trailing so far that the body centre passes ahead of it. Without the support
+// limit (support_margin_m = -1) this 2 s trot at 0.5 m/s and 0.2 m unloads the
+// back foot and pitches over the front one at 0.96 s (worst pitch 0.26 rad).
+// The stride limit caps the command at 2 half / (duty T) (0.35 m/s here).
 TEST(PitchingWalk, StrideBeyondReachWalksSlowerInsteadOfFalling) {
   PitchWalkSpec w;
   w.speed_mps = 0.5;
@@ -389,8 +392,9 @@ TEST(PitchingWalk, StrideBeyondReachWalksSlowerInsteadOfFalling) {
 }
 
 // Cause: at start-up a stance leg stands under its hip and has a whole
-// stance, not half of one, to sweep: at 1 m/s and 1 s it would reach 0.4 m
-// behind the hip. Without stance_reach_guard_enabled this walk falls.
+// stance, not half of one, to sweep, and a body running ahead of v_ref sweeps
+// the toes farther than the foothold plan: without stance_reach_guard_enabled
+// the 1 m/s, 1 s trot falls at 3.0 s and the 1.5 m/s backward one (runner seed 2) at 1.9 s.
 TEST(PitchingWalk, StartUpDoesNotSweepAStanceLegPastItsReach) {
   PitchWalkSpec w;
   w.speed_mps = 1.0;
