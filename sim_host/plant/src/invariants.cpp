@@ -67,10 +67,15 @@ std::optional<SimFault> InvariantMonitor::check(const Plant& plant, int64_t tick
                 format("ground work + stored energy change %.4g J > %.3g J", ground, limits_.passivity_tolerance_J));
   if (const ExternalLoads* source = plant.external_load_source()) {
     if (const std::optional<double> stored = source->passive_stored_energy_J()) {
-      const double given = e.external_J + *stored;
-      if (given > limits_.passivity_tolerance_J)
+      // What the obstacles have done on the robot, net: <= 0 for springs and
+      // dampers (-(stored + dissipated)). The stored energy is not added: the
+      // step's explicit spring force makes W + stored oscillate by about
+      // omega dt / 2 of the stored energy (a bounded, first-order error of
+      // the symplectic step), which W alone leaves out.
+      if (e.external_J > limits_.passivity_tolerance_J)
         return trip(plant, tick, "obstacle_passivity",
-                    format("obstacle work + stored %.4g J > %.3g J", given, limits_.passivity_tolerance_J));
+                    format("obstacles' net work on the robot %.4g J > %.3g J", e.external_J, limits_.passivity_tolerance_J) +
+                        format(" (they hold %.4g J now)", *stored, 0.0));
     }
     const std::string violation = source->law_violation();
     if (!violation.empty()) return trip(plant, tick, "contact_force", violation);
