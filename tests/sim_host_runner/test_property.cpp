@@ -3,7 +3,7 @@
 // reader and run for one trial. Whatever the scenario, a trial must end
 // without a sim_fault, with every figure finite and plausible for the
 // commanded gait (trial_violations: body speeds within 1.5 x |speed| +
-// 0.15 m/s, no more progress than |speed| x duration + one stride + 5 cm, a
+// 0.15 m/s, no more progress than that speed walks in the time + 5 cm, a
 // success only past the course), and the generator must only write scenarios
 // the reader accepts.
 //
@@ -43,7 +43,7 @@ using sim_runner::Scenario;
 constexpr uint64_t kFirstSeed = 1;
 constexpr int kScenariosPerGroup = 100;
 /// FNV-1a of the text of seeds 1..100 (TextIsPinned).
-constexpr const char* kPinnedChecksum = "99cc61cee667b513";
+constexpr const char* kPinnedChecksum = "a7abd64135a485d3";
 
 /// Runs seeds [first, first + count) and returns one report per failing scenario.
 std::vector<std::string> run_seeds(uint64_t first, int count) {

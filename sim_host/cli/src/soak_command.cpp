@@ -45,7 +45,7 @@ std::string rule_of(const std::string& line, const sim_runner::TrialMetrics& m) 
     if (line.rfind("|distance| / duration", 0) == 0) return "|distance| / duration above 1.5 |speed| + 0.15";
     return line.substr(0, line.find(' ')) + " above 1.5 |speed| + 0.15";
   }
-  if (line.find("more than the gait walks") != std::string::npos) return "|distance| beyond |speed| T + stride + 5 cm";
+  if (line.find("more than the gait walks") != std::string::npos) return "progress beyond (1.5 |speed| + 0.15 m/s) T + 5 cm";
   if (line.rfind("success with distance", 0) == 0) return "success short of the course";
   if (line.rfind("duration", 0) == 0) return "duration past sim.duration";
   return line.substr(0, line.find(' '));

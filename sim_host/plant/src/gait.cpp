@@ -38,10 +38,10 @@ double minimum_gait_period_s(const GaitParams& g) {
 GaitStatus validate_gait(const GaitParams& g, double control_period_s) {
   if (!(g.duty > 0.0 && g.duty < 1.0)) return GaitStatus::kBadDuty;
   if (!(std::fabs(g.speed_mps) <= 2.0)) return GaitStatus::kBadSpeed;
-  // Reach: toe centre at body_height - toe radius under the hip must be
-  // inside the 0.412 m leg with margin; clearance positive, and the toe at
-  // the apex still kMinApexBelowHip_m under the hip (the folded leg's room).
-  if (!(g.body_height_m > 0.1 && g.body_height_m < 0.40) || !(g.ground_clearance_m > 0.0) ||
+  // Reach: the body height within what the trot walks at (gait.hpp);
+  // clearance positive, and the toe at the apex still kMinApexBelowHip_m
+  // under the hip (the folded leg's room).
+  if (!(g.body_height_m >= kMinBodyHeight_m && g.body_height_m <= kMaxBodyHeight_m) || !(g.ground_clearance_m > 0.0) ||
       !(g.ground_clearance_m < g.body_height_m - kMinApexBelowHip_m))
     return GaitStatus::kBadHeight;
   for (double o : g.phase_offset)

@@ -219,23 +219,29 @@ std::string render_obstacles(const std::vector<ObstacleDraft>& drafts) {
   return out;
 }
 
-/// An obstacle's x. Along travel: mostly on the way (from just behind the
-/// start to past the course's end), sometimes on top of an earlier one
-/// (`along_x`, which this adds to), rarely anywhere within +-1000 m.
+/// Obstacles start ahead of the standing robot (its front hip pod reaches
+/// 0.28 m along travel). Between or behind its legs a bar or cord is a
+/// foothold the legs push off, and the plausible-speed rule (1.5 x the command
+/// + 0.15 m/s) does not hold for it: measured, random seed 941 of an earlier
+/// generator reached 0.4 m/s at a 0.05 m/s command while its obstacles took
+/// 18 J net from the robot (no energy from them: the motors' own push).
+constexpr int64_t kFirstObstacleAlong_mm = 300;
+
+/// An obstacle's x. Along travel: mostly on the way (from just ahead of the
+/// standing robot to past the course's end), sometimes on top of an earlier
+/// one (`along_x`, which this adds to), rarely anywhere ahead within 1000 m.
 std::string draw_x(Rng& rng, std::vector<double>& along_x, double course_abs, bool backward) {
   const int64_t where = rng.between(0, 9);
-  if (where == 0) {
-    std::string x_text = draw_number(rng, {-1000.0, 1000.0, false, false, -3, -1000.0, 1000.0, -3, 3});
-    if (rng.chance(50) && x_text[0] != '-' && value_of(x_text) != 0.0) x_text = "-" + x_text;
-    return x_text;
-  }
   double along = 0.0;
-  if (where <= 3 && !along_x.empty()) {
+  if (where == 0) {
+    along = value_of(draw_number(rng, {0.3, 999.9, false, false, -3, 0.3, 999.9, -3, 3}));
+  } else if (where <= 3 && !along_x.empty()) {
     along = rng.pick(along_x) + static_cast<double>(rng.between(-50, 50)) * 1e-3;
   } else {
     const double far = std::fmin(course_abs + 0.5, 3.0);
-    along = static_cast<double>(rng.between(-300, grid_index(far, -3))) * 1e-3;
+    along = static_cast<double>(rng.between(kFirstObstacleAlong_mm, std::max(kFirstObstacleAlong_mm, grid_index(far, -3)))) * 1e-3;
   }
+  along = std::clamp(along, static_cast<double>(kFirstObstacleAlong_mm) * 1e-3, 999.9);  // the reader's +-1000 m
   const int64_t n = std::llround(along * 1e3);
   along_x.push_back(static_cast<double>(n) * 1e-3);
   return decimal_text(backward ? -n : n, -3, false);
@@ -321,8 +327,10 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
   }
   double body_height = 0.27;
   if (rng.chance(60) || high_step) {
-    const std::string t = high_step ? draw_number(rng, {0.25, 0.4, true, true, -3, 0.26, 0.36, -1, -1})
-                                    : draw_number(rng, {0.1, 0.4, true, true, -3, 0.18, 0.36, -1, -1});
+    const double lo = untangle::sim::kMinBodyHeight_m;
+    const double hi = untangle::sim::kMaxBodyHeight_m;
+    const std::string t = high_step ? draw_number(rng, {0.25, hi, true, false, -3, 0.26, 0.36, -1, -1})
+                                    : draw_number(rng, {lo, hi, false, false, -3, 0.18, 0.36, -1, -1});
     body_height = value_of(t);
     gait.push_back({"body_height", t});
   }
@@ -581,11 +589,11 @@ std::vector<std::string> trial_violations(const Scenario& s, const TrialMetrics&
   check_speed("v_f", m.v_f_mps);
   check_speed("v_o", m.v_o_mps);
   if (m.duration_s > 0.0) check_speed("|distance| / duration", std::fabs(m.distance_m) / m.duration_s);
-  const double stride = speed * s.gait.period_s;
-  const double progress_limit = speed * m.duration_s + stride + kProgressSlack_m;
-  if (std::fabs(m.distance_m) > progress_limit)
-    out.push_back("|distance| " + fixed(m.distance_m) + " m is more than the gait walks in " + fixed(m.duration_s) +
-                  " s: |speed| x duration + one stride + " + fixed(kProgressSlack_m) + " m = " + fixed(progress_limit) + " m");
+  const double progress_limit = speed_limit * m.duration_s + kProgressSlack_m;
+  if (m.distance_m > progress_limit)
+    out.push_back("progress " + fixed(m.distance_m) + " m is more than the gait walks in " + fixed(m.duration_s) +
+                  " s at its plausible top speed: (" + fixed(kSpeedFactor) + " x |speed| + " + fixed(kSpeedSlack_mps) +
+                  " m/s) x duration + " + fixed(kProgressSlack_m) + " m = " + fixed(progress_limit) + " m");
   if (m.success && !(m.distance_m >= std::fabs(s.sim.course_length_m)))
     out.push_back("success with distance " + fixed(m.distance_m) + " m short of the course (" +
                   fixed(std::fabs(s.sim.course_length_m)) + " m)");

@@ -159,8 +159,11 @@ std::string gait_refusal_message(const Scenario& s, untangle::sim::GaitStatus st
     case GaitStatus::kBadDuty: return s.message("gait.duty", num(g.duty) + " is out of range: must be in (0, 1)");
     case GaitStatus::kBadPhaseOffset: return s.message("gait", "phase offsets must be in [0, 1)");
     case GaitStatus::kBadHeight:
-      if (!(g.body_height_m > 0.1 && g.body_height_m < 0.40))
-        return s.message("gait.body_height", num(g.body_height_m) + " m is out of range: must be in (0.1, 0.4) m (the leg's reach)");
+      if (!(g.body_height_m >= untangle::sim::kMinBodyHeight_m && g.body_height_m <= untangle::sim::kMaxBodyHeight_m))
+        return s.message("gait.body_height", num(g.body_height_m) + " m is out of range: must be in [" +
+                                                 num(untangle::sim::kMinBodyHeight_m) + ", " +
+                                                 num(untangle::sim::kMaxBodyHeight_m) +
+                                                 "] m (at most 0.9 of the stretched leg, the knee folded less than 145 deg)");
       return s.message("gait.ground_clearance", num(g.ground_clearance_m) +
                                                    " m is out of range: must be > 0 and below body_height - " +
                                                    num(untangle::sim::kMinApexBelowHip_m) + " m (" +

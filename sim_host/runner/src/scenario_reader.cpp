@@ -330,7 +330,10 @@ void read_gait(Reader& r, Scenario& s, const YAML::Node& n, const std::string& p
                                          "|speed| must be in [0.01, 2] m/s (under 1 cm/s the body's progress is lost in "
                                          "its sway and the trial can only stall)",
                                          true})},
-              {"body_height", in(g.body_height_m, {0.1, 0.4, "m", "must be in (0.1, 0.4) m (the leg's reach)"})},
+              {"body_height", in(g.body_height_m, {untangle::sim::kMinBodyHeight_m, untangle::sim::kMaxBodyHeight_m, "m",
+                                                   "must be in [0.15, 0.37] m: at most 0.9 of the stretched 0.412 m "
+                                                   "leg (knee travel for the stride and the height law), the knee "
+                                                   "folded less than about 145 degrees"})},
               {"ground_clearance", in(g.ground_clearance_m, {0.01, 0.35, "m",
                                                              "must be at least 0.01 m (a swing lifts the toe off the "
                                                              "ground) and below body_height - 0.05 m"})}});

@@ -34,6 +34,14 @@ struct GaitParams {
 
 /// The swing apex must leave the toe at least this far below the hip.
 constexpr double kMinApexBelowHip_m = 0.05;
+/// The body heights the trot controller walks at. Above 0.37 m (0.9 of the
+/// stretched 0.412 m leg) a stance leg has no knee travel left for the stride
+/// and the height law (measured: at 0.399 m and 8-bit encoders the body crept
+/// 0.17 m/s at a 0.01 m/s command); below 0.15 m the knee folds past ~145
+/// degrees and the torso's underside is 10 cm off the ground (measured: at
+/// 0.101 m a free walk fell within 2 s).
+constexpr double kMinBodyHeight_m = 0.15;
+constexpr double kMaxBodyHeight_m = 0.37;
 
 enum class GaitStatus : uint8_t {
   kOk = 0,

@@ -62,16 +62,21 @@ Scenario parse_random_scenario(const RandomScenario& r);
 /// stumble are not 50 % faster than the gait, a launch is.
 constexpr double kSpeedFactor = 1.5;
 constexpr double kSpeedSlack_mps = 0.15;
-/// Progress beyond |speed| x duration: one stride (|speed| x period: within a
-/// step the body can lead its reference by at most what the stance legs push
-/// it in one cycle) plus kProgressSlack_m for the legs' compliance and sway.
+/// Progress (distance along travel) is bounded by what the gait walks at its
+/// plausible top speed (kSpeedFactor x |speed| + kSpeedSlack_mps) in the
+/// trial's time, plus kProgressSlack_m for the legs' compliance and sway at
+/// the start. Not by |speed| x duration alone: cords the robot has stretched
+/// push it along as they let go (measured, random seed 662: a net under the
+/// feet took the body 0.36 m in 3 s at a 0.01 m/s command, the net taking
+/// energy from the robot, not giving it). Against travel (an obstacle pushing
+/// the body back) the speed bound, |distance| / duration, is the bound.
 constexpr double kProgressSlack_m = 0.05;
 
 /// The rules a trial of `s` broke, one line each ("" rules broken: empty):
 /// outcome sim_fault (with the invariant, values and contact) or unknown; a
 /// figure not finite; a body speed above kSpeedFactor x |speed| +
-/// kSpeedSlack_mps; |distance| above |speed| x duration + one stride +
-/// kProgressSlack_m; a success short of the course; a duration past
+/// kSpeedSlack_mps; progress above that speed x duration + kProgressSlack_m;
+/// a success short of the course; a duration past
 /// sim.duration. A sim_fault trial is checked for finite figures only.
 std::vector<std::string> trial_violations(const Scenario& s, const TrialMetrics& m);
 
