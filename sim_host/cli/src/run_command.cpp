@@ -410,6 +410,11 @@ std::string summary_table(const Scenario& s, uint64_t base_seed, const std::stri
   std::string t = "scenario " + s.name + " (strategy " + sim_runner::strategy_name(s.controller.strategy) + "), " +
                   std::to_string(trials.size()) + " trial(s) from seed " + std::to_string(base_seed) + " -> " + out_dir +
                   "\n";
+  if (!s.obstacles.empty()) {
+    t += "contact geometry (Spirit-40 URDF):";
+    for (const std::string& line : sim_runner::contact_geometry_lines(s)) t += " " + line + ";";
+    t += "\n";
+  }
   char head[256];
   std::snprintf(head, sizeof head, "%-6s %6s %-8s %7s %9s %9s %7s %7s %7s %7s %7s %5s %6s %9s\n", "trial", "seed",
                 "outcome", "cleared", "dist_m", "time_s", "P_f_W", "P_o_W", "v_f", "v_o", "retract", "false", "missed",

@@ -102,11 +102,14 @@ void accumulate_link(const SagittalBody<double>& body, double mass_kg, double iy
                      Mat2d& mass, Mat2d& coupling, Vec2d& pitch_coupling, Vec2d& first_moment, double& pitch_inertia,
                      Vec2d& mass_moment, Vec2d& bias_force, double& bias_moment, Vec2d& joint_bias) {
   using G = SagittalGeometry<double>;
+  // The upper link (B = 0) moves with the hip alone: its knee column is
+  // structurally zero and is skipped (x * 0 is not dropped without fast-math).
+  constexpr int kJoints = B + 1;
   const BodyMotion<double, B> motion(body, qd(0), qd(1));
   const Vec2d sp = G::perp(body.p);
   const Vec2d bias = motion.a_vel - (w * w) * body.p + (2.0 * w) * G::perp(motion.v);
-  for (int j = 0; j < 2; ++j) {
-    for (int l = 0; l < 2; ++l)
+  for (int j = 0; j < kJoints; ++j) {
+    for (int l = j; l < kJoints; ++l)
       mass(j, l) += mass_kg * body.dp[j].dot(body.dp[l]) + iyy_kgm2 * body.dtheta[j] * body.dtheta[l];
     coupling.col(j) += mass_kg * body.dp[j];
     pitch_coupling(j) += mass_kg * body.dp[j].dot(sp) + iyy_kgm2 * body.dtheta[j];
@@ -279,6 +282,7 @@ void Plant::leg_terms(int i, LegTerms& t) const {
   accumulate_link<1>(chain.body[1], p.links[1].mass_kg, p.links[1].inertia_diag_kgm2.y(), s.qd, w, t.mass, t.coupling,
                      t.pitch_coupling, t.first_moment, t.pitch_inertia, t.mass_moment, t.bias_force, t.bias_moment,
                      t.joint_bias);
+  t.mass(1, 0) = t.mass(0, 1);  // symmetric: the links filled the upper triangle
   t.mass_inverse = t.mass.inverse();
   const LegKinematics& kin = kin_[k];
   t.foot_jacobian = kin.jacobian(1, p.foot_m);

@@ -111,6 +111,16 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
 
 bool obstacle_models_available() { return SIM_RUNNER_HAVE_OBSTACLE_FIELD != 0; }
 
+std::vector<std::string> contact_geometry_lines(const Scenario& s) {
+#if SIM_RUNNER_HAVE_OBSTACLE_FIELD
+  const untangle::sim::Plant plant(simulation_config(s, s.sim.seed).plant);
+  return untangle::sim::describe_contact_geometry(plant, untangle::sim::ObstacleFieldConfig{}.geometry);
+#else
+  (void)s;
+  return {};
+#endif
+}
+
 void attach_obstacle_field(const Scenario& s, uint64_t seed, TrialSimulation& t) {
   if (s.obstacles.empty()) return;
 #if SIM_RUNNER_HAVE_OBSTACLE_FIELD

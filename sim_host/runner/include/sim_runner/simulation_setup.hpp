@@ -74,6 +74,11 @@ struct TrialSimulation {
   std::unique_ptr<untangle::sim::Simulation> sim;
 };
 
+/// The robot's contact surfaces the obstacles meet (Spirit-40 URDF: torso box,
+/// hip pods, upper link, knee, lower link, toe), one line each, for printing
+/// beside results; empty without the obstacle models.
+std::vector<std::string> contact_geometry_lines(const Scenario& s);
+
 /// The one place the obstacle models are wired in: builds the field of the
 /// scenario's obstacles for a trial and attaches it to t.sim's plant.
 void attach_obstacle_field(const Scenario& s, uint64_t seed, TrialSimulation& t);
