@@ -6,8 +6,7 @@ add_library(sim_obstacles STATIC
   src/force_law.cpp
   src/cord_contact.cpp
   src/scripted_force.cpp
-  src/obstacle_field.cpp
-  src/contact_feature.cpp)
+  src/obstacle_field.cpp)
 target_include_directories(sim_obstacles PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(sim_obstacles PUBLIC sim_plant Eigen3::Eigen)
 untangle_host_flags(sim_obstacles)

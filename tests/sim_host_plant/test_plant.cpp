@@ -268,20 +268,23 @@ std::vector<MassPoint> mass_points(const Plant& plant) {
   return out;
 }
 
-/// 1/2 sum m v^2 + 1/2 sum I w^2, plus each rotor's reflected 1/2 N^2 J qd^2.
+/// 1/2 sum m v^2 + 1/2 sum I w^2, plus each rotor's spin: a rotor of inertia
+/// J (the reflected N^2 J over N^2) in the hip pod turns at pitch' + N qd.
 double first_principles_kinetic_J(const Plant& plant) {
   double e = 0.0;
   for (const MassPoint& p : mass_points(plant))
     e += 0.5 * p.mass_kg * p.velocity_mps.squaredNorm() + 0.5 * p.inertia_kgm2 * p.angular_rate_radps * p.angular_rate_radps;
   for (int i = 0; i < kLegCount; ++i)
     for (int j = 0; j < 2; ++j) {
-      const double qd = plant.leg_state(i).qd(j);
-      e += 0.5 * plant.leg(i).params().joints[j].rotor_inertia_kgm2 * qd * qd;
+      const auto& joint = plant.leg(i).params().joints[j];
+      const double spin = plant.body_pitch_rate_radps() + joint.gear_ratio * plant.leg_state(i).qd(j);
+      e += 0.5 * (joint.rotor_inertia_kgm2 / (joint.gear_ratio * joint.gear_ratio)) * spin * spin;
     }
   return e;
 }
 
-/// Angular momentum about the robot's centre of mass, about +y (rotors' spin left out, as in the plant).
+/// Angular momentum about the robot's centre of mass, about +y, the rotors'
+/// spin (J (pitch' + N qd), their stators in the hip pods) included.
 double angular_momentum_about_com(const Plant& plant) {
   const std::vector<MassPoint> points = mass_points(plant);
   double m = 0.0;
@@ -300,6 +303,12 @@ double angular_momentum_about_com(const Plant& plant) {
     const Vec2d v = p.velocity_mps - cd;
     h += p.mass_kg * (d.y() * v.x() - d.x() * v.y()) + p.inertia_kgm2 * p.angular_rate_radps;
   }
+  for (int i = 0; i < kLegCount; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const auto& joint = plant.leg(i).params().joints[j];
+      h += (joint.rotor_inertia_kgm2 / (joint.gear_ratio * joint.gear_ratio)) *
+           (plant.body_pitch_rate_radps() + joint.gear_ratio * plant.leg_state(i).qd(j));
+    }
   return h;
 }
 
@@ -343,4 +352,78 @@ TEST(Plant, TumblingFreeFlightConservesAngularMomentumAboutTheCom) {
   CHECK(h_error[0] < 1e-3 * std::fabs(h0));
   CHECK(e_error[0] / e_error[1] > 1.8);
   CHECK(e_error[0] / e_error[1] < 2.2);
+}
+
+// An off-centre force on a free-floating robot (no gravity, no ground): the
+// rate of its angular momentum about the centre of mass is the force's moment
+// about that centre, (p - c) x F, with p where the force acts. Checked for a
+// force on the body (a hip pod) and on a shin, against the momentum built
+// from the mass points (not from the plant's generalised moment).
+namespace {
+
+class ConstantForce : public ExternalLoads {
+ public:
+  ConstantForce(int leg, int link, const Vec3<double>& offset, const Vec2d& force)
+      : leg_(leg), link_(link), offset_(offset), force_(force) {}
+  void apply(const Plant& plant, int64_t, ExternalLoadSet& out) override {
+    point_ = application_point(plant);
+    if (leg_ < 0)
+      out.add_body_force(plant, force_, point_);
+    else
+      out.add_link_force(plant, leg_, link_, offset_, force_);
+  }
+  Vec2d application_point(const Plant& plant) const {
+    if (leg_ < 0) return plant.body_to_world(Vec2d(offset_.x(), offset_.z()));
+    return plant.body_to_world(plant.kinematics(leg_).point(link_, offset_));
+  }
+  const Vec2d& force() const { return force_; }
+
+ private:
+  int leg_, link_;
+  Vec3<double> offset_;
+  Vec2d force_;
+  Vec2d point_ = Vec2d::Zero();
+};
+
+/// (about +y) (p - c) x F integrated over 0.2 s against the change of H.
+void check_moment_of(ConstantForce& source) {
+  PlantConfig c = conservative_config(false);
+  c.gravity_mps2 = 0.0;
+  c.step_s = 1e-5;
+  Plant plant(c);
+  plant.set_body(Vec2d(0.0, 1.0), Vec2d(0.1, 0.0), 0.1, 0.5);
+  swing_legs(plant);
+  plant.set_external_loads(&source);
+  const double h0 = angular_momentum_about_com(plant);
+  double impulse = 0.0;
+  const int steps = 20000;
+  for (int k = 0; k < steps; ++k) {
+    // The centre of mass now (the mass points' mean), the force's point now.
+    double m = 0.0;
+    Vec2d com = Vec2d::Zero();
+    for (const MassPoint& p : mass_points(plant)) {
+      m += p.mass_kg;
+      com += p.mass_kg * p.position_m;
+    }
+    com /= m;
+    const Vec2d d = source.application_point(plant) - com;
+    impulse += c.step_s * (d.y() * source.force().x() - d.x() * source.force().y());
+    plant.step(kNoTorque);
+  }
+  const double dh = angular_momentum_about_com(plant) - h0;
+  std::printf("\n  moment of a 5 N force: dH %.6f N m s, integral of (p - c) x F %.6f N m s\n", dh, impulse);
+  CHECK(std::fabs(impulse) > 0.05);
+  DOUBLES_EQUAL(impulse, dh, 2e-3 * std::fabs(impulse));
+}
+
+}  // namespace
+
+TEST(Plant, ABodyForceOffTheCentreTurnsTheRobotByItsMomentAboutTheCom) {
+  ConstantForce pod(-1, 0, Vec3<double>(0.2263, 0.0, 0.04), Vec2d(-3.0, 4.0));  // front hip pod, above the hip
+  check_moment_of(pod);
+}
+
+TEST(Plant, AShinForceTurnsTheRobotByItsMomentAboutTheCom) {
+  ConstantForce shin(1, 1, Vec3<double>(0.0, 0.0, -0.1), Vec2d(-4.0, 3.0));  // BL lower link, half-way
+  check_moment_of(shin);
 }

@@ -287,17 +287,6 @@ struct PitchWalkSpec {
   double phase_shift = 0.0;
 };
 
-/// The runner's fall rule (sim_host/runner/src/trial.cpp has_fallen): |pitch| > 0.5 rad or a torso corner below the ground.
-bool torso_fallen(const Plant& plant) {
-  if (std::fabs(plant.body_pitch_rad()) > 0.5) return true;
-  const BodyParams& b = plant.config().body;
-  for (double sx : {-0.5, 0.5})
-    for (double sz : {-0.5, 0.5})
-      if (plant.body_to_world(Vec2d(sx * b.torso_length_m, sz * b.torso_height_m)).y() < plant.config().contact.ground_height_m)
-        return true;
-  return false;
-}
-
 SimulationConfig pitch_walk_config(const PitchWalkSpec& w) {
   SimulationConfig c;
   c.controller.gait.speed_mps = w.speed_mps;
@@ -330,7 +319,7 @@ PitchWalk pitch_walk(const SimulationConfig& config, double seconds = 6.0) {
     }
     out.worst_pitch_rad = std::max(out.worst_pitch_rad, std::fabs(sim.plant().body_pitch_rad()));
     if (k >= startup) v_sum += sim.plant().body_velocity().x();
-    if (torso_fallen(sim.plant())) {
+    if (has_fallen(sim.plant())) {
       out.fell = true;
       out.fall_time_s = sim.state().time_s;
       break;

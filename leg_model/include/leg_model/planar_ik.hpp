@@ -9,7 +9,8 @@
 // so D = alpha +- acos(c / rho) with rho = |(a, b)|, alpha = atan2(b, a).
 // Of the two, the one whose knee angle is inside the knee's limits is taken
 // (for Spirit, knee in [0, pi], the knee pointing backward). The hip angle
-// then turns the triangle onto the target: R(t_u) rotates by -t_u in atan2.
+// then turns the triangle onto the target: R(t_u) rotates by -t_u in atan2
+// (one atan2 of the cross and dot products of the two directions).
 #pragma once
 
 #include <cstdint>
@@ -71,7 +72,9 @@ template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLe
     if (!in_range(q_knee, p.joints[1].q_min_rad, p.joints[1].q_max_rad)) continue;
     const SinCos<T> rd = sin_cos(d);
     const Vec2<T> reach = k0 + Vec2<T>(f0.x() * rd.cos + f0.y() * rd.sin, -f0.x() * rd.sin + f0.y() * rd.cos);
-    const T t_u = detail::wrap_to_pi(atan2_value(reach.y(), reach.x()) - atan2_value(target.y(), target.x()));
+    // The turn from the target's direction to the reach's (angle(reach) -
+    // angle(target)) as one atan2 of their cross and dot products.
+    const T t_u = atan2_value(target.x() * reach.y() - target.y() * reach.x(), target.dot(reach));
     const T q_hip = t_u * s_hip;
     if (!in_range(q_hip, p.joints[0].q_min_rad, p.joints[0].q_max_rad)) continue;
     out.status = PlanarIkStatus::kOk;

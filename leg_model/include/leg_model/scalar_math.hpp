@@ -210,7 +210,8 @@ template <typename T> T atan2_value(T y, T x) {
   const T pi = T(3.14159265358979323846);
   const T ax = abs_value(x);
   const T ay = abs_value(y);
-  if (!(ax > T(0)) && !(ay > T(0))) return T(0);
+  if (!(ay > T(0))) return x < T(0) ? pi : T(0);  // on the x axis (and (0, 0)): exact, no series
+  if (!(ax > T(0))) return y < T(0) ? T(-0.5) * pi : T(0.5) * pi;
   const bool swap = ay > ax;
   const T t = swap ? ax / ay : ay / ax;  // in [0, 1]
   const int k = static_cast<int>(t * T(8) + T(0.5));  // 0..8

@@ -17,7 +17,7 @@ void write_contact_episode(JsonWriter& w, const ContactEpisode& e) {
     w.value(e.type);
   }
   w.key("leg").value(sim_runner::contact_leg_name(e.leg));
-  w.key("feature").value(sim_runner::feature_name(e.feature));
+  w.key("feature").value(untangle::sim::contact_feature_name(e.feature));
   w.key("start_s").value(e.start_s);
   w.key("end_s").value(e.end_s);
   w.key("peak_force_N").value(e.peak_force_N);
@@ -63,7 +63,7 @@ std::string held_by_line(const TrialMetrics& m) {
   const ContactEpisode& e = *m.held_by;
   const std::string type = e.type.empty() ? "" : " (" + e.type + ")";
   const std::string where = e.torso() ? std::string("the torso")
-                                      : std::string(sim_runner::contact_leg_name(e.leg)) + " " + sim_runner::feature_name(e.feature);
+                                      : std::string(sim_runner::contact_leg_name(e.leg)) + " " + untangle::sim::contact_feature_name(e.feature);
   std::snprintf(buf, sizeof buf, "trial %d %s: held by obstacle %d%s on %s from %.3f s, %.1f N\n", m.trial, verb,
                 e.obstacle, type.c_str(), where.c_str(), e.start_s, e.peak_force_N);
   return buf;

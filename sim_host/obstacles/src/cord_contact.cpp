@@ -19,14 +19,14 @@ constexpr double kFeasibleTolerance_m = 1e-10;
 /// rounding, so a surface that just touches does not chatter on and off.
 constexpr double kReleaseGap_m = 1e-4;
 /// A cord moves only as far as the surfaces push it in a step: the fastest
-/// surface (a foot at 6 m/s) travels 2 mm in a 1/3 ms plant step. A surface
+/// surface (a foot at 6 m/s) travels 6 m/s x dt (2 mm in a 1/3 ms plant step). A surface
 /// that engages and would move the cord farther (its tangent plane, a stand-in
 /// for a round surface, claims the cord far from where it is; or a link first
 /// meets the cord deep, having come along its axis past an end) does not hold
 /// it this step: otherwise the contact would store energy no surface gave it
 /// (measured: 3 J in one step, a rope round a hip pod; 8 J, a stiff net strand
 /// on a shin).
-constexpr double kMaxHeldPointStep_m = 2e-3;
+constexpr double kMaxSurfaceSpeed_mps = 6.0;
 
 double side_of(double v) { return v < 0.0 ? -1.0 : 1.0; }
 
@@ -375,7 +375,7 @@ CordContact cord_leg_contact(const Vec2d& rest, const LegSurfaces& leg, const Fo
   Vec2d p;
   double w[kLegFeatureCount];
   bool solved = solve_on_surfaces(rest, shapes, mem, set, p, w);
-  if (solved && (p - held).norm() > kMaxHeldPointStep_m) {
+  if (solved && (p - held).norm() > kMaxSurfaceSpeed_mps * dt_s) {
     // The held point jumped: the surfaces that engaged this step let it be.
     bool dropped = false;
     for (int i = set.count - 1; i >= 0; --i) {

@@ -62,9 +62,9 @@ std::optional<SimFault> InvariantMonitor::check(const Plant& plant, int64_t tick
                     format(" (motors %.4g J, obstacles %.4g J", e.actuator_J, e.external_J) +
                     format(", ground %.4g J, friction %.4g J)", e.ground_J, e.friction_J));
   const double ground = e.ground_given_J();
-  if (ground > limits_.passivity_tolerance_J)
+  if (ground > limits_.ground_passivity_tolerance_J)
     return trip(plant, tick, "ground_passivity",
-                format("ground work + stored energy change %.4g J > %.3g J", ground, limits_.passivity_tolerance_J));
+                format("ground work + stored energy change %.4g J > %.3g J", ground, limits_.ground_passivity_tolerance_J));
   if (const ExternalLoads* source = plant.external_load_source()) {
     if (const std::optional<double> stored = source->passive_stored_energy_J()) {
       // What the obstacles have done on the robot, net: <= 0 for springs and

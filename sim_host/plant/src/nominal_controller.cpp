@@ -167,8 +167,11 @@ ControllerOutput NominalController::compute(const ControllerInput& raw) {
   const double z_ref = model_.ground_height_m + config_.gait.body_height_m;
   const double f_z = m * (model_.gravity_mps2 + config_.height_kp_per_s2 * (z_ref - b.position_m.y()) -
                           config_.height_kd_per_s * b.velocity_mps.y());
-  // Once per tick: the torso's rotation and each leg's chain at the measured q.
+  // Once per tick: the torso's rotation, gravity in the pitched torso frame
+  // (the feed-forward's G), and each leg's chain at the measured q.
   pitch_ = sin_cos(b.pitch_rad);
+  const Vec2d gravity_torso = world_to_torso(Vec2d(0.0, -model_.gravity_mps2));
+  for (Leg& leg : model_.legs) leg.set_gravity(Vec3<double>(gravity_torso.x(), 0.0, gravity_torso.y()));
   for (int i = 0; i < kLegCount; ++i)
     model_.legs[static_cast<size_t>(i)].chain_state(in.legs[static_cast<size_t>(i)].q, chain_[static_cast<size_t>(i)]);
   stance_reach_guard(in, v_ref, a_ref);

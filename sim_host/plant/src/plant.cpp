@@ -283,6 +283,16 @@ void Plant::leg_terms(int i, LegTerms& t) const {
                      t.pitch_coupling, t.first_moment, t.pitch_inertia, t.mass_moment, t.bias_force, t.bias_moment,
                      t.joint_bias);
   t.mass(1, 0) = t.mass(0, 1);  // symmetric: the links filled the upper triangle
+  // Each motor sits in the hip pod, its rotor spinning at theta' + N q' (N the
+  // gear ratio): besides the reflected N^2 J on the diagonal, it couples the
+  // pitch with its joint by N J and adds J to the pitch inertia.
+  for (int j = 0; j < kLegJoints; ++j) {
+    const double n = p.joints[j].gear_ratio;
+    if (!(n > 0.0)) continue;
+    const double rotor_kgm2 = p.joints[j].rotor_inertia_kgm2 / (n * n);
+    t.pitch_coupling(j) += n * rotor_kgm2;
+    t.pitch_inertia += rotor_kgm2;
+  }
   t.mass_inverse = t.mass.inverse();
   const LegKinematics& kin = kin_[k];
   t.foot_jacobian = kin.jacobian(1, p.foot_m);
@@ -498,6 +508,16 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
   pitch_ += dt * pitch_rate_;
   body_rot_ = sin_cos(pitch_);
   ++steps_;
+}
+
+bool has_fallen(const Plant& plant) {
+  if (std::fabs(plant.body_pitch_rad()) > kFallPitch_rad) return true;
+  const BodyParams& b = plant.config().body;
+  const double ground = plant.config().contact.ground_height_m;
+  for (double sx : {-0.5, 0.5})
+    for (double sz : {-0.5, 0.5})
+      if (plant.body_to_world(Vec2d(sx * b.torso_length_m, sz * b.torso_height_m)).y() < ground) return true;
+  return false;
 }
 
 double Plant::kinetic_energy_J() const {

@@ -13,18 +13,6 @@ using untangle::sim::kLegCount;
 using untangle::sim::TickState;
 using untangle::sim::Vec2d;
 
-const char* feature_name(ContactFeature feature) {
-  switch (feature) {
-    case ContactFeature::kTorso: return "torso";
-    case ContactFeature::kHipPod: return "hip_pod";
-    case ContactFeature::kUpperLink: return "upper_link";
-    case ContactFeature::kKnee: return "knee";
-    case ContactFeature::kLowerLink: return "lower_link";
-    case ContactFeature::kToe: return "toe";
-  }
-  return "unknown";
-}
-
 const char* contact_leg_name(int leg) {
   if (leg < 0 || leg >= kLegCount) return "torso";
   return untangle::sim::leg_name(leg);

@@ -155,18 +155,11 @@ std::string mm_down(double v) { return num(std::floor(v * 1e3 + 1e-9) / 1e3); }
 
 #if SIM_RUNNER_HAVE_OBSTACLE_FIELD
 std::string surface_name(int leg, untangle::sim::ContactFeature f) {
-  using untangle::sim::ContactFeature;
   if (leg < 0) return "the torso box";
-  const std::string l = std::string("the ") + untangle::sim::leg_name(leg) + " ";
-  switch (f) {
-    case ContactFeature::kHipPod: return l + "hip pod";
-    case ContactFeature::kUpperLink: return l + "upper link";
-    case ContactFeature::kKnee: return l + "knee";
-    case ContactFeature::kLowerLink: return l + "lower link";
-    case ContactFeature::kToe: return l + "toe";
-    case ContactFeature::kTorso: break;
-  }
-  return "the torso box";
+  std::string name = untangle::sim::contact_feature_name(f);  // "hip_pod" -> "hip pod"
+  for (char& c : name)
+    if (c == '_') c = ' ';
+  return std::string("the ") + untangle::sim::leg_name(leg) + " " + name;
 }
 
 std::string obstacle_words(untangle::sim::ObstacleType t) {

@@ -79,16 +79,6 @@ MetricsSettings metrics_settings(const Scenario& s, const Plant& plant) {
   return m;
 }
 
-bool has_fallen(const Plant& plant) {
-  if (std::fabs(plant.body_pitch_rad()) > kFallPitch_rad) return true;
-  const untangle::sim::BodyParams& b = plant.config().body;
-  const double ground = plant.config().contact.ground_height_m;
-  for (double sx : {-0.5, 0.5})
-    for (double sz : {-0.5, 0.5})
-      if (plant.body_to_world(Vec2d(sx * b.torso_length_m, sz * b.torso_height_m)).y() < ground) return true;
-  return false;
-}
-
 TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* sink) {
   TrialSimulation t = make_trial_simulation(s, seed);
   untangle::sim::Simulation& sim = *t.sim;
@@ -125,13 +115,14 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
   while (sim.tick() < max_ticks) {
     sim.step();
     if (sim.fault()) {
-      // The state left physics during this tick: it is not observed (no
-      // metrics, no log row from it); the fault says what broke.
+      // The state left physics: this tick is not observed (no metrics, no log
+      // row from it; an energy trip can lag one plant step, see
+      // invariants.hpp); the fault says what broke.
       outcome = "sim_fault";
       break;
     }
     const int cleared = observe();
-    if (has_fallen(sim.plant())) {
+    if (untangle::sim::has_fallen(sim.plant())) {
       outcome = "fall";
       break;
     }

@@ -12,8 +12,20 @@ namespace sim {
 enum class ContactFeature : uint8_t { kTorso = 0, kHipPod = 1, kUpperLink = 2, kKnee = 3, kLowerLink = 4, kToe = 5 };
 constexpr int kContactFeatureCount = 6;
 
-/// "torso", "hip_pod", "upper_link", "knee", "lower_link", "toe".
-const char* contact_feature_name(ContactFeature feature);
+/// "torso", "hip_pod", "upper_link", "knee", "lower_link", "toe" (the names
+/// summary.json and every message use). Inline: the runner's metrics name
+/// features without linking the obstacle models.
+inline const char* contact_feature_name(ContactFeature feature) {
+  switch (feature) {
+    case ContactFeature::kTorso: return "torso";
+    case ContactFeature::kHipPod: return "hip_pod";
+    case ContactFeature::kUpperLink: return "upper_link";
+    case ContactFeature::kKnee: return "knee";
+    case ContactFeature::kLowerLink: return "lower_link";
+    case ContactFeature::kToe: return "toe";
+  }
+  return "unknown";
+}
 
 /// One (obstacle, leg, feature) contact during a control tick.
 struct ContactRecord {

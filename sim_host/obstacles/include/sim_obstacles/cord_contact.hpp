@@ -53,6 +53,12 @@
 //     for wider corners). With beta >= kPinchOpeningMin_rad (30 deg) every
 //     feature's force is <= kFeatureForceFactor F = 2 F, and the sum of the
 //     features' forces equals F along p - c exactly.
+//   - Continuity: the cord moves only as far as a surface can push it in a
+//     step (6 m/s x dt). A surface that engages and would move the cord
+//     farther (a round surface's tangent plane claiming the cord far from
+//     where it is, or a link first meeting the cord deep past an end) does
+//     not hold it that step: it would store energy no surface gave. The cord
+//     then passes that surface until it meets it within the step's reach.
 #pragma once
 
 #include <array>

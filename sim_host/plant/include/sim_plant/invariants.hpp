@@ -9,8 +9,9 @@
 //   body_speed          |r'| <= 2 |v_cmd| + 0.5 m/s + sqrt(2 g h): twice the
 //                       commanded speed with a margin, plus what a fall from
 //                       the standing height h gives (2.3 m/s at 0.27 m). The
-//                       legs push the body only through the ground, whose
-//                       friction limits the acceleration to mu g.
+//                       legs push the body through the ground, whose friction
+//                       limits the acceleration to mu g, and the obstacles
+//                       push it only with what the robot stored in them.
 //   energy_balance      |(E - E0) - (work of motors, friction, end stops,
 //                       ground and obstacles)| <= tol_abs + tol_rel x the
 //                       energy that has flowed through (the sum of every
@@ -30,6 +31,11 @@
 //                       work <= tol on the robot: springs and dampers give
 //                       back at most what they took.
 //   contact_force       the load source reports no force its law does not allow.
+// The speed and finite checks see the state after each step; the energy
+// checks compare a step's start with the work before it (one instant), so a
+// step that makes energy is seen at the next step: a trip in a tick's last
+// step ends the trial at the next tick's first step, one plant step (1/3 ms)
+// later, after the board and the metrics have seen that tick.
 #pragma once
 
 #include <cstdint>
@@ -47,12 +53,13 @@ struct InvariantLimits {
   double body_speed_mps = 3.8;           ///< see body_speed_limit_mps()
   double energy_tolerance_J = 1.0;       ///< absolute part
   double energy_tolerance_fraction = 0.01;  ///< of the energy throughput
-  /// Measured over 2,000 random scenarios: the ground's contact gives back at
-  /// most 1e-4 J; the obstacles' net work on the robot reached 2.1 J, where a
+  /// Measured over 2,000 random scenarios: the obstacles' net work on the robot reached 2.1 J, where a
   /// cord held by the 13 mm shin passes to the 27.5 mm knee or upper link and
   /// the wider surface engages it deep, storing energy no surface gave (a
   /// known limit of the cord model). A blow-up gives 10^2 - 10^9 J.
   double passivity_tolerance_J = 5.0;
+  /// The ground's own: its worst over 2,000 random scenarios was 1e-4 J.
+  double ground_passivity_tolerance_J = 0.05;
 };
 
 /// The body-speed bound above for a commanded speed and standing height.

@@ -30,6 +30,8 @@
 //   I = I_torso + sum (m |p|^2 + Iyy) about the centre, A_i = sum m J,
 //   b_i = sum (m J^T S p + Iyy dphi/dq), M_i leg i's mass matrix (rotors on
 //   the diagonal), g_b gravity and F_b the forces in the torso frame. The
+//   motors sit in the hip pods: a rotor of inertia J and gear ratio N spins
+//   at theta' + N q', so it adds N^2 J to M_i's diagonal, N J to b_i and J to I. The
 //   system is solved exactly by eliminating each q_i'' (Schur complement: one
 //   3x3 solve for the body, one 2x2 per leg). With the pitch locked
 //   (PlantConfig::pitch_locked) the theta row and column drop out and the
@@ -219,9 +221,10 @@ class ExternalLoads {
 
   // What the plant's invariant checks ask of a source after each step (sim_fault.hpp).
   /// A passive source (springs, dampers: obstacles) returns the elastic energy
-  /// it holds now, so that the work it has done on the robot can be checked
-  /// against it: a passive source can give back no more than it stored. A
-  /// source that may do work of its own (a scripted test force) returns nullopt.
+  /// it holds now; the invariant monitor then checks that its net work on the
+  /// robot stays <= 0 (a passive source gives back no more than it took) and
+  /// reports the stored energy beside a trip. A source that may do work of
+  /// its own (a scripted test force) returns nullopt.
   virtual std::optional<double> passive_stored_energy_J() const { return std::nullopt; }
   /// Empty, or a description of a force of the last apply() that its law does
   /// not allow (the force, the law's bound, the obstacle and surface).
@@ -374,6 +377,12 @@ class Plant {
   StepWork pending_{};
 };
 
+
+/// A fall: the torso pitched beyond this (about 29 degrees: the trot's feet
+/// can no longer be placed under the body), or a corner of the torso box on
+/// the ground. The paper reports the default controller falling in vines.
+constexpr double kFallPitch_rad = 0.5;
+bool has_fallen(const Plant& plant);
 
 /// The centripetal (Jdot qd) accelerations of a point fixed in a link of the
 /// planar chain, relative to the hip: for the upper link -a w_u^2, for the

@@ -137,10 +137,6 @@ struct MetricsSettings {
 /// Episodes kept per trial in contact_timeline (the rest are counted).
 constexpr std::size_t kContactTimelineCap = 256;
 
-/// "torso", "hip_pod", "upper_link", "knee", "lower_link", "toe" (the names of
-/// sim_obstacles' contact_feature_name, kept here so the runner does not need
-/// the obstacle library to write them).
-const char* feature_name(untangle::sim::ContactFeature feature);
 /// "FL", "BL", "FR", "BR" (untangle::sim::leg_name); "torso" for -1.
 const char* contact_leg_name(int leg);
 

@@ -1,6 +1,6 @@
 // One trial: build the simulation for a seed, step it until the body passes
 // the course with every obstacle behind all legs (success), or it makes no
-// progress for kStallWindow_s (stall), falls (fall), breaks an invariant of
+// progress for kStallWindow_s (stall), falls (fall: sim_plant's has_fallen), breaks an invariant of
 // the plant (sim_fault: the trial's figures are not figures), or sim.duration
 // passes (timeout).
 #pragma once
@@ -24,12 +24,6 @@ constexpr double kStallProgress_m = 0.05;
 /// ... or a quarter of what the commanded speed covers in the window, for a
 /// slow gait (0.01 m/s covers only 2 cm in 2 s).
 constexpr double kStallProgressShareOfCommand = 0.25;
-
-/// A fall: the torso pitched beyond this (about 29 degrees: the trot's feet
-/// can no longer be placed under the body), or a corner of the torso box on
-/// the ground. The paper reports the default controller falling in vines.
-constexpr double kFallPitch_rad = 0.5;
-bool has_fallen(const untangle::sim::Plant& plant);
 
 /// Receives every tick of a trial (the initial state first), e.g. the CSV log.
 class TickSink {
