@@ -398,22 +398,27 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
   std::array<LegSurfaces, kLegCount> legs;
   std::array<Bounds, kLegCount> bounds{};
   std::array<Vec3<double>, kLegCount> knee_offset{};  // the knee in the upper link's frame: the upper link's end
-  bool surfaces_built = false;
-  auto build_surfaces = [&]() {
-    if (surfaces_built) return;
-    for (int i = 0; i < kLegCount; ++i) {
-      const size_t k = static_cast<size_t>(i);
-      knee_offset[k] = plant.leg(i).params().joints[1].origin_m;
-      legs[k] = leg_surfaces(plant, i, radii);
-      bounds[k] = leg_bounds(legs[k]);
-    }
-    surfaces_built = true;
+  std::array<bool, kLegCount> leg_built{};
+  auto build_leg = [&](int i) {
+    const size_t k = static_cast<size_t>(i);
+    if (leg_built[k]) return;
+    knee_offset[k] = plant.leg(i).params().joints[1].origin_m;
+    legs[k] = leg_surfaces(plant, i, radii);
+    bounds[k] = leg_bounds(legs[k]);
+    leg_built[k] = true;
   };
-  // Farther than this from the body centre no surface of the robot reaches
-  // (hip offset + both links + the largest radius + the seeing margin).
+  auto build_surfaces = [&]() {
+    for (int i = 0; i < kLegCount; ++i) build_leg(i);
+  };
+  // Farther than this from a hip no surface of its leg reaches (both links +
+  // the largest radius + the seeing margin); from the body centre, no surface
+  // of the robot (the hip offset more).
   const auto& lp = plant.leg(0).params();
-  const double reach_m = plant.hip_offset_m(0).norm() + lp.joints[1].origin_m.norm() + lp.foot_m.norm() +
-                         std::max({radii.pod_m, radii.upper_m, radii.lower_m, radii.toe_m}) + kSeeingMargin_m;
+  const double leg_reach_m = lp.joints[1].origin_m.norm() + lp.foot_m.norm() +
+                             std::max({radii.pod_m, radii.upper_m, radii.lower_m, radii.toe_m}) + kSeeingMargin_m;
+  const double reach_m = plant.hip_offset_m(0).norm() + leg_reach_m;
+  std::array<Vec2d, kLegCount> hip_world{};
+  bool hips_placed = false;
   TorsoBox torso;
   torso.centre = centre;
   torso.rotation = plant.body_rotation();
@@ -447,12 +452,17 @@ void ObstacleField::apply(const Plant& plant, int64_t plant_step, ExternalLoadSe
       for (CordLegMemory& m : memory) m.side.fill(0.0);  // out of sight: the side is taken afresh when seen again
       continue;
     }
-    build_surfaces();
+    if (!hips_placed) {
+      for (int i = 0; i < kLegCount; ++i) hip_world[static_cast<size_t>(i)] = plant.body_to_world(plant.hip_offset_m(i));
+      hips_placed = true;
+    }
     unsigned near_legs = 0;
     for (int i = 0; i < kLegCount; ++i) {
       const size_t k = static_cast<size_t>(i);
       CordLegMemory& mem = leg_memory_[j][k];
-      if (mem.any_engaged() || bounds[k].contains(strand.rest_m))
+      const bool in_reach = mem.any_engaged() || (strand.rest_m - hip_world[k]).squaredNorm() <= leg_reach_m * leg_reach_m;
+      if (in_reach) build_leg(i);
+      if (in_reach && (mem.any_engaged() || bounds[k].contains(strand.rest_m)))
         near_legs |= 1u << i;
       else
         mem.side.fill(0.0);  // out of sight: the side is taken afresh when it is seen again
