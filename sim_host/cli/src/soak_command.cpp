@@ -170,8 +170,10 @@ SoakResult run_soak_scenarios(const SoakOptions& options, const std::function<vo
         fastest = std::max(fastest, std::fabs(m.v_o_mps.value_or(0.0)));
         if (m.duration_s > 0.0) fastest = std::max(fastest, std::fabs(m.distance_m) / m.duration_s);
         const double speed_share = fastest / (sim_runner::kSpeedFactor * speed + sim_runner::kSpeedSlack_mps);
+        // The same limit as trial_violations: what the gait walks at its plausible top speed.
         const double progress_share =
-            std::fabs(m.distance_m) / (speed * m.duration_s + speed * o.period_s + sim_runner::kProgressSlack_m);
+            m.distance_m / ((sim_runner::kSpeedFactor * speed + sim_runner::kSpeedSlack_mps) * m.duration_s +
+                            sim_runner::kProgressSlack_m);
         if (speed_share > r.max_speed_share) {
           r.max_speed_share = speed_share;
           r.max_speed_seed = seed;
