@@ -236,19 +236,13 @@ bool is_sim_fault(const TrialMetrics& m) { return m.fault.has_value() || m.outco
 
 void check_figures_finite(const TrialMetrics& m) {
   if (is_sim_fault(m)) return;  // its figures are never written
-  struct Figure {
-    const char* key;
-    std::optional<double> value;
-  };
-  const Figure figures[] = {{"distance_m", m.distance_m}, {"duration_s", m.duration_s}, {"P_f_W", m.P_f_W},
-                            {"P_o_W", m.P_o_W},           {"v_f_mps", m.v_f_mps},       {"v_o_mps", m.v_o_mps},
-                            {"detection_latency_s", m.detection_latency_s}};
+  const auto figures = sim_runner::trial_figures_of(m);
   auto refuse = [&m](const std::string& key, double v) {
     throw std::runtime_error("trial " + std::to_string(m.trial) + " (seed " + std::to_string(m.seed) + "): " + key + " is " +
                              (std::isnan(v) ? "nan" : v > 0.0 ? "+inf" : "-inf") +
                              ", not a figure, and the simulator reported no sim_fault for it; nothing was written");
   };
-  for (const Figure& f : figures)
+  for (const sim_runner::TrialFigure& f : figures)
     if (f.value && !std::isfinite(*f.value)) refuse(f.key, *f.value);
   for (std::size_t i = 0; i < m.latencies_s.size(); ++i)
     if (!std::isfinite(m.latencies_s[i])) refuse("latencies_s[" + std::to_string(i) + "]", m.latencies_s[i]);

@@ -48,6 +48,16 @@ std::optional<double> MetricsRecorder::Figures::mean() const {
   return sum / static_cast<double>(count);
 }
 
+std::array<TrialFigure, 7> trial_figures_of(const TrialMetrics& m) {
+  return {{{"distance_m", m.distance_m},
+           {"duration_s", m.duration_s},
+           {"P_f_W", m.P_f_W},
+           {"P_o_W", m.P_o_W},
+           {"v_f_mps", m.v_f_mps},
+           {"v_o_mps", m.v_o_mps},
+           {"detection_latency_s", m.detection_latency_s}}};
+}
+
 std::optional<double> mean_of(const std::vector<std::optional<double>>& values) {
   double sum = 0.0;
   int n = 0;

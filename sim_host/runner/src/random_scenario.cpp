@@ -560,17 +560,11 @@ std::vector<std::string> trial_violations(const Scenario& s, const TrialMetrics&
   } else if (o != "success" && o != "stall" && o != "timeout" && o != "fall") {
     out.push_back("unknown outcome '" + o + "'");
   }
-  struct Figure {
-    const char* name;
-    std::optional<double> value;
-  };
-  const Figure figures[] = {{"distance_m", m.distance_m}, {"duration_s", m.duration_s}, {"P_f_W", m.P_f_W},
-                            {"P_o_W", m.P_o_W},           {"v_f_mps", m.v_f_mps},     {"v_o_mps", m.v_o_mps},
-                            {"detection_latency_s", m.detection_latency_s}};
+  const auto figures = trial_figures_of(m);
   bool finite = true;
-  for (const Figure& f : figures) {
+  for (const TrialFigure& f : figures) {
     if (f.value && !std::isfinite(*f.value)) {
-      out.push_back(std::string(f.name) + " is not finite (" + fixed(*f.value) + ")");
+      out.push_back(std::string(f.key) + " is not finite (" + fixed(*f.value) + ")");
       finite = false;
     }
   }

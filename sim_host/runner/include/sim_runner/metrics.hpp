@@ -259,6 +259,14 @@ class MetricsRecorder {
   std::map<EpisodeKey, std::size_t> open_;
 };
 
+/// A trial's figures by their summary.json key (the ones a sim_fault makes
+/// null): one list for every check and writer that walks them.
+struct TrialFigure {
+  const char* key;
+  std::optional<double> value;
+};
+std::array<TrialFigure, 7> trial_figures_of(const TrialMetrics& m);
+
 /// Mean over trials of the values that exist (nullopt if none).
 std::optional<double> mean_of(const std::vector<std::optional<double>>& values);
 
