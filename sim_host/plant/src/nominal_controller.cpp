@@ -172,8 +172,12 @@ ControllerOutput NominalController::compute(const ControllerInput& raw) {
   pitch_ = sin_cos(b.pitch_rad);
   const Vec2d gravity_torso = world_to_torso(Vec2d(0.0, -model_.gravity_mps2));
   for (Leg& leg : model_.legs) leg.set_gravity(Vec3<double>(gravity_torso.x(), 0.0, gravity_torso.y()));
-  for (int i = 0; i < kLegCount; ++i)
-    model_.legs[static_cast<size_t>(i)].chain_state(in.legs[static_cast<size_t>(i)].q, chain_[static_cast<size_t>(i)]);
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const Leg& leg = model_.legs[k];
+    leg.chain_state(in.legs[k].q, chain_[k]);
+    toe_torso_[k] = kinematics_of(leg, chain_[k]).point(1, leg.params().foot_m);
+  }
   stance_reach_guard(in, v_ref, a_ref);
   const double f_x = m * (a_ref + config_.velocity_gain_per_s * (v_ref - b.velocity_mps.x()));
   const std::array<Vec2d, kLegCount> leg_forces = stance_forces(in, f_x, f_z);
@@ -218,7 +222,7 @@ void NominalController::stance_reach_guard(const ControllerInput& in, double& v_
     const Vec2d hip(leg.params().joints[0].origin_m.x(), leg.params().joints[0].origin_m.z());
     // Along the ground: the toe relative to the hip, in the world's x.
     const double offset =
-        SagittalGeometry<double>::rotate(pitch_, kinematics_of(leg, chain_[k]).point(1, leg.params().foot_m) - hip).x();
+        SagittalGeometry<double>::rotate(pitch_, toe_torso_[k] - hip).x();
     const double left_m = std::max(0.0, reach + travel * offset);  // sweep left before the reach
     const double left_s = static_cast<double>(std::max<int64_t>(1, g.mode_ticks - g.ticks_into_mode)) * in.control_period_s;
     cap = std::min(cap, left_m / left_s);
@@ -241,8 +245,7 @@ std::array<Vec2d, kLegCount> NominalController::stance_forces(const ControllerIn
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     if (!in.gait[k].stance) continue;
-    const Leg& leg = model_.legs[k];
-    lever[k] = SagittalGeometry<double>::rotate(pitch, kinematics_of(leg, chain_[k]).point(1, leg.params().foot_m));
+    lever[k] = SagittalGeometry<double>::rotate(pitch, toe_torso_[k]);
     mean_x += lever[k].x();
     ++n;
   }
@@ -297,7 +300,7 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   // The chain at the measured q, evaluated once for everything below.
   const SagittalState<double>& chain = chain_[k];
   const LegKinematics kin = kinematics_of(leg, chain);
-  const Vec2d foot_world = torso_to_world(b, kin.point(1, leg.params().foot_m));
+  const Vec2d foot_world = torso_to_world(b, toe_torso_[k]);
   if (!mem.was_stance) mem.touchdown_m = foot_world;
 
   // Target: the toe where it is now (along the ground), on the ground, with
@@ -349,8 +352,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const GaitPhase& g = in.gait[k];
   const double dt = in.control_period_s;
   // Swing starts at the planned lift-off, from wherever the toe is.
-  const SagittalState<double>& chain = chain_[k];
-  if (mem.was_stance) mem.liftoff_m = torso_to_world(b, kinematics_of(leg, chain).point(1, leg.params().foot_m));
+  if (mem.was_stance) mem.liftoff_m = torso_to_world(b, toe_torso_[k]);
 
   // Foothold (Raibert): under the hip at mid-stance of the coming stance,
   // predicted from the current torso speed; re-planned every tick.
@@ -393,7 +395,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   }
   // Inverse-dynamics feed-forward of the swing: M qdd_des + C qd + G.
   Leg::Dynamics dyn;
-  leg.dynamics_from(chain, meas.qd, dyn);
+  leg.dynamics_from(chain_[k], meas.qd, dyn);
   const Vec2d ff = dyn.mass * qdd_des + dyn.coriolis + dyn.gravity;
   for (int j = 0; j < kLegJoints; ++j) {
     JointCommand& c = out.joints[static_cast<size_t>(j)];

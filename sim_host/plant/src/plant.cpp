@@ -88,8 +88,8 @@ struct Plant::LegTerms {
   Vec2d joint_bias;       ///< sum m J^T bias
   Mat2d foot_jacobian;
   Vec2d foot_m;           ///< toe centre in the torso frame
+  Vec2d foot_world_m;     ///< ... in the world (set by step())
   Vec2d generalised;      ///< leg row's right-hand side
-  Vec2d joint_torque;     ///< motor + stop + friction torque held over the step
   Vec2d motor, stop, friction;
 };
 
@@ -384,15 +384,16 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
   Vec2d first_moment = body_first_moment_;
   double pitch_inertia = body_pitch_inertia_kgm2_;
   std::array<Vec2d, kLegCount> ground_b{};  // ground force on each foot, torso frame
+  const Vec2d body_vel_b = world_to_body_direction(body_vel_);
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     LegTerms& t = terms[k];
     leg_terms(i, t);
     const Leg& model = leg(i);
     const LegJointState& s = joints_[k];
-    const Vec2d foot_velocity_b = world_to_body_direction(body_vel_) + w * G::perp(t.foot_m) + t.foot_jacobian * s.qd;
-    const Vec2d ground =
-        contact_force(i, body_to_world(t.foot_m), G::rotate(body_rot_, foot_velocity_b), contact_[k]);
+    const Vec2d foot_velocity_b = body_vel_b + w * G::perp(t.foot_m) + t.foot_jacobian * s.qd;
+    t.foot_world_m = body_to_world(t.foot_m);
+    const Vec2d ground = contact_force(i, t.foot_world_m, G::rotate(body_rot_, foot_velocity_b), contact_[k]);
     ground_b[k] = world_to_body_direction(ground);
     for (int j = 0; j < kLegJoints; ++j) {
       applied_[k](j) = motor_torque(i, j, tau_command_Nm[k](j), s.qd(j));
@@ -400,9 +401,9 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
     }
     t.motor = applied_[k];
     t.friction = config_.joint_friction ? Vec2d(model.friction(s.qd)) : Vec2d(Vec2d::Zero());
-    t.joint_torque = t.motor + t.stop + t.friction;
+    const Vec2d joint_torque = t.motor + t.stop + t.friction;
     ground_tau_[k] = t.foot_jacobian.transpose() * ground_b[k];
-    t.generalised = t.joint_torque + ground_tau_[k] + loads_.leg_torque_Nm[k] + t.coupling.transpose() * g_b -
+    t.generalised = joint_torque + ground_tau_[k] + loads_.leg_torque_Nm[k] + t.coupling.transpose() * g_b -
                     t.joint_bias;
     force_b += ground_b[k] - t.bias_force;
     moment += G::perp(t.foot_m).dot(ground_b[k]) + t.first_moment.dot(g_b) - t.bias_moment;
@@ -430,25 +431,16 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
   ledger_.ground_J += pending_.ground_J;
   ledger_.external_J += pending_.external_J;
   ledger_.throughput_J += pending_.throughput_J;
-  ledger_.external_throughput_J += pending_.external_throughput_J;
   pending_ = StepWork{};
   if (ledger_.steps == 0) ledger_.initial_J = stored_energy_J(terms);
   ledger_.current_J = ledger_.steps == 0 ? ledger_.initial_J : stored_energy_J(terms);
   ledger_.ground_stored_J = 0.0;
-  ledger_.end_stop_stored_J = 0.0;
   for (int i = 0; i < kLegCount; ++i) {
     const FootContact& c = contact_[static_cast<size_t>(i)];
-    if (c.active) {
-      const double dx = body_to_world(terms[static_cast<size_t>(i)].foot_m).x() - c.anchor_x_m;
-      ledger_.ground_stored_J += 0.5 * config_.contact.normal_stiffness_Npm * c.penetration_m * c.penetration_m +
-                                 0.5 * config_.contact.tangential_stiffness_Npm * dx * dx;
-    }
-    for (int j = 0; j < kLegJoints; ++j) {
-      const JointParams<double>& jp = leg(i).params().joints[j];
-      const double q = joints_[static_cast<size_t>(i)].q(j);
-      const double over = q < jp.q_min_rad ? jp.q_min_rad - q : (q > jp.q_max_rad ? q - jp.q_max_rad : 0.0);
-      if (config_.end_stops.enabled) ledger_.end_stop_stored_J += 0.5 * config_.end_stops.stiffness_Nmprad * over * over;
-    }
+    if (!c.active) continue;
+    const double dx = terms[static_cast<size_t>(i)].foot_world_m.x() - c.anchor_x_m;
+    ledger_.ground_stored_J += 0.5 * config_.contact.normal_stiffness_Npm * c.penetration_m * c.penetration_m +
+                               0.5 * config_.contact.tangential_stiffness_Npm * dx * dx;
   }
   if (ledger_.steps == 0) ledger_.ground_stored_initial_J = ledger_.ground_stored_J;
   ++ledger_.steps;
@@ -477,7 +469,6 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
   const double body_load_J = dt * (loads_.total_force_N().dot(body_vel_mean) + loads_.body_moment_Nm * pitch_rate_mean);
   pending_.external_J += body_load_J;
   double throughput_J = std::fabs(body_load_J);
-  double load_throughput_J = std::fabs(body_load_J);
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
     const LegTerms& t = terms[k];
@@ -498,12 +489,10 @@ void Plant::step(const std::array<Vec2d, kLegCount>& tau_command_Nm) {
     pending_.ground_J += ground_J;
     throughput_J += std::fabs(motor_J) + std::fabs(friction_J) + std::fabs(stop_J) + std::fabs(load_J) +
                     std::fabs(ground_J);
-    load_throughput_J += std::fabs(load_J);
     joints_[k].q += dt * joints_[k].qd;
     refresh_kinematics(i);
   }
   pending_.throughput_J += throughput_J;
-  pending_.external_throughput_J += load_throughput_J;
   body_pos_ += dt * body_vel_;
   pitch_ += dt * pitch_rate_;
   body_rot_ = sin_cos(pitch_);

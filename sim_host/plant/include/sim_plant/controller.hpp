@@ -231,6 +231,7 @@ class NominalController : public Controller {
   // This tick's evaluations, shared by every leg's computation.
   SinCos<double> pitch_{0.0, 1.0};
   std::array<SagittalState<double>, kLegCount> chain_{};
+  std::array<Vec2d, kLegCount> toe_torso_{};  ///< each toe centre in the torso frame, from chain_
 };
 
 }  // namespace sim

@@ -317,9 +317,7 @@ class Plant {
     /// What the ground has given the robot: its work less what its springs
     /// took in since the start. A passive ground keeps this <= 0.
     double ground_given_J() const { return ground_J + ground_stored_J - ground_stored_initial_J; }
-    double end_stop_stored_J = 0.0;  ///< elastic energy in the end stops at that instant
     double throughput_J = 0.0;     ///< sum over steps of every source's |work|: the energy that flowed
-    double external_throughput_J = 0.0;  ///< the same for the load source alone
     int64_t steps = 0;             ///< steps whose start the ledger has seen
     /// (E - E_0) - sum of work: zero for exact integration.
     double residual_J() const {
@@ -371,8 +369,7 @@ class Plant {
   EnergyLedger ledger_{};
   /// The last step's work, folded into the ledger at the next step's start.
   struct StepWork {
-    double actuator_J = 0.0, friction_J = 0.0, end_stop_J = 0.0, ground_J = 0.0, external_J = 0.0, throughput_J = 0.0,
-           external_throughput_J = 0.0;
+    double actuator_J = 0.0, friction_J = 0.0, end_stop_J = 0.0, ground_J = 0.0, external_J = 0.0, throughput_J = 0.0;
   };
   StepWork pending_{};
 };
