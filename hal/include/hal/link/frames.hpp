@@ -11,7 +11,7 @@
 namespace untangle {
 namespace link {
 
-constexpr int kNumLegs = 4;            ///< leg order FL, BL, FR, BR (DESIGN.md section 2)
+constexpr int kNumLegs = 4;            ///< leg order FL, BL, FR, BR
 constexpr int kJointsPerLeg = 3;       ///< abad, hip, knee
 constexpr int kMaxParamUpdates = 8;    ///< parameter (id, value) slots per command frame
 
@@ -20,17 +20,16 @@ constexpr int kMaxParamUpdates = 8;    ///< parameter (id, value) slots per comm
 enum class BoardMode : uint8_t { kDampedHold = 0, kStand = 1, kWalk = 2 };
 constexpr uint8_t kBoardModeCount = 3;
 
-/// Swing strategy (DESIGN.md section 2, baselines).
-enum class Strategy : uint8_t { kOurs = 0, kDefault = 1, kHighStep = 2, kKneeForward = 3, kAlwaysRetract = 4 };
-constexpr uint8_t kStrategyCount = 5;
+/// Swing strategy and reaction state travel as their wire codes (u8): the
+/// enums themselves are the reaction layer's (SwingStrategy, ReactionState),
+/// above this one; the board maps the two with compile-time checks. The
+/// counts bound the codes the decoder accepts.
+constexpr uint8_t kStrategyCount = 5;       ///< 0 ours, 1 default, 2 high_step, 3 knee_forward, 4 always_retract
+constexpr uint8_t kReactionStateCount = 4;  ///< 0 nominal, 1 retract, 2 extend-advance, 3 extend-descend
 
 /// What the planner schedules for one leg now.
 enum class LegMode : uint8_t { kDampedHold = 0, kStance = 1, kSwing = 2 };
 constexpr uint8_t kLegModeCount = 3;
-
-/// Swing-leg reaction state reported per leg (DESIGN.md section 2, Reaction).
-enum class ReactionState : uint8_t { kNominal = 0, kRetract = 1, kExtendAdvance = 2, kExtendDescend = 3 };
-constexpr uint8_t kReactionStateCount = 4;
 
 /// Run-time parameters the planner may change (Quad-SDK names). The board
 /// validates them again and applies them at the next swing boundary.
@@ -51,6 +50,17 @@ enum class ParamId : uint8_t {
 };
 constexpr uint8_t kParamIdCount = 12;
 
+/// One joint's command from the planner, run by the board's actuator law:
+/// tau = tau_ff + kp (q_des - q) + kd (qd_des - qd), saturated at the joint's
+/// limit (hal/actuator.hpp). What Quad-SDK's leg controller sends its motors.
+struct JointCommandWire {
+  float q_des_rad;      ///< [-3.2767, 3.2767] rad
+  float qd_des_radps;   ///< [-32.767, 32.767] rad/s
+  float kp_Nmprad;      ///< [0, 655.35] N m/rad
+  float kd_Nmsprad;     ///< [0, 65.535] N m s/rad
+  float tau_ff_Nm;      ///< [-32.767, 32.767] N m
+};
+
 struct LegCommand {
   LegMode mode;
   float gait_phase;               ///< position in the gait cycle, [0, 1]
@@ -61,18 +71,22 @@ struct LegCommand {
   float foothold_y_m;
   float foothold_z_m;
   float clearance_m;              ///< swing apex height above ground, [0, 0.5] m
+  JointCommandWire joints[kJointsPerLeg];  ///< abad, hip, knee; a planar leg uses the last two
 };
 
+/// A parameter value travels, and is stored, as its wire count: an integer
+/// number of micro-units (1e-6 of the unit stated at ParamId), so no float
+/// rounds it on the way (a float holds 24 bits; the count needs 31).
 struct ParamUpdate {
   ParamId id;
-  float value;  ///< in the unit stated at ParamId, [-1000, 1000]
+  int32_t value_micro;  ///< [-1e9, 1e9] = [-1000, 1000] in the id's unit
 };
 
 /// Planner -> board.
 struct PlannerCommand {
   BoardMode mode;
-  Strategy strategy;
-  bool walk_backward;    ///< mirrored posture and detector (DESIGN.md section 2)
+  uint8_t strategy;      ///< SwingStrategy wire code, < kStrategyCount
+  bool walk_backward;    ///< mirrored posture and detector
   bool level3_accepted;  ///< the planner accepts the escalation response (higher clearance, slower)
   LegCommand legs[kNumLegs];
   uint8_t param_count;   ///< used entries of params, <= kMaxParamUpdates
@@ -95,8 +109,16 @@ struct LegStatus {
   bool stuck;                        ///< detector output now
   bool entrapped;                    ///< ENTRAPPED: N consecutive stuck swings (escalation)
   bool touchdown_late;               ///< the last touchdown came after the planned one
-  ReactionState reaction;
+  uint8_t reaction;                  ///< ReactionState wire code, < kReactionStateCount
   uint8_t consecutive_stuck_swings;  ///< saturates at 255
+};
+
+/// What the board measured on one joint this tick (for the planner's own
+/// control: it has no other view of the joints).
+struct JointState {
+  float q_rad;          ///< [-3.2767, 3.2767] rad
+  float qd_radps;       ///< [-65.534, 65.534] rad/s
+  float tau_Nm;         ///< from the phase current, [-32.767, 32.767] N m
 };
 
 struct LoopStats {
@@ -110,6 +132,7 @@ struct BoardStatus {
   BoardMode mode;                                  ///< the mode actually running (kDampedHold on link timeout)
   uint32_t faults;                                 ///< FaultBit set
   float joint_torque_est_Nm[kNumLegs][kJointsPerLeg];  ///< observer residual r, [-32, 32] N m
+  JointState joints[kNumLegs][kJointsPerLeg];          ///< abad, hip, knee; a planar leg fills the last two
   LegStatus legs[kNumLegs];
   LoopStats loop;
   uint16_t last_command_seq;    ///< sequence number of the last accepted planner frame
