@@ -30,15 +30,19 @@ int32_t quantise_field(float value, const FieldSpec& spec, EncodeResult& report)
   return q.raw;
 }
 
-// Integer fields already in counts (ms, us): only the range clamp applies.
-uint16_t clamp_u16_field(uint32_t value, const FieldSpec& spec, EncodeResult& report) {
+// Integer fields already in counts (ms, us, the parameter value): only the
+// range clamp applies; no float is involved.
+int32_t clamp_field(int64_t value, const FieldSpec& spec, EncodeResult& report) {
   const Quantised q = clamp_raw(value, spec);
   if (q.status == QuantStatus::kClamped) report.clamped_fields = saturating_increment(report.clamped_fields);
-  return static_cast<uint16_t>(q.raw);
+  return q.raw;
+}
+uint16_t clamp_u16_field(uint32_t value, const FieldSpec& spec, EncodeResult& report) {
+  return static_cast<uint16_t>(clamp_field(value, spec, report));
 }
 
-// An enum holding a value outside its set cannot be "clamped" meaningfully;
-// 0 is the safe member of every link enum (damped hold, nominal, ours, none).
+// An enum or wire code outside its set cannot be "clamped" meaningfully; 0 is
+// the safe member of every link enum and code (damped hold, nominal, ours, none).
 uint8_t enum_field(uint8_t value, uint8_t count, EncodeResult& report) {
   if (value < count) return value;
   report.invalid_fields = saturating_increment(report.invalid_fields);
@@ -57,6 +61,13 @@ void write_leg_command(ByteWriter& w, const LegCommand& leg, EncodeResult& r) {
   w.i16(quantise_field(leg.foothold_y_m, kFootholdSpec, r));
   w.i16(quantise_field(leg.foothold_z_m, kFootholdSpec, r));
   w.u16(static_cast<uint16_t>(quantise_field(leg.clearance_m, kClearanceSpec, r)));
+  for (const JointCommandWire& j : leg.joints) {
+    w.i16(quantise_field(j.q_des_rad, kJointQDesSpec, r));
+    w.i16(quantise_field(j.qd_des_radps, kJointQdDesSpec, r));
+    w.u16(static_cast<uint16_t>(quantise_field(j.kp_Nmprad, kJointKpSpec, r)));
+    w.u16(static_cast<uint16_t>(quantise_field(j.kd_Nmsprad, kJointKdSpec, r)));
+    w.i16(quantise_field(j.tau_ff_Nm, kJointTauFfSpec, r));
+  }
 }
 
 // Unused slots are written as zeros so that equal commands give equal bytes.
@@ -68,7 +79,7 @@ void write_param_slots(ByteWriter& w, const PlannerCommand& c, uint8_t used, Enc
       continue;
     }
     w.u8(enum_field(static_cast<uint8_t>(c.params[k].id), kParamIdCount, r));
-    w.i32(quantise_field(c.params[k].value, kParamValueSpec, r));
+    w.i32(clamp_field(c.params[k].value_micro, kParamValueSpec, r));
   }
 }
 
@@ -132,21 +143,35 @@ void read_leg_command(ByteReader& r, LegCommand& leg, FieldCheck& check) {
   leg.foothold_y_m = read_fixed_i16(r, kFootholdSpec, check);
   leg.foothold_z_m = read_fixed_i16(r, kFootholdSpec, check);
   leg.clearance_m = read_fixed_u16(r, kClearanceSpec, check);
+  for (JointCommandWire& j : leg.joints) {
+    j.q_des_rad = read_fixed_i16(r, kJointQDesSpec, check);
+    j.qd_des_radps = read_fixed_i16(r, kJointQdDesSpec, check);
+    j.kp_Nmprad = read_fixed_u16(r, kJointKpSpec, check);
+    j.kd_Nmsprad = read_fixed_u16(r, kJointKdSpec, check);
+    j.tau_ff_Nm = read_fixed_i16(r, kJointTauFfSpec, check);
+  }
 }
 
-// Slots past param_count are not interpreted (the sender writes zeros).
+void read_joint_state(ByteReader& r, JointState& j, FieldCheck& check) {
+  j.q_rad = read_fixed_i16(r, kJointQSpec, check);
+  j.qd_radps = read_fixed_i16(r, kJointQdSpec, check);
+  j.tau_Nm = read_fixed_i16(r, kJointTauSpec, check);
+}
+
+// Slots past param_count are not interpreted (the sender writes zeros). The
+// value is the wire count itself: copied, never converted through a float.
 void read_param_slots(ByteReader& r, PlannerCommand& c, FieldCheck& check) {
   for (int k = 0; k < kMaxParamUpdates; ++k) {
     const bool used = k < static_cast<int>(c.param_count);
     const uint8_t id = r.u8();
     const int32_t raw = r.i32();
     if (!used) {
-      c.params[k] = ParamUpdate{ParamId::kNone, 0.0f};
+      c.params[k] = ParamUpdate{ParamId::kNone, 0};
       continue;
     }
     check.require(id < kParamIdCount && raw_in_range(raw, kParamValueSpec));
     c.params[k].id = id < kParamIdCount ? static_cast<ParamId>(id) : ParamId::kNone;
-    c.params[k].value = dequantise(raw, kParamValueSpec);
+    c.params[k].value_micro = raw_in_range(raw, kParamValueSpec) ? raw : 0;
   }
 }
 
@@ -156,7 +181,7 @@ void read_leg_status(ByteReader& r, LegStatus& leg, FieldCheck& check) {
   leg.stuck = (flags & kLegFlagStuck) != 0u;
   leg.entrapped = (flags & kLegFlagEntrapped) != 0u;
   leg.touchdown_late = (flags & kLegFlagTouchdownLate) != 0u;
-  leg.reaction = static_cast<ReactionState>(read_enum(r, kReactionStateCount, check));
+  leg.reaction = read_enum(r, kReactionStateCount, check);
   leg.consecutive_stuck_swings = r.u8();
 }
 
@@ -198,7 +223,7 @@ EncodeResult encode_frame_impl(const Message& msg, const TxHeader& header, uint8
 PlannerCommand damped_hold_command() {
   PlannerCommand c{};
   c.mode = BoardMode::kDampedHold;
-  c.strategy = Strategy::kOurs;
+  c.strategy = 0;  // ours
   for (LegCommand& leg : c.legs) leg.mode = LegMode::kDampedHold;
   c.param_count = 0;
   return c;
@@ -209,7 +234,7 @@ std::size_t serialise_payload(const PlannerCommand& msg, uint8_t* out, std::size
   ByteWriter w(out, out_capacity);
   const uint8_t used = used_param_slots(msg, report);
   w.u8(enum_field(static_cast<uint8_t>(msg.mode), kBoardModeCount, report));
-  w.u8(enum_field(static_cast<uint8_t>(msg.strategy), kStrategyCount, report));
+  w.u8(enum_field(msg.strategy, kStrategyCount, report));
   w.u8(static_cast<uint8_t>(flag_bit(msg.walk_backward, kCommandFlagWalkBackward) |
                             flag_bit(msg.level3_accepted, kCommandFlagLevel3Accepted)));
   w.u8(used);
@@ -226,9 +251,16 @@ std::size_t serialise_payload(const BoardStatus& msg, uint8_t* out, std::size_t 
   for (const auto& leg : msg.joint_torque_est_Nm) {
     for (float r_Nm : leg) w.i16(quantise_field(r_Nm, kJointTorqueSpec, report));
   }
+  for (const auto& leg : msg.joints) {
+    for (const JointState& j : leg) {
+      w.i16(quantise_field(j.q_rad, kJointQSpec, report));
+      w.i16(quantise_field(j.qd_radps, kJointQdSpec, report));
+      w.i16(quantise_field(j.tau_Nm, kJointTauSpec, report));
+    }
+  }
   for (const LegStatus& leg : msg.legs) {
     w.u8(leg_status_flags(leg));
-    w.u8(enum_field(static_cast<uint8_t>(leg.reaction), kReactionStateCount, report));
+    w.u8(enum_field(leg.reaction, kReactionStateCount, report));
     w.u8(leg.consecutive_stuck_swings);
   }
   w.u32(msg.loop.overruns);
@@ -244,7 +276,7 @@ bool parse_payload(const uint8_t* payload, std::size_t length, PlannerCommand& m
   ByteReader r(payload, length);
   FieldCheck check;
   msg.mode = static_cast<BoardMode>(read_enum(r, kBoardModeCount, check));
-  msg.strategy = static_cast<Strategy>(read_enum(r, kStrategyCount, check));
+  msg.strategy = read_enum(r, kStrategyCount, check);
   const uint8_t flags = r.u8();
   check.require((flags & kCommandFlagsReserved) == 0u);
   msg.walk_backward = (flags & kCommandFlagWalkBackward) != 0u;
@@ -254,7 +286,7 @@ bool parse_payload(const uint8_t* payload, std::size_t length, PlannerCommand& m
   msg.param_count = count <= kMaxParamUpdates ? count : static_cast<uint8_t>(0u);
   for (LegCommand& leg : msg.legs) read_leg_command(r, leg, check);
   read_param_slots(r, msg, check);
-  return check.ok && r.ok();
+  return check.ok && r.ok() && r.position() == length;  // every byte read: the layout adds up
 }
 
 bool parse_payload(const uint8_t* payload, std::size_t length, BoardStatus& msg) {
@@ -267,13 +299,16 @@ bool parse_payload(const uint8_t* payload, std::size_t length, BoardStatus& msg)
   for (auto& leg : msg.joint_torque_est_Nm) {
     for (float& r_Nm : leg) r_Nm = read_fixed_i16(r, kJointTorqueSpec, check);
   }
+  for (auto& leg : msg.joints) {
+    for (JointState& j : leg) read_joint_state(r, j, check);
+  }
   for (LegStatus& leg : msg.legs) read_leg_status(r, leg, check);
   msg.loop.overruns = r.u32();
   msg.loop.worst_tick_us = r.u16();
   msg.loop.tick_counter = r.u32();
   msg.last_command_seq = r.u16();
   msg.rx_rejected_frames = r.u16();
-  return check.ok && r.ok();
+  return check.ok && r.ok() && r.position() == length;
 }
 
 EncodeResult encode_frame(const PlannerCommand& msg, const TxHeader& header, uint8_t* out, std::size_t out_capacity) {

@@ -19,7 +19,7 @@ using namespace untangle::link;
 inline PlannerCommand sample_command() {
   PlannerCommand c{};
   c.mode = BoardMode::kWalk;
-  c.strategy = Strategy::kKneeForward;
+  c.strategy = 3;  // knee_forward
   c.walk_backward = true;
   c.level3_accepted = false;
   for (int i = 0; i < kNumLegs; ++i) {
@@ -33,11 +33,20 @@ inline PlannerCommand sample_command() {
     l.foothold_y_m = (i < 2) ? 0.10098f : -0.10098f;
     l.foothold_z_m = -0.2701f;
     l.clearance_m = 0.07f;
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      JointCommandWire& q = l.joints[j];
+      const float k = static_cast<float>(i * kJointsPerLeg + j);  // 0..11
+      q.q_des_rad = -1.2345f + 0.25f * k;
+      q.qd_des_radps = 3.5f - 0.75f * k;
+      q.kp_Nmprad = 20.5f + 10.0f * k;
+      q.kd_Nmsprad = 0.25f + 0.125f * k;
+      q.tau_ff_Nm = -2.5f + 0.4321f * k;
+    }
   }
   c.param_count = 3;
-  c.params[0] = ParamUpdate{ParamId::kRetractVel, 15.0f};
-  c.params[1] = ParamUpdate{ParamId::kTDown, 0.135f};
-  c.params[2] = ParamUpdate{ParamId::kTauContactEnd, -1.75f};
+  c.params[0] = ParamUpdate{ParamId::kRetractVel, 15000000};   // 15 rad/s
+  c.params[1] = ParamUpdate{ParamId::kTDown, 135000};          // 0.135 s
+  c.params[2] = ParamUpdate{ParamId::kTauContactEnd, -1750000};  // -1.75 N m
   return c;
 }
 
@@ -47,12 +56,16 @@ inline BoardStatus sample_status() {
   s.faults = kFaultTorqueSaturated | kFaultLoopOverrun;
   for (int i = 0; i < kNumLegs; ++i) {
     for (int j = 0; j < kJointsPerLeg; ++j) {
-      s.joint_torque_est_Nm[i][j] = -3.1416f + 1.1f * static_cast<float>(i * kJointsPerLeg + j);
+      const float k = static_cast<float>(i * kJointsPerLeg + j);  // 0..11
+      s.joint_torque_est_Nm[i][j] = -3.1416f + 1.1f * k;
+      s.joints[i][j].q_rad = -1.5f + 0.2718f * k;
+      s.joints[i][j].qd_radps = -40.0f + 7.3f * k;
+      s.joints[i][j].tau_Nm = 2.5f - 0.61f * k;
     }
     s.legs[i].stuck = (i == 1);
     s.legs[i].entrapped = (i == 2);
     s.legs[i].touchdown_late = (i == 3);
-    s.legs[i].reaction = static_cast<ReactionState>(i);
+    s.legs[i].reaction = static_cast<uint8_t>(i);  // nominal, retract, extend-advance, extend-descend
     s.legs[i].consecutive_stuck_swings = static_cast<uint8_t>(i * 7);
   }
   s.loop.overruns = 70000u;
@@ -61,6 +74,22 @@ inline BoardStatus sample_status() {
   s.last_command_seq = 65535u;
   s.rx_rejected_frames = 42u;
   return s;
+}
+
+/// The stated error bound of one fixed-point field: |decode(encode(x)) - x|
+/// for an in-range x is at most half a count (lsb = 1 / counts_per_unit)
+/// plus the float rounding of the two conversions. With u = 2^-24 (single
+/// precision, round to nearest): quantise() rounds x * counts to a float
+/// (relative error <= u) and then to the nearest count (<= 1/2), so the count
+/// is within lsb/2 + u |x| of x; dequantise() rounds raw / counts to a float
+/// (relative error <= u of |raw / counts| <= |x| + lsb/2 + u |x|). Together,
+/// <= (lsb/2)(1 + u) + |x| (2u + u^2), which the bound below covers with
+/// FLT_EPSILON = 2u:  (lsb/2)(1 + FLT_EPSILON) + FLT_EPSILON |x| (1 + FLT_EPSILON).
+inline double half_lsb_bound(float x, const FieldSpec& spec) {
+  const double eps = 1.1920928955078125e-7;  // FLT_EPSILON, 2^-23
+  const double half_lsb = 0.5 / static_cast<double>(spec.counts_per_unit);
+  const double mag = x < 0 ? -static_cast<double>(x) : static_cast<double>(x);
+  return half_lsb * (1.0 + eps) + eps * mag * (1.0 + eps);
 }
 
 /// Header fields as the layout defines them (LINK_PROTOCOL.md, Header).

@@ -20,11 +20,9 @@ namespace {
 
 using Bytes = std::vector<uint8_t>;
 
-// |decoded - sent| within half a count, plus float rounding of the value itself.
+// |decoded - sent| within half a count, plus float rounding (half_lsb_bound).
 void check_close(float sent, float decoded, const FieldSpec& spec) {
-  const double half_count = 0.5 / static_cast<double>(spec.counts_per_unit);
-  const double mag = sent < 0 ? -static_cast<double>(sent) : static_cast<double>(sent);
-  DOUBLES_EQUAL(static_cast<double>(sent), static_cast<double>(decoded), half_count + 1.2e-7 * mag);
+  DOUBLES_EQUAL(static_cast<double>(sent), static_cast<double>(decoded), half_lsb_bound(sent, spec));
 }
 
 RxStatus decode_bytes(LinkDecoder<PlannerCommand>& d, const Bytes& encoded) {
@@ -105,11 +103,20 @@ TEST(Codec, CommandRoundTrip) {
     check_close(c.legs[i].foothold_y_m, r.legs[i].foothold_y_m, kFootholdSpec);
     check_close(c.legs[i].foothold_z_m, r.legs[i].foothold_z_m, kFootholdSpec);
     check_close(c.legs[i].clearance_m, r.legs[i].clearance_m, kClearanceSpec);
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      const JointCommandWire& sent = c.legs[i].joints[j];
+      const JointCommandWire& got = r.legs[i].joints[j];
+      check_close(sent.q_des_rad, got.q_des_rad, kJointQDesSpec);
+      check_close(sent.qd_des_radps, got.qd_des_radps, kJointQdDesSpec);
+      check_close(sent.kp_Nmprad, got.kp_Nmprad, kJointKpSpec);
+      check_close(sent.kd_Nmsprad, got.kd_Nmsprad, kJointKdSpec);
+      check_close(sent.tau_ff_Nm, got.tau_ff_Nm, kJointTauFfSpec);
+    }
   }
   LONGS_EQUAL(c.param_count, r.param_count);
   for (int k = 0; k < c.param_count; ++k) {
     CHECK(r.params[k].id == c.params[k].id);
-    check_close(c.params[k].value, r.params[k].value, kParamValueSpec);
+    LONGS_EQUAL(c.params[k].value_micro, r.params[k].value_micro);  // the count itself: exact
   }
   for (int k = c.param_count; k < kMaxParamUpdates; ++k) CHECK(r.params[k].id == ParamId::kNone);
   LONGS_EQUAL(321, d.last_sequence());
@@ -130,6 +137,9 @@ TEST(Codec, StatusRoundTrip) {
   for (int i = 0; i < kNumLegs; ++i) {
     for (int j = 0; j < kJointsPerLeg; ++j) {
       check_close(s.joint_torque_est_Nm[i][j], r.joint_torque_est_Nm[i][j], kJointTorqueSpec);
+      check_close(s.joints[i][j].q_rad, r.joints[i][j].q_rad, kJointQSpec);
+      check_close(s.joints[i][j].qd_radps, r.joints[i][j].qd_radps, kJointQdSpec);
+      check_close(s.joints[i][j].tau_Nm, r.joints[i][j].tau_Nm, kJointTauSpec);
     }
     CHECK(r.legs[i].stuck == s.legs[i].stuck);
     CHECK(r.legs[i].entrapped == s.legs[i].entrapped);
@@ -149,19 +159,19 @@ TEST(Codec, CommandBytesFollowTheDocumentedLayout) {
   const PlannerCommand c = sample_command();
   const Bytes raw = unstuffed(wire_frame(c, 0xBEEF, true));
   LONGS_EQUAL(kHeaderSize + kCommandPayloadSize + kCrcSize, raw.size());
-  LONGS_EQUAL(1, raw[0]);                       // version
+  LONGS_EQUAL(2, raw[0]);                       // version
   LONGS_EQUAL(0x01, raw[1]);                    // flags: restart
   LONGS_EQUAL(0xEF, raw[2]);                    // sequence, low byte first
   LONGS_EQUAL(0xBE, raw[3]);
   LONGS_EQUAL(0x01, raw[4]);                    // type: planner command
-  LONGS_EQUAL(112, le16u(raw, 5));              // payload length
-  UNSIGNED_LONGS_EQUAL(crc32(raw.data(), 7 + 112), le32(raw, 7 + 112));
+  LONGS_EQUAL(232, le16u(raw, 5));              // payload length
+  UNSIGNED_LONGS_EQUAL(crc32(raw.data(), 7 + 232), le32(raw, 7 + 232));
   const std::size_t p = kHeaderSize;
   LONGS_EQUAL(2, raw[p + 0]);                   // board mode: walk
   LONGS_EQUAL(3, raw[p + 1]);                   // strategy: knee_forward
   LONGS_EQUAL(0x01, raw[p + 2]);                // flags: walk backward
   LONGS_EQUAL(3, raw[p + 3]);                   // param count
-  const std::size_t leg1 = p + 4 + 17;
+  const std::size_t leg1 = p + 4 + 47;
   LONGS_EQUAL(1, raw[leg1 + 0]);                // leg 1 mode: stance
   LONGS_EQUAL(3234, le16u(raw, leg1 + 1));      // phase 0.3234 in 1e-4
   LONGS_EQUAL(101, le16u(raw, leg1 + 3));       // time to lift-off, ms
@@ -171,12 +181,23 @@ TEST(Codec, CommandBytesFollowTheDocumentedLayout) {
   LONGS_EQUAL(1010, le16s(raw, leg1 + 11));     // foothold y 0.10098 m rounds to 1010
   LONGS_EQUAL(-2701, le16s(raw, leg1 + 13));    // foothold z
   LONGS_EQUAL(700, le16u(raw, leg1 + 15));      // clearance 0.07 m
-  const std::size_t slot1 = p + 72 + 5;
+  const std::size_t leg1_hip = leg1 + 17 + 10;  // joint 1 of leg 1 (sample index 4)
+  LONGS_EQUAL(-2345, le16s(raw, leg1_hip + 0));  // q_des -0.2345 rad in 1e-4 rad
+  LONGS_EQUAL(500, le16s(raw, leg1_hip + 2));    // qd_des 0.5 rad/s in 1e-3 rad/s
+  LONGS_EQUAL(6050, le16u(raw, leg1_hip + 4));   // kp 60.5 N m/rad in 0.01
+  LONGS_EQUAL(750, le16u(raw, leg1_hip + 6));    // kd 0.75 N m s/rad in 1e-3
+  LONGS_EQUAL(-772, le16s(raw, leg1_hip + 8));   // tau_ff -0.7716 N m in 1e-3 N m
+  LONGS_EQUAL(-12345, le16s(raw, p + 4 + 17));   // leg 0 abad q_des -1.2345 rad
+  const std::size_t slot0 = p + 4 + 4 * 47;
+  LONGS_EQUAL(p + 192, slot0);
+  LONGS_EQUAL(1, raw[slot0]);                   // param id retract_vel
+  LONGS_EQUAL(15000000, static_cast<int32_t>(le32(raw, slot0 + 1)));  // 15 rad/s in 1e-6
+  const std::size_t slot1 = slot0 + 5;
   LONGS_EQUAL(6, raw[slot1]);                   // param id t_down
   LONGS_EQUAL(135000, static_cast<int32_t>(le32(raw, slot1 + 1)));  // 0.135 s in 1e-6
-  const std::size_t slot2 = p + 72 + 10;
+  const std::size_t slot2 = slot0 + 10;
   LONGS_EQUAL(-1750000, static_cast<int32_t>(le32(raw, slot2 + 1)));
-  for (std::size_t i = p + 72 + 15; i < p + 112; ++i) LONGS_EQUAL(0, raw[i]);  // unused slots
+  for (std::size_t i = slot0 + 15; i < p + 232; ++i) LONGS_EQUAL(0, raw[i]);  // unused slots
 }
 
 TEST(Codec, StatusBytesFollowTheDocumentedLayout) {
@@ -184,24 +205,31 @@ TEST(Codec, StatusBytesFollowTheDocumentedLayout) {
   uint8_t wire[kMaxWireFrameSize];
   const EncodeResult e = encode_frame(s, TxHeader{2, false}, wire, sizeof wire);
   const Bytes raw = unstuffed(Bytes(wire, wire + e.length));
-  LONGS_EQUAL(kHeaderSize + 55 + kCrcSize, raw.size());
+  LONGS_EQUAL(kHeaderSize + 127 + kCrcSize, raw.size());
+  LONGS_EQUAL(2, raw[0]);
   LONGS_EQUAL(0x02, raw[4]);
-  LONGS_EQUAL(55, le16u(raw, 5));
+  LONGS_EQUAL(127, le16u(raw, 5));
   const std::size_t p = kHeaderSize;
   LONGS_EQUAL(2, raw[p + 0]);
   UNSIGNED_LONGS_EQUAL(kFaultTorqueSaturated | kFaultLoopOverrun, le32(raw, p + 1));
   LONGS_EQUAL(-3142, le16s(raw, p + 5));            // r FL abad -3.1416 N m in mN m
   LONGS_EQUAL(4558, le16s(raw, p + 5 + 2 * 7));     // r FR hip (joint index 7): 4.5584 N m
-  const std::size_t leg2 = p + 29 + 3 * 2;
+  const std::size_t fr_hip = p + 29 + 6 * 7;         // measured joint state FR hip (index 7)
+  LONGS_EQUAL(4026, le16s(raw, fr_hip + 0));        // q 0.4026 rad in 1e-4 rad
+  LONGS_EQUAL(5550, le16s(raw, fr_hip + 2));        // qd 11.1 rad/s in 2e-3 rad/s
+  LONGS_EQUAL(-1770, le16s(raw, fr_hip + 4));       // tau -1.77 N m in 1e-3 N m
+  LONGS_EQUAL(-15000, le16s(raw, p + 29));          // q FL abad -1.5 rad
+  LONGS_EQUAL(-20000, le16s(raw, p + 29 + 2));      // qd FL abad -40 rad/s
+  const std::size_t leg2 = p + 101 + 3 * 2;
   LONGS_EQUAL(0x02, raw[leg2]);                     // entrapped
   LONGS_EQUAL(2, raw[leg2 + 1]);                    // EXTEND_ADVANCE
   LONGS_EQUAL(14, raw[leg2 + 2]);
-  LONGS_EQUAL(0x04, raw[p + 29 + 9]);               // leg 3 touchdown late
-  UNSIGNED_LONGS_EQUAL(70000u, le32(raw, p + 41));
-  LONGS_EQUAL(812, le16u(raw, p + 45));
-  UNSIGNED_LONGS_EQUAL(0xDEADBEEFu, le32(raw, p + 47));
-  LONGS_EQUAL(65535, le16u(raw, p + 51));
-  LONGS_EQUAL(42, le16u(raw, p + 53));
+  LONGS_EQUAL(0x04, raw[p + 101 + 9]);              // leg 3 touchdown late
+  UNSIGNED_LONGS_EQUAL(70000u, le32(raw, p + 113));
+  LONGS_EQUAL(812, le16u(raw, p + 117));
+  UNSIGNED_LONGS_EQUAL(0xDEADBEEFu, le32(raw, p + 119));
+  LONGS_EQUAL(65535, le16u(raw, p + 123));
+  LONGS_EQUAL(42, le16u(raw, p + 125));
 }
 
 TEST(Codec, EncoderRefusesSmallBufferWithoutWritingPastIt) {
@@ -218,14 +246,16 @@ TEST(Codec, InvalidEnumsAreSentAsZeroAndReported) {
   PlannerCommand c = sample_command();
   c.mode = static_cast<BoardMode>(9);
   c.legs[3].mode = static_cast<LegMode>(200);
+  c.strategy = kStrategyCount;  // one past the last code
   c.param_count = 12;
   uint8_t out[kMaxWireFrameSize];
   const EncodeResult r = encode_frame(c, TxHeader{1, false}, out, sizeof out);
-  LONGS_EQUAL(2, r.invalid_fields);
+  LONGS_EQUAL(3, r.invalid_fields);
   LONGS_EQUAL(1, r.clamped_fields);
   LinkDecoder<PlannerCommand> d;
   CHECK(d.decode(out, r.length - 1) == RxStatus::kAccepted);
   CHECK(d.last_good().mode == BoardMode::kDampedHold);
+  LONGS_EQUAL(0, d.last_good().strategy);  // ours
   CHECK(d.last_good().legs[3].mode == LegMode::kDampedHold);
   LONGS_EQUAL(kMaxParamUpdates, d.last_good().param_count);
 }
@@ -257,7 +287,7 @@ TEST(Codec, RejectsWrongLength) {
   CHECK(decode_bytes(t.decoder, cobs(Bytes{1, 0, 11, 0, 1, 0, 0, 0, 0, 0})) == RxStatus::kWrongLength);
   // Length field disagrees with the frame (CRC valid).
   HeaderBytes h;
-  h.payload_length = 111;
+  h.payload_length = static_cast<uint16_t>(kCommandPayloadSize - 1);
   CHECK(decode_bytes(t.decoder, t.forged(command_payload(t.good), h)) == RxStatus::kWrongLength);
   // Consistent length field, but not the command's size.
   Bytes short_payload = command_payload(t.good);
@@ -271,11 +301,13 @@ TEST(Codec, RejectsWrongLength) {
 TEST(Codec, RejectsWrongVersion) {
   Primed t;
   HeaderBytes h;
-  h.version = 2;
+  h.version = 1;  // a version-1 sender (its payload would be 112 bytes; the version is checked first)
+  CHECK(decode_bytes(t.decoder, t.forged(command_payload(t.good), h)) == RxStatus::kWrongVersion);
+  h.version = 3;
   CHECK(decode_bytes(t.decoder, t.forged(command_payload(t.good), h)) == RxStatus::kWrongVersion);
   h.version = 0;
   CHECK(decode_bytes(t.decoder, t.forged(command_payload(t.good), h)) == RxStatus::kWrongVersion);
-  check_only_counter(t.decoder.stats(), RxStatus::kWrongVersion, 2);
+  check_only_counter(t.decoder.stats(), RxStatus::kWrongVersion, 3);
   t.check_kept();
 }
 
@@ -367,7 +399,7 @@ TEST(Codec, RejectsOutOfRangeFieldsAndKeepsLastGoodCommand) {
     uint8_t hi;
     bool two_bytes;
   };
-  const std::size_t leg0 = 4, leg3 = 4 + 3 * 17, slot0 = 72;
+  const std::size_t leg0 = 4, leg3 = 4 + 3 * 47, slot0 = 192;
   const Edit edits[] = {
       {0, 3, 0, false},                 // board mode 3
       {1, 5, 0, false},                 // strategy 5
@@ -410,7 +442,7 @@ TEST(Codec, RejectsOutOfRangeFieldsAndKeepsLastGoodCommand) {
 TEST(Codec, UnusedParamSlotsAreNotInterpreted) {
   Primed t;
   Bytes p = command_payload(t.good);
-  p[72 + 5 * 7] = 200;  // slot 7 unused (count 3): an invalid id there is ignored
+  p[192 + 5 * 7] = 200;  // slot 7 unused (count 3): an invalid id there is ignored
   CHECK(decode_bytes(t.decoder, t.forged(p)) == RxStatus::kAccepted);
   CHECK(t.decoder.last_good().params[7].id == ParamId::kNone);
 }
@@ -418,7 +450,7 @@ TEST(Codec, UnusedParamSlotsAreNotInterpreted) {
 TEST(Codec, StatusDecoderRejectsOutOfRangeFields) {
   LinkDecoder<BoardStatus> d;
   Bytes p = status_payload(sample_status());
-  p[29 + 1] = 4;  // reaction state 4
+  p[101 + 1] = 4;  // reaction state 4
   HeaderBytes h;
   h.type = static_cast<uint8_t>(MessageType::kBoardStatus);
   h.payload_length = static_cast<uint16_t>(kStatusPayloadSize);

@@ -112,7 +112,7 @@ TEST(Quantisation, EncoderReportsNaNAndClampedFieldsAndStillSendsAValidFrame) {
   c.legs[0].foothold_x_m = kNaN;
   c.legs[1].clearance_m = 9.0f;
   c.legs[2].time_to_liftoff_ms = 65535;
-  c.params[0].value = -kInf;
+  c.params[0].value_micro = -2147483647 - 1;  // INT32_MIN counts: below -1e9, clamped as an integer
   uint8_t out[kMaxWireFrameSize];
   const EncodeResult r = encode_frame(c, TxHeader{1, false}, out, sizeof out);
   CHECK(r.length > 0);
@@ -126,7 +126,7 @@ TEST(Quantisation, EncoderReportsNaNAndClampedFieldsAndStillSendsAValidFrame) {
   CHECK(d.legs[0].foothold_x_m == 0.0f);
   CHECK(d.legs[1].clearance_m == 0.5f);
   LONGS_EQUAL(60000, d.legs[2].time_to_liftoff_ms);
-  CHECK(d.params[0].value == -1000.0f);
+  LONGS_EQUAL(-1000000000, d.params[0].value_micro);
 }
 
 TEST(Quantisation, StatusTorqueNaNAndWorstTickSaturate) {

@@ -55,9 +55,13 @@ Quantised clamp_raw(int64_t value, const FieldSpec& spec);
 
 /// The engineering value of a raw count: float(raw) / counts_per_unit.
 /// Division, not multiplication by the resolution, so for |raw| <= 2^24 the
-/// result is the correctly rounded float of raw / counts. Larger counts (the
-/// parameter field) are rounded to a float first, so there are two roundings
-/// and the result can be one ulp off the correctly rounded quotient.
+/// result is the correctly rounded float of raw / counts, and quantise() of it
+/// gives raw back for every count of the codec's 16-bit fields (checked for
+/// each one in tests/hal/test_quantise.cpp). Larger counts are rounded to a
+/// float first, so there are two roundings and the result can be one ulp off
+/// the correctly rounded quotient, and quantise() need not return the count:
+/// no wire field of that size goes through a float (the parameter value is
+/// copied as an integer).
 float dequantise(int32_t raw, const FieldSpec& spec);
 
 /// The two implementations behind quantise() and dequantise(), bit-identical
