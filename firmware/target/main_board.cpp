@@ -1,9 +1,11 @@
 // The board image: what a motor board runs, without the replay harness.
 // Configures four planar Spirit-40 legs from the compiled-in defaults, then
-// runs the fixed-rate loop (SysTick, 1 kHz by default): read sensors, tick
-// the board (observer, detector, reaction per leg; link receiver), write
-// the saturated torque commands, and every 10th tick build the status frame.
-// Its size is the one the text and RAM budgets are about.
+// runs the fixed-rate loop (SysTick, 1 kHz by default) through BoardLoop, the
+// board's one per-tick entry (the simulator's port calls the same): read
+// sensors, tick the board (link receiver; observer, detector, reaction per
+// leg; the supervisor's actuator policy), write the saturated torque
+// commands, and every 10th tick send the status frame. Its size is the one
+// the text and RAM budgets are about.
 //
 // The emulated board has no encoders, ADC or planner UART: the stub drivers
 // below report a still pose sampled this tick and no planner bytes, so the
@@ -20,7 +22,7 @@
 #include <new>
 
 #include "board_defaults.hpp"
-#include "firmware/board_supervisor.hpp"
+#include "firmware/board_loop.hpp"
 #include "hal/link/link_codec.hpp"
 #include "hal/ports.hpp"
 #ifdef UNTANGLE_FIXED_POINT_IMAGE
@@ -51,50 +53,47 @@ using Board = BoardSupervisor<Model, kLegs>;
 constexpr int kDof = Board::kDof;
 constexpr uint32_t kStatusEveryTicks = 10;
 
-alignas(Board) uint8_t g_board_storage[sizeof(Board)];
-Board* g_board = nullptr;
-alignas(link::LinkTransmitter) uint8_t g_tx_storage[sizeof(link::LinkTransmitter)];
-link::LinkTransmitter* g_tx = nullptr;
-Board::Input g_input;
-Board::Output g_output;
-LoopTiming g_timing;
-uint8_t g_tx_frame[link::kMaxWireFrameSize];
-uint32_t g_status_frames = 0;
-volatile MotorRegister g_motor_torque_Nm[kLegs][kDof];  // the stub motor driver's registers
-
-/// Stub sensor driver: a still mid-range pose, sampled this tick.
-void read_sensors(uint32_t tick) {
-  g_input.tick = tick;
-  for (int i = 0; i < kLegs; ++i) {
-    for (int j = 0; j < kDof; ++j) {
-      const bool back = i == 1 || i == 3;
-      g_input.joints[i][j].encoder_counts = j == 0 ? (back ? -6259 : 7301) : 14602;  // hip -0.6/0.7, knee 1.4 rad
-      g_input.joints[i][j].current_counts = 0;
-      g_input.joints[i][j].sample_tick = tick;
+/// The emulated board's drivers: no encoders, ADC or planner UART.
+struct StubDrivers {
+  /// A still mid-range pose, sampled this tick.
+  void read_joints(uint32_t tick, RawJointSample (&joints)[kLegs][kDof]) {
+    for (int i = 0; i < kLegs; ++i) {
+      for (int j = 0; j < kDof; ++j) {
+        const bool back = i == 1 || i == 3;
+        joints[i][j].encoder_counts = j == 0 ? (back ? -6259 : 7301) : 14602;  // hip -0.6/0.7, knee 1.4 rad
+        joints[i][j].current_counts = 0;
+        joints[i][j].sample_tick = tick;
+      }
     }
   }
-  g_input.planner_byte_count = 0;
+  uint16_t read_planner(uint8_t*, uint16_t) { return 0; }
+  void write_torques(const S (&tau_Nm)[kLegs][kDof]);
+  void send_status(const uint8_t*, std::size_t) {}  // a UART DMA would start here
+};
+using Loop = BoardLoop<Board, StubDrivers>;
+
+alignas(Board) uint8_t g_board_storage[sizeof(Board)];
+alignas(Loop) uint8_t g_loop_storage[sizeof(Loop)];
+Loop* g_loop = nullptr;
+StubDrivers g_drivers;
+LoopTiming g_timing;
+volatile MotorRegister g_motor_torque_Nm[kLegs][kDof];  // the stub motor driver's registers
+
+void StubDrivers::write_torques(const S (&tau_Nm)[kLegs][kDof]) {
+  for (int i = 0; i < kLegs; ++i)
+    for (int j = 0; j < kDof; ++j) g_motor_torque_Nm[i][j] = to_register(tau_Nm[i][j]);
 }
 
 /// One control tick: the loop's work and the root of its stack bound.
-__attribute__((noinline)) void control_tick(uint32_t tick) {
-  read_sensors(tick);
-  g_board->tick(g_input, g_output);
-  for (int i = 0; i < kLegs; ++i)
-    for (int j = 0; j < kDof; ++j) g_motor_torque_Nm[i][j] = to_register(g_output.tau_command_Nm[i][j]);
-  if (tick % kStatusEveryTicks == 0) {
-    const link::BoardStatus st = g_board->status(g_timing, port::kCoreClockHz / 1000000u);
-    g_tx->send(st, g_tx_frame, sizeof g_tx_frame);
-    ++g_status_frames;
-  }
-}
+__attribute__((noinline)) void control_tick(uint32_t tick) { g_loop->tick(tick, g_timing); }
 
 /// Set-up, in its own frame: the (large) configuration is gone before the loop starts.
 __attribute__((noinline)) void set_up() {
-  g_board = new (g_board_storage) Board();
-  g_tx = new (g_tx_storage) link::LinkTransmitter();
+  Board* board = new (g_board_storage) Board();
   const Board::Config cfg = default_planar_board_config<kLegs, S>();
-  if (g_board->configure(cfg) != BoardConfigStatus::kOk) port::FaultSink::internal_error(InternalError::kNotConfigured);
+  if (board->configure(cfg) != BoardConfigStatus::kOk) port::FaultSink::internal_error(InternalError::kNotConfigured);
+  if (port::Watchdog::caused_last_reset()) board->note_watchdog_reset();
+  g_loop = new (g_loop_storage) Loop(*board, g_drivers, kStatusEveryTicks, port::kCoreClockHz / 1000000u);
 }
 
 }  // namespace
@@ -125,9 +124,9 @@ int main() {
   n = semihost::append_str(line, sizeof line, n, " worst_tick_cycles=");
   n = semihost::append_u32(line, sizeof line, n, g_timing.worst_sub_ticks);
   n = semihost::append_str(line, sizeof line, n, " link_timed_out=");
-  n = semihost::append_u32(line, sizeof line, n, g_output.core.link_timed_out ? 1u : 0u);
+  n = semihost::append_u32(line, sizeof line, n, g_loop->output().core.link_timed_out ? 1u : 0u);
   n = semihost::append_str(line, sizeof line, n, " status_frames=");
-  semihost::append_u32(line, sizeof line, n, g_status_frames);
+  semihost::append_u32(line, sizeof line, n, g_loop->status_frames());
   port::Log::line(line);
   return 0;
 }

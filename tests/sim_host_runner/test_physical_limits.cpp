@@ -162,7 +162,7 @@ TEST(GaitLimits, HighStepNamesTheStrategyNotTheClearance) {
 
 TEST_GROUP(BoardLimits){};
 
-// The limits are the board's: at the limit the board (the SimBoard a trial
+// The limits are the board's: at the limit the board (the SimPort a trial
 // builds) accepts, one double above it refuses.
 TEST(BoardLimits, EachLimitIsTheBoardsExactEdge) {
   int count = 0;

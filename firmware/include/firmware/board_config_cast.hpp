@@ -112,9 +112,12 @@ void cast_tick_output(const BoardTickOutput<From, NLegs, Dof>& in, BoardTickOutp
     out.reaction_state[i] = in.reaction_state[i];
     out.overrides_nominal[i] = in.overrides_nominal[i];
     out.entrapped[i] = in.entrapped[i];
+    out.consecutive_stuck_swings[i] = in.consecutive_stuck_swings[i];
+    out.touchdown_late[i] = in.touchdown_late[i];
     out.reaction_faults[i] = in.reaction_faults[i];
   }
   out.link_timed_out = in.link_timed_out;
+  out.param_rejected = in.param_rejected;
 }
 
 }  // namespace untangle

@@ -1,15 +1,19 @@
 // The motor board's per-tick computation, independent of any port: the same
-// code runs in the firmware image and, through the host port, inside
-// sim_host. One tick:
+// code runs in the firmware image and, through the simulator's port, inside
+// sim_host (board_supervisor.hpp wraps it with the actuator policy, and
+// board_loop.hpp is the one per-tick entry both call). One tick:
 //   1. planner bytes -> link receiver (COBS, CRC, sequence checks; the last
-//      good command is kept; a timeout is reported);
+//      good command is kept; a timeout is reported). A newly accepted frame's
+//      settings (parameter updates, strategy, direction, the escalation
+//      acknowledgement) are validated at once and applied to each leg at its
+//      next lift-off, never mid-swing; a refused one raises param_rejected;
 //   2. per leg, per joint: raw encoder and current counts -> q, qd, tau;
 //   3. per leg: a stance -> swing transition in the planner's leg mode is the
-//      (planned) lift-off: the observer's re-initialisation window opens and
-//      the detector's swing clock starts;
+//      (planned) lift-off: pending settings are applied, the observer's
+//      re-initialisation window opens and the detector's swing clock starts;
 //   4. per leg: observer step, and in swing the detector;
 //   5. per leg: the swing reaction (on the sagittal hip-knee chain; ab/ad, if
-//      any, holds), which either leaves the planner's nominal swing alone or
+//      any, holds), which either leaves the planner's joint commands alone or
 //      supplies the leg's joint targets;
 //   6. telemetry out (estimates, decisions, commands, faults).
 // Everything is fixed-size; the loop count is the same every tick.
@@ -20,15 +24,22 @@
 #include "hal/joint_sensor.hpp"
 #include "hal/link/frames.hpp"
 #include "hal/link/link_receiver.hpp"
+#include "leg_model/spirit40_params.hpp"
 #include "observer/entanglement_detector.hpp"
 #include "observer/momentum_observer.hpp"
-#include "leg_model/spirit40_params.hpp"
 #include "reaction/swing_reaction.hpp"
 
 namespace untangle {
 
-/// Most planner bytes a single tick carries (a whole command frame is 125).
-constexpr int kMaxPlannerBytesPerTick = 160;
+// The link carries the reaction layer's enums as their numbers.
+static_assert(kSwingStrategyCount == link::kStrategyCount, "strategy wire codes are SwingStrategy's values");
+static_assert(static_cast<uint8_t>(SwingStrategy::kAlwaysRetract) + 1 == kSwingStrategyCount, "dense strategy codes");
+static_assert(kReactionStateCount == link::kReactionStateCount, "reaction wire codes are ReactionState's values");
+static_assert(static_cast<uint8_t>(ReactionState::kExtendDescend) + 1 == kReactionStateCount, "dense state codes");
+
+/// Most planner bytes a single tick carries: two whole command frames (a
+/// repeated or late one beside this tick's) and the senders' flush bytes.
+constexpr int kMaxPlannerBytesPerTick = 2 * static_cast<int>(link::kMaxWireFrameSize) + 2;
 
 template <int NLegs, int Dof> struct BoardTickInput {
   uint32_t tick;                               ///< the board's control tick
@@ -48,11 +59,14 @@ template <typename T, int NLegs, int Dof> struct BoardTickOutput {
   uint8_t sensor_faults[NLegs];  ///< OR of the leg's JointSensorFault bits
   uint8_t observer_faults[NLegs];
   bool link_timed_out;
+  bool param_rejected;           ///< this tick's new planner frame carried settings the board refused
   // The reaction's outputs (recorded in the replay file too).
   ReactionState reaction_state[NLegs];
-  bool overrides_nominal[NLegs];     ///< true: `command` replaces the planner's swing for this leg
+  bool overrides_nominal[NLegs];     ///< true: `command` replaces the planner's joint commands for this leg
   JointTarget<T> command[NLegs][Dof];  ///< joint targets while overriding (ab/ad holds)
   bool entrapped[NLegs];
+  uint8_t consecutive_stuck_swings[NLegs];  ///< the reaction's count (escalation)
+  bool touchdown_late[NLegs];        ///< still in swing after the planned swing duration
   uint8_t reaction_faults[NLegs];
 };
 
@@ -67,6 +81,15 @@ enum class BoardConfigStatus : uint8_t {
 
 const char* to_string(BoardConfigStatus s);
 
+/// What the planner may change at run time, every leg alike.
+template <typename T, int Dof> struct BoardTunables {
+  ObserverConfig<T, Dof> observer;
+  DetectorConfig<T> detector;
+  ReactionParams<T> reaction;
+  SwingStrategy strategy = SwingStrategy::kOurs;
+  TravelDirection travel = TravelDirection::kForward;
+};
+
 template <typename Model, int NLegs> struct BoardConfig {
   using T = typename Model::Scalar;
   static constexpr int kDof = Model::kDof;
@@ -75,46 +98,65 @@ template <typename Model, int NLegs> struct BoardConfig {
   DetectorConfig<T> detector;
   JointSensorConfig<T> sensors[NLegs][kDof];
   ReactionParams<T> reaction;
-  SwingStrategy strategy = SwingStrategy::kOurs;
+  SwingStrategy strategy = SwingStrategy::kOurs;  ///< until the planner's first frame says otherwise
   TravelDirection travel = TravelDirection::kForward;
   uint32_t link_timeout_ticks = 100;
 };
+
+/// A parameter value from its wire count of micro-units, without a float in
+/// the way (the whole part and the fraction separately: |count| <= 1e9).
+template <typename T> T value_of_micro(int32_t micro) {
+  const int32_t whole = micro / 1000000;
+  const int32_t fraction = micro - whole * 1000000;
+  return static_cast<T>(whole) + ratio_of_counts(fraction, 1000000, T(0));
+}
 
 template <typename Model, int NLegs> class BoardCore {
  public:
   using T = typename Model::Scalar;
   static constexpr int kDof = Model::kDof;
   using Config = BoardConfig<Model, NLegs>;
+  using Settings = BoardTunables<T, kDof>;
   using Input = BoardTickInput<NLegs, kDof>;
   using Output = BoardTickOutput<T, NLegs, kDof>;
   using Vector = typename Model::Vector;
 
   BoardCore() : receiver_(100) {
-    for (int i = 0; i < NLegs; ++i) observers_[i].attach(models_[i]);
+    for (LegChannel& leg : legs_) leg.observer.attach(leg.model);
   }
   // The observers point at the models inside this object: not copyable.
   BoardCore(const BoardCore&) = delete;
   BoardCore& operator=(const BoardCore&) = delete;
 
   BoardConfigStatus configure(const Config& cfg) {
+    Settings s;
+    s.observer = cfg.observer;
+    s.detector = cfg.detector;
+    s.reaction = cfg.reaction;
+    s.reaction.period_s = cfg.observer.period_s;
+    s.strategy = cfg.strategy;
+    s.travel = cfg.travel;
     for (int i = 0; i < NLegs; ++i) {
-      if (models_[i].set_params(cfg.legs[i]) != ParamStatus::kOk) return BoardConfigStatus::kBadLegParams;
-      if (observers_[i].configure(cfg.observer) != ObserverConfigStatus::kOk)
-        return BoardConfigStatus::kBadObserverConfig;
-      if (detectors_[i].configure(cfg.detector, cfg.legs[i], cfg.travel) != DetectorConfigStatus::kOk)
+      LegChannel& leg = legs_[i];
+      if (leg.model.set_params(cfg.legs[i]) != ParamStatus::kOk) return BoardConfigStatus::kBadLegParams;
+      if (leg.observer.configure(s.observer) != ObserverConfigStatus::kOk) return BoardConfigStatus::kBadObserverConfig;
+      if (leg.detector.configure(s.detector, cfg.legs[i], s.travel) != DetectorConfigStatus::kOk)
         return BoardConfigStatus::kBadDetectorConfig;
       for (int j = 0; j < kDof; ++j)
-        if (!sensors_[i][j].configure(cfg.sensors[i][j])) return BoardConfigStatus::kBadSensorConfig;
-      if (sagittal_[i].set_params(sagittal_params(cfg.legs[i])) != ParamStatus::kOk)
+        if (!leg.sensors[j].configure(cfg.sensors[i][j])) return BoardConfigStatus::kBadSensorConfig;
+      if (leg.sagittal.set_params(sagittal_params(cfg.legs[i])) != ParamStatus::kOk)
         return BoardConfigStatus::kBadLegParams;
-      ReactionParams<T> rp = cfg.reaction;
-      rp.period_s = cfg.observer.period_s;
-      if (reactions_[i].configure(rp, sagittal_[i], cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk)
+      if (leg.reaction.configure(s.reaction, leg.sagittal, s.strategy, s.travel) != ReactionConfigStatus::kOk)
         return BoardConfigStatus::kBadReactionConfig;
-      was_swing_[i] = false;
-      ticks_since_liftoff_[i] = 0;
-      swing_ticks_[i] = 0;
+      leg.was_swing = false;
+      leg.ticks_since_liftoff = 0;
+      leg.swing_ticks = 0;
+      leg.settings_version = 0;
     }
+    settings_ = s;
+    settings_version_ = 0;
+    level3_accepted_ = false;
+    frames_seen_ = 0;
     receiver_ = link::LinkReceiver<link::PlannerCommand>(cfg.link_timeout_ticks);
     period_s_ = cfg.observer.period_s;
     ticks_per_ms_ = T(0.001) / period_s_;
@@ -128,20 +170,112 @@ template <typename Model, int NLegs> class BoardCore {
     feed_planner(in);
     const link::PlannerCommand& cmd = receiver_.last_good();
     out.link_timed_out = receiver_.link_timed_out();
+    out.param_rejected = take_new_frame_settings(cmd);
     for (int i = 0; i < NLegs; ++i) leg_tick(i, in, cmd, out);
   }
 
-  const Model& model(int leg) const { return models_[leg]; }
+  const Model& model(int leg) const { return legs_[leg].model; }
   /// The planner's last accepted command and its sequence number.
   const link::PlannerCommand& command() const { return receiver_.last_good(); }
   uint16_t last_command_seq() const { return receiver_.last_sequence(); }
   const link::LinkStats& link_stats() const { return receiver_.stats(); }
+  /// The settings the planner asked for last (each leg takes them at its next lift-off).
+  const Settings& requested_settings() const { return settings_; }
+  /// The settings a leg runs now.
+  SwingStrategy strategy(int leg) const { return legs_[leg].reaction.strategy(); }
+  const ReactionParams<T>& reaction_params(int leg) const { return legs_[leg].reaction.params(); }
+  const DetectorConfig<T>& detector_config(int leg) const { return legs_[leg].detector.config(); }
+  const ObserverConfig<T, kDof>& observer_config(int leg) const { return legs_[leg].observer.config(); }
 
  private:
+  /// Everything the board keeps for one leg.
+  struct LegChannel {
+    Model model;
+    PlanarLeg<T> sagittal;  ///< the hip-knee chain the reaction works on
+    MomentumObserver<Model> observer;
+    EntanglementDetector<T, kDof> detector;
+    SwingReaction<T> reaction;
+    JointSensor<T> sensors[kDof];
+    bool was_swing = false;
+    int32_t ticks_since_liftoff = 0;
+    int32_t swing_ticks = 0;        ///< the planned swing, from the planner's milliseconds
+    uint32_t settings_version = 0;  ///< the requested settings this leg runs
+  };
+
   void feed_planner(const Input& in) {
     const int n = in.planner_byte_count < kMaxPlannerBytesPerTick ? in.planner_byte_count : kMaxPlannerBytesPerTick;
     receiver_.feed(in.planner_bytes, static_cast<std::size_t>(n));
     receiver_.tick();
+  }
+
+  /// A newly accepted frame's settings: the requested set with its updates
+  /// applied, checked whole. True when the frame's settings were refused
+  /// (none of them is taken: a half-applied set could be inconsistent).
+  bool take_new_frame_settings(const link::PlannerCommand& cmd) {
+    const uint32_t accepted = receiver_.stats().frames_accepted;
+    if (accepted == frames_seen_) return false;
+    frames_seen_ = accepted;
+    level3_accepted_ = cmd.level3_accepted;
+    Settings s = settings_;
+    bool ok = cmd.strategy < kSwingStrategyCount;
+    if (ok) s.strategy = static_cast<SwingStrategy>(cmd.strategy);
+    s.travel = cmd.walk_backward ? TravelDirection::kBackward : TravelDirection::kForward;
+    const int n = cmd.param_count < link::kMaxParamUpdates ? cmd.param_count : link::kMaxParamUpdates;
+    for (int k = 0; k < n; ++k) ok = apply_update(cmd.params[k], s) && ok;
+    ok = ok && legs_[0].observer.check(s.observer) == ObserverConfigStatus::kOk &&
+         EntanglementDetector<T, kDof>::check(s.detector) == DetectorConfigStatus::kOk &&
+         SwingReaction<T>::check(s.reaction) == ReactionConfigStatus::kOk;
+    if (!ok) return true;
+    if (!same_request(s, settings_, n)) {
+      settings_ = s;
+      ++settings_version_;
+    }
+    return false;
+  }
+
+  /// Nothing to re-apply when the frame only repeats what was asked.
+  static bool same_request(const Settings& a, const Settings& b, int updates) {
+    return updates == 0 && a.strategy == b.strategy && a.travel == b.travel;
+  }
+
+  /// One (id, value) onto a settings set; false for an id the board does not
+  /// own or a value outside what the field can hold (the full checks follow).
+  static bool apply_update(const link::ParamUpdate& u, Settings& s) {
+    const T v = value_of_micro<T>(u.value_micro);
+    switch (u.id) {
+      case link::ParamId::kNone: return true;
+      case link::ParamId::kRetractVel: s.reaction.retract_vel_radps = v; return true;
+      case link::ParamId::kTauPush: s.reaction.tau_push_Nm = v; return true;
+      case link::ParamId::kTauContactStart: s.detector.tau_contact_start_Nm = v; return true;
+      case link::ParamId::kTauContactEnd: s.detector.tau_contact_end_Nm = v; return true;
+      case link::ParamId::kMinSwitch: s.reaction.min_switch_s = v; return true;
+      case link::ParamId::kTDown: s.reaction.t_down_s = v; return true;
+      case link::ParamId::kTUp: s.detector.t_up_s = v; return true;
+      case link::ParamId::kObserverGain:
+        for (int j = 0; j < kDof; ++j) s.observer.gain_per_s[j] = v;
+        return true;
+      case link::ParamId::kResetWindow: s.observer.reset_window_s = v; return true;
+      case link::ParamId::kEntrappedSwings:
+        // A whole count of swings, 1..255.
+        if (u.value_micro % 1000000 != 0 || u.value_micro < 1000000 || u.value_micro > 255000000) return false;
+        s.reaction.entrapped_after = static_cast<uint8_t>(u.value_micro / 1000000);
+        return true;
+      case link::ParamId::kGroundClearance: return false;  // the planner's own: the board runs no nominal swing
+    }
+    return false;
+  }
+
+  /// At a leg's lift-off: the requested settings, if it does not run them yet,
+  /// and the planner's acknowledgement of an escalation.
+  void take_settings_at_liftoff(LegChannel& leg) {
+    if (level3_accepted_ && leg.reaction.entrapped()) leg.reaction.acknowledge_escalation();
+    if (leg.settings_version == settings_version_) return;
+    // Each part was checked when requested, so none of these refuses it now.
+    // The observer takes its configuration in start_swing(), just after.
+    leg.observer.request_config(settings_.observer);
+    leg.detector.configure(settings_.detector, leg.model.params(), settings_.travel);
+    leg.reaction.change_settings(settings_.reaction, settings_.strategy, settings_.travel);
+    leg.settings_version = settings_version_;
   }
 
   static constexpr int kHip = kDof - 2;
@@ -160,13 +294,14 @@ template <typename Model, int NLegs> class BoardCore {
   }
 
   void leg_tick(int i, const Input& in, const link::PlannerCommand& cmd, Output& out) {
+    LegChannel& leg = legs_[i];
     Vector q;
     Vector qd;
     Vector tau;
     uint8_t sensor_faults = 0;
     bool speeds_valid = true;
     for (int j = 0; j < kDof; ++j) {
-      const JointReading<T> r = sensors_[i][j].update(in.joints[i][j], in.tick);
+      const JointReading<T> r = leg.sensors[j].update(in.joints[i][j], in.tick);
       speeds_valid = speeds_valid && r.speed_valid;
       q(j) = r.q_rad;
       qd(j) = r.qd_radps;
@@ -177,37 +312,37 @@ template <typename Model, int NLegs> class BoardCore {
       out.tau_measured_Nm[i][j] = r.tau_Nm;
     }
     const bool swing = leg_in_swing(cmd, i);
-    if (swing && !was_swing_[i]) {
-      observers_[i].start_swing();
-      detectors_[i].start_swing();
-      ticks_since_liftoff_[i] = 0;
-      // Planned swing length in ticks, from the planner's milliseconds.
-      swing_ticks_[i] = rounded_count(ticks_per_ms_, cmd.legs[i].swing_duration_ms);
+    if (swing && !leg.was_swing) {
+      take_settings_at_liftoff(leg);
+      leg.observer.start_swing();
+      leg.detector.start_swing();
+      leg.ticks_since_liftoff = 0;
+      leg.swing_ticks = rounded_count(ticks_per_ms_, cmd.legs[i].swing_duration_ms);
     }
-    was_swing_[i] = swing;
-    MomentumObserver<Model>& obs = observers_[i];
+    leg.was_swing = swing;
     // A sensor fault is a missing sample for the observer: it holds r and
     // re-seeds on the next good one (a period of 0 is refused by design).
     // A speed held over a gap is not integrated either (see JointReading).
     if (sensor_faults == 0 && !speeds_valid) {
-      obs.skip_sample();
+      leg.observer.skip_sample();
       out.observer_faults[i] = kObserverFaultNone;
     } else {
       const T elapsed = sensor_faults == 0 ? period_s_ : T(0);
-      out.observer_faults[i] = obs.step(q, qd, tau, elapsed);
+      out.observer_faults[i] = leg.observer.step(q, qd, tau, elapsed);
     }
-    const Vector& r = obs.residual();
+    const Vector& r = leg.observer.residual();
     bool stuck = false;
     bool free_now = true;
     for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = T(0);
     if (swing) {
-      const DetectorOutput<T, kDof> d = detectors_[i].update(r);
+      const DetectorOutput<T, kDof> d = leg.detector.update(r);
       stuck = d.stuck;
       free_now = d.free_condition && !d.input_fault;
       for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = d.opposing_Nm[j];
     }
     react(i, swing, stuck, free_now, q, qd, cmd, out);
-    if (swing && ticks_since_liftoff_[i] < (1 << 30)) ++ticks_since_liftoff_[i];
+    out.touchdown_late[i] = swing && leg.ticks_since_liftoff > leg.swing_ticks;
+    if (swing && leg.ticks_since_liftoff < (1 << 30)) ++leg.ticks_since_liftoff;
     for (int j = 0; j < kDof; ++j) out.residual_Nm[i][j] = r(j);
     out.in_swing[i] = swing;
     out.stuck[i] = stuck;
@@ -216,45 +351,43 @@ template <typename Model, int NLegs> class BoardCore {
 
   void react(int i, bool swing, bool stuck, bool free_now, const Vector& q, const Vector& qd,
              const link::PlannerCommand& cmd, Output& out) {
+    LegChannel& leg = legs_[i];
     SwingInput<T> in{};
     in.swing = swing;
-    in.ticks_to_touchdown = swing_ticks_[i] - ticks_since_liftoff_[i];
+    in.ticks_to_touchdown = leg.swing_ticks - leg.ticks_since_liftoff;
     in.stuck = stuck;
     in.free_condition = free_now;
     in.q_rad = Vec2<T>(q(kHip), q(kKnee));
     in.qd_radps = Vec2<T>(qd(kHip), qd(kKnee));
     // The planner gives the foothold relative to the hip; the reaction works
     // in the chain's base frame.
-    const auto& hip = sagittal_[i].params().joints[0].origin_m;
-    const link::LegCommand& leg = cmd.legs[i < link::kNumLegs ? i : 0];
-    in.foothold_m = Vec2<T>(hip.x() + static_cast<T>(leg.foothold_x_m), hip.z() + static_cast<T>(leg.foothold_z_m));
-    const SwingOutput<T> r = reactions_[i].update(in);
+    const auto& hip = leg.sagittal.params().joints[0].origin_m;
+    const link::LegCommand& planned = cmd.legs[i < link::kNumLegs ? i : 0];
+    in.foothold_m =
+        Vec2<T>(hip.x() + static_cast<T>(planned.foothold_x_m), hip.z() + static_cast<T>(planned.foothold_z_m));
+    const SwingOutput<T> r = leg.reaction.update(in);
     out.reaction_state[i] = r.state;
     out.overrides_nominal[i] = r.overrides_nominal;
     out.entrapped[i] = r.entrapped;
+    out.consecutive_stuck_swings[i] = r.consecutive_stuck_swings;
     out.reaction_faults[i] = r.faults;
     for (int j = 0; j < kDof; ++j) out.command[i][j] = JointTarget<T>{q(j), T(0), T(0), T(0), T(0)};
     if (r.overrides_nominal) {
       out.command[i][kHip] = r.joints[0];
       out.command[i][kKnee] = r.joints[1];
       // ab/ad (spirit3) holds where it is while the sagittal chain reacts.
-      for (int j = 0; j < kHip; ++j)
-        out.command[i][j] = JointTarget<T>{q(j), T(0), cfg_hold_kp_, cfg_hold_kd_, T(0)};
+      for (int j = 0; j < kHip; ++j) out.command[i][j] = JointTarget<T>{q(j), T(0), abad_hold_kp_, abad_hold_kd_, T(0)};
     }
   }
 
-  Model models_[NLegs];
-  PlanarLeg<T> sagittal_[NLegs];
-  SwingReaction<T> reactions_[NLegs];
-  int32_t ticks_since_liftoff_[NLegs] = {};
-  int32_t swing_ticks_[NLegs] = {};
-  T cfg_hold_kp_ = T(10);
-  T cfg_hold_kd_ = T(1);
-  MomentumObserver<Model> observers_[NLegs];
-  EntanglementDetector<T, kDof> detectors_[NLegs];
-  JointSensor<T> sensors_[NLegs][kDof];
+  T abad_hold_kp_ = T(10);  ///< N m/rad, the nominal swing's gains
+  T abad_hold_kd_ = T(1);   ///< N m s/rad
+  LegChannel legs_[NLegs];
   link::LinkReceiver<link::PlannerCommand> receiver_;
-  bool was_swing_[NLegs] = {};
+  Settings settings_{};
+  uint32_t settings_version_ = 0;
+  uint32_t frames_seen_ = 0;
+  bool level3_accepted_ = false;
   T period_s_ = T(0.001);
   T ticks_per_ms_ = T(1);
   bool configured_ = false;

@@ -5,15 +5,17 @@
 //     and the previous outputs are held; a tick that comes late (a gap) is
 //     run and flagged. Either is flagged in the tick it happens and clears on
 //     the next good tick;
-//   - actuator commands: where the core's reaction overrides the nominal
-//     swing, its joint targets (impedance); elsewhere the command set by the
-//     layer above (the nominal swing / stance controller; zero torque by
-//     default). All pass through actuator_torque(), so every torque sent is
-//     finite and within the joint's limit. A leg with a sensor fault gets
-//     zero torque; on a link timeout every joint gets the damped hold (safe mode);
+//   - actuator commands, per joint, the first that applies: a leg with a
+//     sensor fault gets zero torque; on a link timeout, in the planner's
+//     board mode DAMPED_HOLD, or for a leg it puts in DAMPED_HOLD, the damped
+//     hold (the safe mode); where the core's reaction overrides the swing,
+//     its joint targets; otherwise the planner's own joint command from the
+//     last good frame (its stance and nominal swing). All pass through
+//     actuator_torque(), so every torque sent is finite and within the
+//     joint's limit;
 //   - board fault bits (link::FaultBit) and the board -> planner status
-//     frame (telemetry): estimates, stuck per leg, consecutive stuck swings,
-//     faults, loop statistics.
+//     frame: the joints as measured, the estimates, stuck, ENTRAPPED and the
+//     consecutive stuck swings per leg, faults, loop statistics.
 // Fixed-size, no heap, same work every tick.
 #pragma once
 
@@ -62,26 +64,20 @@ template <typename Model, int NLegs> class BoardSupervisor {
     for (int i = 0; i < NLegs; ++i) {
       for (int j = 0; j < kDof; ++j) {
         limits_[i][j].tau_max_Nm = cfg.legs[i].joints[j].tau_max_Nm;
-        commands_[i][j] = JointCommand<T>{};
       }
     }
     hold_ = damped_hold_command(hold_kd_Nmsprad);
     have_tick_ = false;
     last_ = Output{};
-    for (int i = 0; i < NLegs; ++i) {
-      was_swing_[i] = false;
-      stuck_this_swing_[i] = false;
-      consecutive_stuck_[i] = 0;
-    }
     fault_set_ = FaultSet{};
+    watchdog_reset_unreported_ = false;
     reported_overruns_ = 0;
     return s;
   }
 
-  /// The command for one joint from the layer above; used from the next tick.
-  void set_command(int leg, int joint, const JointCommand<T>& cmd) {
-    if (leg >= 0 && leg < NLegs && joint >= 0 && joint < kDof) commands_[leg][joint] = cmd;
-  }
+  /// The port saw the watchdog cause the last reset: reported (fault bit
+  /// WATCHDOG) in the next status frame.
+  void note_watchdog_reset() { watchdog_reset_unreported_ = true; }
 
   void tick(const Input& in, Output& out) {
     uint8_t tick_faults = kTickOk;
@@ -103,18 +99,21 @@ template <typename Model, int NLegs> class BoardSupervisor {
     last_tick_ = in.tick;
     have_tick_ = true;
     uint32_t faults = out.core.link_timed_out ? static_cast<uint32_t>(link::kFaultLinkTimeout) : 0u;
+    if (out.core.param_rejected) faults |= link::kFaultParamRejected;
+    const link::PlannerCommand& planned = core_.command();
     for (int i = 0; i < NLegs; ++i) {
       const uint8_t sf = out.core.sensor_faults[i];
-      if (sf & (kJointSensorEncoderJump | kJointSensorStale | kJointSensorNotConfigured)) faults |= link::kFaultEncoder;
+      if (sf & (kJointSensorEncoderJump | kJointSensorEncoderRange | kJointSensorStale | kJointSensorNotConfigured))
+        faults |= link::kFaultEncoder;
       if (sf & kJointSensorCurrentRange) faults |= link::kFaultCurrentSensor;
+      const bool hold = out.core.link_timed_out || planned.mode == link::BoardMode::kDampedHold ||
+                        i >= link::kNumLegs || planned.legs[i].mode == link::LegMode::kDampedHold;
       uint8_t af = 0;
       for (int j = 0; j < kDof; ++j) {
-        const JointCommand<T> off{};
-        const JointCommand<T> reaction = from_target(out.core.command[i][j]);
-        const JointCommand<T>& cmd = sf != 0                        ? off
-                                     : out.core.link_timed_out      ? hold_
-                                     : out.core.overrides_nominal[i] ? reaction
-                                                                     : commands_[i][j];
+        const JointCommand<T> cmd = sf != 0                        ? JointCommand<T>{}
+                                    : hold                         ? hold_
+                                    : out.core.overrides_nominal[i] ? from_target(out.core.command[i][j])
+                                                                    : from_wire(planned.legs[i].joints[kWireFirst + j]);
         const ActuatorOutput<T> a =
             actuator_torque(cmd, out.core.q_rad[i][j], out.core.qd_radps[i][j], limits_[i][j]);
         out.tau_command_Nm[i][j] = a.tau_Nm;
@@ -126,7 +125,6 @@ template <typename Model, int NLegs> class BoardSupervisor {
     out.tick_faults = tick_faults;
     out.board_faults = faults;
     fault_set_.update(faults);
-    count_stuck_swings(out.core);
     last_ = out;
   }
 
@@ -142,17 +140,22 @@ template <typename Model, int NLegs> class BoardSupervisor {
     uint32_t faults = fault_set_.take_report();
     if (timing.overruns != reported_overruns_) faults |= link::kFaultLoopOverrun;
     reported_overruns_ = timing.overruns;
+    if (watchdog_reset_unreported_) faults |= link::kFaultWatchdog;
+    watchdog_reset_unreported_ = false;
     st.faults = faults;
-    // The wire carries abad, hip, knee; a planar leg (hip, knee) fills the last two.
-    constexpr int kFirst = link::kJointsPerLeg - kDof;
-    static_assert(kFirst >= 0, "more joints than the link carries");
     for (int i = 0; i < NLegs && i < link::kNumLegs; ++i) {
-      for (int j = 0; j < kDof; ++j) st.joint_torque_est_Nm[i][kFirst + j] = static_cast<float>(c.residual_Nm[i][j]);
+      for (int j = 0; j < kDof; ++j) {
+        st.joint_torque_est_Nm[i][kWireFirst + j] = static_cast<float>(c.residual_Nm[i][j]);
+        link::JointState& js = st.joints[i][kWireFirst + j];
+        js.q_rad = static_cast<float>(c.q_rad[i][j]);
+        js.qd_radps = static_cast<float>(c.qd_radps[i][j]);
+        js.tau_Nm = static_cast<float>(c.tau_measured_Nm[i][j]);
+      }
       st.legs[i].stuck = c.stuck[i];
-      st.legs[i].consecutive_stuck_swings = consecutive_stuck_[i];
-      // Same numbering on the wire as in the core (0 nominal .. 3 extend-descend).
-      st.legs[i].reaction = static_cast<link::ReactionState>(static_cast<uint8_t>(c.reaction_state[i]));
       st.legs[i].entrapped = c.entrapped[i];
+      st.legs[i].touchdown_late = c.touchdown_late[i];
+      st.legs[i].reaction = static_cast<uint8_t>(c.reaction_state[i]);
+      st.legs[i].consecutive_stuck_swings = c.consecutive_stuck_swings[i];
     }
     st.loop.overruns = timing.overruns;
     const uint32_t per_us = sub_ticks_per_us == 0 ? 1u : sub_ticks_per_us;
@@ -162,8 +165,6 @@ template <typename Model, int NLegs> class BoardSupervisor {
     st.rx_rejected_frames = static_cast<uint16_t>(rejected > 0xFFFFu ? 0xFFFFu : rejected);
     return st;
   }
-
-  uint8_t consecutive_stuck_swings(int leg) const { return consecutive_stuck_[leg]; }
 
   const Core& core() const { return core_; }
   /// The impedance command for a reaction target (what tick() hands the actuator law).
@@ -177,39 +178,34 @@ template <typename Model, int NLegs> class BoardSupervisor {
     c.kd_Nmsprad = t.kd_Nmsprad;
     return c;
   }
+  /// The impedance command for one joint of the planner's frame.
+  static JointCommand<T> from_wire(const link::JointCommandWire& w) {
+    JointCommand<T> c;
+    c.mode = ActuatorMode::kImpedance;
+    c.tau_ff_Nm = static_cast<T>(w.tau_ff_Nm);
+    c.q_des_rad = static_cast<T>(w.q_des_rad);
+    c.qd_des_radps = static_cast<T>(w.qd_des_radps);
+    c.kp_Nmprad = static_cast<T>(w.kp_Nmprad);
+    c.kd_Nmsprad = static_cast<T>(w.kd_Nmsprad);
+    return c;
+  }
 
   const FaultSet& faults() const { return fault_set_; }
   const ActuatorLimits<T>& limits(int leg, int joint) const { return limits_[leg][joint]; }
 
  private:
-
-  /// A swing that ended with the leg stuck at any time counts; a free one resets.
-  void count_stuck_swings(const CoreOutput& c) {
-    for (int i = 0; i < NLegs; ++i) {
-      if (c.in_swing[i] && c.stuck[i]) stuck_this_swing_[i] = true;
-      if (was_swing_[i] && !c.in_swing[i]) {
-        if (stuck_this_swing_[i]) {
-          if (consecutive_stuck_[i] < 255) ++consecutive_stuck_[i];
-        } else {
-          consecutive_stuck_[i] = 0;
-        }
-        stuck_this_swing_[i] = false;
-      }
-      was_swing_[i] = c.in_swing[i];
-    }
-  }
+  /// The wire carries abad, hip, knee; a planar leg (hip, knee) takes the last two.
+  static constexpr int kWireFirst = link::kJointsPerLeg - kDof;
+  static_assert(kWireFirst >= 0, "more joints than the link carries");
 
   Core core_;
   ActuatorLimits<T> limits_[NLegs][kDof];
-  JointCommand<T> commands_[NLegs][kDof];
   JointCommand<T> hold_{};
   FaultSet fault_set_{};
   Output last_{};
   uint32_t last_tick_ = 0;
   bool have_tick_ = false;
-  bool was_swing_[NLegs] = {};
-  bool stuck_this_swing_[NLegs] = {};
-  uint8_t consecutive_stuck_[NLegs] = {};
+  bool watchdog_reset_unreported_ = false;
   uint32_t reported_overruns_ = 0;
 };
 

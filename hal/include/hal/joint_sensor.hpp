@@ -12,8 +12,11 @@
 //            the gearbox; the torque constants of DESIGN.md s.2 include it).
 // A reading carries the tick it was sampled at; one that is not from this
 // tick is stale and treated as missing. A count that jumps further than the
-// joint can move in the elapsed time, or a current beyond the ADC's range, is
-// a fault. On any fault the last good reading is held and flagged.
+// joint can move in the elapsed time, a count beyond one turn either side of
+// zero (no leg joint turns that far: a driver's invalid-value code), or a
+// current at the ADC's rails, is a fault. On any fault the last good reading
+// is held and flagged. A speed is measured only between samples of
+// consecutive ticks: after a gap (a missed control tick) it restarts.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +38,7 @@ enum JointSensorFault : uint8_t {
   kJointSensorEncoderJump = 1u << 1,   ///< moved faster than the joint can
   kJointSensorCurrentRange = 1u << 2,  ///< ADC at its rails (saturated or disconnected)
   kJointSensorNotConfigured = 1u << 3,
+  kJointSensorEncoderRange = 1u << 4,  ///< count beyond one turn from zero (an invalid-value code)
 };
 
 template <typename T> struct JointSensorConfig {
@@ -93,6 +97,10 @@ template <typename T> class JointSensor {
       have_previous_ = false;  // the next speed would span an unknown gap
       return out;
     }
+    // A missed tick since the last sample: no speed across the gap.
+    if (have_previous_ && now_tick - previous_tick_ != 1u) have_previous_ = false;
+    if (raw.encoder_counts > cfg_.counts_per_rev || raw.encoder_counts < -cfg_.counts_per_rev)
+      out.faults |= kJointSensorEncoderRange;
     const int32_t limit = cfg_.current_rail_counts;
     if (raw.current_counts >= limit || raw.current_counts <= -limit) out.faults |= kJointSensorCurrentRange;
     if (have_previous_) {
@@ -113,6 +121,7 @@ template <typename T> class JointSensor {
     out.q_rad = q;
     out.tau_Nm = torque_of_counts(raw.current_counts);
     previous_counts_ = raw.encoder_counts;
+    previous_tick_ = now_tick;
     have_previous_ = true;
     last_ = out;
     return out;
@@ -147,6 +156,7 @@ template <typename T> class JointSensor {
   bool configured_ = false;
   bool have_previous_ = false;
   int32_t previous_counts_ = 0;
+  uint32_t previous_tick_ = 0;
   JointReading<T> last_{T(0), T(0), T(0), kJointSensorOk, false};
 };
 

@@ -59,14 +59,21 @@ template <typename T, int N> class EntanglementDetector {
   static constexpr int kHip = N - 2;
   static constexpr int kKnee = N - 1;
 
-  template <typename Params>
-  DetectorConfigStatus configure(const DetectorConfig<T>& cfg, const Params& leg, TravelDirection travel) {
+  /// The configuration's own checks (what configure() refuses).
+  static DetectorConfigStatus check(const DetectorConfig<T>& cfg) {
     if (!in_range(cfg.tau_contact_start_Nm, T(1e-3), T(100)) || !in_range(cfg.tau_contact_end_Nm, T(1e-3), T(100)) ||
         cfg.tau_contact_end_Nm > cfg.tau_contact_start_Nm)
       return DetectorConfigStatus::kBadThreshold;
     if (!in_range(cfg.t_up_s, T(0), T(1)) || !in_range(cfg.period_s, T(1e-5), T(0.1)) ||
         !reciprocal_representable(cfg.period_s))
       return DetectorConfigStatus::kBadTime;
+    return DetectorConfigStatus::kOk;
+  }
+
+  template <typename Params>
+  DetectorConfigStatus configure(const DetectorConfig<T>& cfg, const Params& leg, TravelDirection travel) {
+    const DetectorConfigStatus s = check(cfg);
+    if (s != DetectorConfigStatus::kOk) return s;
     cfg_ = cfg;
     travel_ = travel;
     for (int j = 0; j < N; ++j) sign_[j] = travel_opposing_sign(leg.joints[j].axis, travel);

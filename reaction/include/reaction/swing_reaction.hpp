@@ -25,7 +25,10 @@
 
 namespace untangle {
 
+/// The numbering is also the planner link's wire code (the board checks the
+/// two agree at compile time).
 enum class ReactionState : uint8_t { kNominal = 0, kRetract = 1, kExtendAdvance = 2, kExtendDescend = 3 };
+constexpr uint8_t kReactionStateCount = 4;
 
 enum class SwingStrategy : uint8_t {
   kOurs = 0,           ///< detector-triggered reaction
@@ -34,6 +37,7 @@ enum class SwingStrategy : uint8_t {
   kKneeForward = 3,    ///< nominal swing in the mirrored posture (the planner's change)
   kAlwaysRetract = 4,  ///< the retract-extend motion on every swing
 };
+constexpr uint8_t kSwingStrategyCount = 5;  ///< also the planner link's wire codes 0..4
 
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
 /// leaves implicit, stated.
@@ -96,31 +100,44 @@ template <typename T> struct SwingOutput {
 
 template <typename T> class SwingReaction {
  public:
+  /// Checks the parameters and the leg, applies them and starts from nothing
+  /// (nominal, nothing latched, no stuck swings counted).
   ReactionConfigStatus configure(const ReactionParams<T>& p, const PlanarLeg<T>& leg, SwingStrategy strategy,
                                  TravelDirection travel) {
     if (!leg.configured()) return ReactionConfigStatus::kModelNotConfigured;
-    if (!in_range(p.retract_vel_radps, T(0), T(100)) || !in_range(p.tau_push_Nm, T(0), T(100)) ||
-        !in_range(p.min_switch_s, T(0), T(2)) || !in_range(p.t_down_s, T(0), T(2)) ||
-        !in_range(p.retract_kd_Nms, T(0), T(100)) || !in_range(p.extend_kp_Nm, T(0), T(1000)) ||
-        !in_range(p.extend_kd_Nms, T(0), T(100)) || !in_range(p.soft_stop_kp_Nm, T(0), T(1000)) ||
-        !in_range(p.hip_soft_stop_rad, T(-8), T(8)) || !in_range(p.knee_soft_stop_rad, T(-8), T(8)) ||
-        !in_range(p.advance_share, T(0.05), T(0.95)) || !in_range(p.over_foothold_m, T(1e-4), T(0.2)) ||
-        !in_range(p.reach_margin, T(0.5), T(1)) || !in_range(p.period_s, T(1e-5), T(0.1)) ||
-        !reciprocal_representable(p.period_s))
-      return ReactionConfigStatus::kBadParam;
-    params_ = p;
+    if (check(p) != ReactionConfigStatus::kOk) return ReactionConfigStatus::kBadParam;
     leg_ = &leg;
-    strategy_ = strategy;
-    const T d = travel == TravelDirection::kForward ? T(1) : T(-1);
-    hip_back_sign_ = sign_of(d * leg.params().joints[0].axis.y());
-    knee_forward_sign_ = -sign_of(d * leg.params().joints[1].axis.y());
-    min_switch_ticks_ = ticks_of(p.min_switch_s);
-    inverse_period_ = T(1) / p.period_s;
-    t_down_ticks_ = ticks_of(p.t_down_s);
-    planar_reach_limits(leg, reach_min_m_, reach_max_m_);
+    apply(p, strategy, travel);
     reset();
     return ReactionConfigStatus::kOk;
   }
+
+  /// A run-time change (the planner's parameter update, strategy or
+  /// direction): checked, and applied only between swings, keeping the latch
+  /// and the stuck-swing count. kBadParam (nothing changed) mid-swing too.
+  ReactionConfigStatus change_settings(const ReactionParams<T>& p, SwingStrategy strategy, TravelDirection travel) {
+    if (leg_ == nullptr) return ReactionConfigStatus::kModelNotConfigured;
+    if (in_swing_ || check(p) != ReactionConfigStatus::kOk) return ReactionConfigStatus::kBadParam;
+    apply(p, strategy, travel);
+    return ReactionConfigStatus::kOk;
+  }
+
+  static ReactionConfigStatus check(const ReactionParams<T>& p) {
+    const bool ok =
+        in_range(p.retract_vel_radps, T(0), T(100)) && in_range(p.tau_push_Nm, T(0), T(100)) &&
+        in_range(p.min_switch_s, T(0), T(2)) && in_range(p.t_down_s, T(0), T(2)) &&
+        in_range(p.retract_kd_Nms, T(0), T(100)) && in_range(p.extend_kp_Nm, T(0), T(1000)) &&
+        in_range(p.extend_kd_Nms, T(0), T(100)) && in_range(p.soft_stop_kp_Nm, T(0), T(1000)) &&
+        in_range(p.hip_soft_stop_rad, T(-8), T(8)) && in_range(p.knee_soft_stop_rad, T(-8), T(8)) &&
+        in_range(p.advance_share, T(0.05), T(0.95)) && in_range(p.over_foothold_m, T(1e-4), T(0.2)) &&
+        in_range(p.reach_margin, T(0.5), T(1)) && in_range(p.period_s, T(1e-5), T(0.1)) &&
+        reciprocal_representable(p.period_s);
+    return ok ? ReactionConfigStatus::kOk : ReactionConfigStatus::kBadParam;
+  }
+
+  /// The planner took up the escalation (its level-3 response): the count
+  /// starts again, so ENTRAPPED next means "still stuck under that response".
+  void acknowledge_escalation() { consecutive_stuck_ = 0; }
 
   /// Back to the start: nominal, nothing latched, no stuck swings counted.
   void reset() {
@@ -165,12 +182,26 @@ template <typename T> class SwingReaction {
   }
 
   ReactionState state() const { return state_; }
+  uint8_t consecutive_stuck_swings() const { return consecutive_stuck_; }
+  bool entrapped() const { return params_.entrapped_after > 0 && consecutive_stuck_ >= params_.entrapped_after; }
   SwingStrategy strategy() const { return strategy_; }
   int8_t hip_back_sign() const { return static_cast<int8_t>(hip_back_sign_); }
   int8_t knee_forward_sign() const { return static_cast<int8_t>(knee_forward_sign_); }
   const ReactionParams<T>& params() const { return params_; }
 
  private:
+  void apply(const ReactionParams<T>& p, SwingStrategy strategy, TravelDirection travel) {
+    params_ = p;
+    strategy_ = strategy;
+    const T d = travel == TravelDirection::kForward ? T(1) : T(-1);
+    hip_back_sign_ = sign_of(d * leg_->params().joints[0].axis.y());
+    knee_forward_sign_ = -sign_of(d * leg_->params().joints[1].axis.y());
+    min_switch_ticks_ = ticks_of(p.min_switch_s);
+    inverse_period_ = T(1) / p.period_s;
+    t_down_ticks_ = ticks_of(p.t_down_s);
+    planar_reach_limits(*leg_, reach_min_m_, reach_max_m_);
+  }
+
   int32_t ticks_of(T seconds) const { return static_cast<int32_t>(seconds / params_.period_s + T(0.5)); }
 
   bool valid_input(const SwingInput<T>& in) const {
@@ -363,7 +394,7 @@ template <typename T> class SwingReaction {
     out.state = state_;
     out.overrides_nominal = overrides;
     out.consecutive_stuck_swings = consecutive_stuck_;
-    out.entrapped = params_.entrapped_after > 0 && consecutive_stuck_ >= params_.entrapped_after;
+    out.entrapped = entrapped();
     out.stuck_latched = latched_;
     return out;
   }

@@ -21,17 +21,6 @@ LegKinematics kinematics_of(const Leg& leg, const SagittalState<double>& chain) 
 
 }  // namespace
 
-Vec2d joint_law(const std::array<JointCommand, kLegJoints>& cmd, const LegMeasurement& m, const Leg& leg) {
-  Vec2d tau;
-  for (int j = 0; j < kLegJoints; ++j) {
-    const JointCommand& c = cmd[static_cast<size_t>(j)];
-    const double t = c.kp_Nmprad * (c.q_des_rad - m.q(j)) + c.kd_Nmsprad * (c.qd_des_radps - m.qd(j)) + c.tau_ff_Nm;
-    const double limit = leg.params().joints[j].tau_max_Nm;
-    tau(j) = std::clamp(t, -limit, limit);
-  }
-  return tau;
-}
-
 RobotModel robot_model_of(const Plant& plant) {
   RobotModel m;
   for (int i = 0; i < kLegCount; ++i) m.legs[static_cast<size_t>(i)] = plant.leg(i);
@@ -107,7 +96,8 @@ void NominalController::update_level3(const ControllerInput& in) {
   if (!config_.level3_enabled) return;
   bool any = false;
   for (bool e : in.entrapped) any = any || e;
-  const int64_t hold_ticks = static_cast<int64_t>(std::llround(config_.gait.period_s / in.control_period_s));
+  const int64_t hold_ticks =
+      static_cast<int64_t>(std::llround(config_.level3_hold_periods * config_.gait.period_s / in.control_period_s));
   if (any) {
     level3_ticks_left_ = hold_ticks;
   } else if (level3_ticks_left_ > 0) {
@@ -202,7 +192,6 @@ ControllerOutput NominalController::compute(const ControllerInput& raw) {
     }
     cmd.stance = in.gait[k].stance;
     mem.was_stance = in.gait[k].stance;
-    cmd.tau_Nm = joint_law(cmd.joints, in.legs[k], leg);
   }
   return out;
 }
@@ -372,6 +361,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const Vec2d p_world(s.x.p, s.z.p);
   out.foot_target_m = p_world;
   out.foothold_m = Vec2d(foothold_x, toe_z);
+  out.clearance_m = clearance_m;
   // Relative to the torso (its acceleration is not known to the planner; taken as zero).
   // In the torso frame: the toe target relative to the torso, and its velocity as the torso sees it.
   const Vec2d p_rel = world_to_torso(p_world - b.position_m);

@@ -42,13 +42,14 @@ Simulation::Simulation(const SimulationConfig& config, std::unique_ptr<Controlle
     : config_(checked(config)),
       plant_(config.plant),
       gait_(config.controller.gait, config.control_period_s),
-      controller_(std::move(controller)),
       substeps_(static_cast<int64_t>(std::llround(config.control_period_s / config.plant.step_s))),
       monitor_(limits_for(config)) {
-  if (!controller_) controller_ = std::make_unique<NominalController>(config_.controller, robot_model_of(plant_));
+  if (!controller) controller = std::make_unique<NominalController>(config_.controller, robot_model_of(plant_));
   stand_up();
-  board_ = std::make_unique<SimBoard>(config_.board, plant_, config_.control_period_s);
-  board_->tick(plant_, gait_, tick_, footholds_from_hip());
+  port_ = std::make_unique<SimPort>(config_.board, plant_, config_.control_period_s, config_.faults);
+  planner_ = std::make_unique<SimPlanner>(PlannerSettings{config_.board.strategy, config_.board.travel},
+                                          std::move(controller));
+  run_board_and_planner();
   record(0.0);
 }
 
@@ -70,61 +71,24 @@ void Simulation::stand_up() {
   }
 }
 
-std::array<Vec2d, kLegCount> Simulation::footholds_from_hip() const {
-  std::array<Vec2d, kLegCount> out{};
-  for (int i = 0; i < kLegCount; ++i) {
-    const size_t k = static_cast<size_t>(i);
-    const Vec2d hip_world = plant_.body_to_world(plant_.hip_offset_m(i));
-    // Before the first controller output the toe is under the hip. In the
-    // torso frame: the board's kinematics are the leg's, relative to its hip.
-    const Vec2d world = tick_ == 0 ? plant_.foot_world(i) - hip_world : last_output_.legs[k].foothold_m - hip_world;
-    out[k] = plant_.world_to_body_direction(world);
-  }
-  return out;
-}
-
-ControllerInput Simulation::controller_input() const {
-  ControllerInput in;
-  in.tick = tick_;
-  in.control_period_s = config_.control_period_s;
-  for (int i = 0; i < kLegCount; ++i) {
-    const size_t k = static_cast<size_t>(i);
-    // What the board measured this tick (encoder counts, current), not the truth.
-    const SimBoardOutput& b = board_->last_output();
-    for (int j = 0; j < kLegJoints; ++j) {
-      in.legs[k].q(j) = static_cast<double>(b.q_rad[i][j]);
-      in.legs[k].qd(j) = static_cast<double>(b.qd_radps[i][j]);
-      in.legs[k].tau(j) = static_cast<double>(b.tau_measured_Nm[i][j]);
-    }
-    in.entrapped[k] = b.entrapped[i];
-    in.gait[k] = gait_.phase(i, tick_);
-  }
-  in.body.position_m = plant_.body_position();
-  in.body.velocity_mps = plant_.body_velocity();
-  in.body.pitch_rad = plant_.body_pitch_rad();
-  in.body.pitch_rate_radps = plant_.body_pitch_rate_radps();
-  return in;
+void Simulation::run_board_and_planner() {
+  port_->tick(plant_, tick_);
+  std::array<Vec2d, kLegCount> hips{};
+  for (int i = 0; i < kLegCount; ++i) hips[static_cast<size_t>(i)] = plant_.body_to_world(plant_.hip_offset_m(i));
+  BodyEstimate body;
+  body.position_m = plant_.body_position();
+  body.velocity_mps = plant_.body_velocity();
+  body.pitch_rad = plant_.body_pitch_rad();
+  body.pitch_rate_radps = plant_.body_pitch_rate_radps();
+  const std::vector<uint8_t> frame =
+      planner_->step(tick_, port_->take_status_bytes(), body, gait_, hips, sin_cos(body.pitch_rad));
+  if (!frame.empty()) port_->send_to_board(frame.data(), frame.size(), tick_);
 }
 
 void Simulation::step() {
   if (fault_) return;
-  const ControllerInput in = controller_input();
-  last_output_ = controller_->compute(in);
-  // Where the board's reaction overrides a swing, its joint targets replace
-  // the nominal ones, through the same joint law and saturation.
-  const SimBoardOutput& b = board_->last_output();
-  for (int i = 0; i < kLegCount; ++i) {
-    const size_t k = static_cast<size_t>(i);
-    if (!b.overrides_nominal[i]) continue;
-    LegCommand& leg = last_output_.legs[k];
-    for (int j = 0; j < kLegJoints; ++j) {
-      const JointTarget<float>& t = b.command[i][j];
-      leg.joints[static_cast<size_t>(j)] = JointCommand{t.q_des_rad, t.qd_des_radps, t.kp_Nmprad, t.kd_Nmsprad, t.tau_ff_Nm};
-    }
-    leg.tau_Nm = joint_law(leg.joints, in.legs[k], plant_.leg(i));
-  }
-  std::array<Vec2d, kLegCount> tau;
-  for (int i = 0; i < kLegCount; ++i) tau[static_cast<size_t>(i)] = last_output_.legs[static_cast<size_t>(i)].tau_Nm;
+  // The motors hold the board's last command over the plant's substeps.
+  const std::array<Vec2d, kLegCount> tau = port_->last().tau_command_Nm;
   double energy_J = 0.0;
   for (int64_t s = 0; s < substeps_; ++s) {
     plant_.step(tau);
@@ -144,7 +108,7 @@ void Simulation::step() {
     }
   }
   ++tick_;
-  if (!fault_) board_->tick(plant_, gait_, tick_, footholds_from_hip());  // no board sample of a state outside physics
+  if (!fault_) run_board_and_planner();  // no board sample of a state outside physics
   record(energy_J);
 }
 
@@ -159,16 +123,18 @@ void Simulation::record(double energy_J) {
     const FootContact& c = plant_.contact(i);
     l.q = plant_.leg_state(i).q;
     l.qd = plant_.leg_state(i).qd;
-    l.tau_command_Nm = last_output_.legs[k].tau_Nm;
+    const SimBoardTick& board = port_->last();
+    const ControllerOutput& plan = planner_->output();
+    l.tau_command_Nm = board.tau_command_Nm[k];
     l.tau_applied_Nm = plant_.applied_torque(i);
     l.contact_force_N = c.force_N;
     l.in_contact = c.active;
     l.slipping = c.slipping;
     l.slip_m = c.slip_m;
-    l.stance = last_output_.legs[k].stance;
+    l.stance = plan.legs[k].stance;
     l.phase = gait_.phase(i, tick_ > 0 ? tick_ - 1 : 0).phase;
-    l.ik = last_output_.legs[k].ik;
-    const SimBoardOutput& b = board_->last_output();
+    l.ik = plan.legs[k].ik;
+    const SimBoardOutput& b = board.core;
     for (int j = 0; j < kLegJoints; ++j) {
       l.q_measured(j) = static_cast<double>(b.q_rad[i][j]);
       l.qd_measured(j) = static_cast<double>(b.qd_radps[i][j]);
@@ -186,6 +152,10 @@ void Simulation::record(double energy_J) {
     l.obstacle_links = loads.links_touched[k];
   }
   state_.torso_contact = plant_.external_loads().torso_force_N.squaredNorm() > 0.0;
+  const SimBoardTick& board = port_->last();
+  state_.tick_faults = board.tick_faults;
+  state_.board_faults = board.board_faults;
+  state_.safe_mode = board.core.link_timed_out;
   state_.electrical_power_W = energy_J / config_.control_period_s;
 }
 

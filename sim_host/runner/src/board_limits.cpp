@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "sim_plant/plant.hpp"
-#include "sim_plant/sim_board.hpp"
+#include "sim_plant/sim_port.hpp"
 #include "sim_runner/simulation_setup.hpp"
 
 namespace sim_runner {
@@ -39,7 +39,7 @@ const untangle::sim::Plant& reference_plant() {
 std::string refusal_of(const Scenario& s) {
   try {
     const untangle::sim::SimulationConfig c = simulation_config(s, s.sim.seed);
-    const untangle::sim::SimBoard board(c.board, reference_plant(), c.control_period_s);
+    const untangle::sim::SimPort board(c.board, reference_plant(), c.control_period_s, c.faults);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }

@@ -104,7 +104,7 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
     if (t.contacts) recorder.add_contacts(t.contacts());
     if (sink != nullptr) {
       sink->tick(sim.state(), reaction);
-      sink->board_tick(sim.board());
+      sink->board_tick(sim.port());
     }
     return cleared;
   };
@@ -155,7 +155,7 @@ ReplaySink::ReplaySink(std::string path) : path_(std::move(path)), impl_(std::ma
 
 ReplaySink::~ReplaySink() = default;  // an unclosed writer removes its temporary file
 
-void ReplaySink::board_tick(const untangle::sim::SimBoard& board) {
+void ReplaySink::board_tick(const untangle::sim::SimPort& board) {
   untangle::replay::ReplayWriter& w = impl_->writer;
   if (!w.is_open()) {
     // The header carries the board's whole configuration, so the image can
@@ -163,8 +163,12 @@ void ReplaySink::board_tick(const untangle::sim::SimBoard& board) {
     if (!w.open(path_, untangle::replay::make_header(board.core_config(), 1000)))
       throw std::runtime_error("--record: " + path_ + ": " + w.error());
   }
-  if (!w.append(board.last_input(), board.last_output()))
-    throw std::runtime_error("--record: " + path_ + ": " + w.error());
+  // Every call in which the core ran (a missed tick has none; a repeated
+  // tick's second call holds the outputs without running it).
+  for (const untangle::sim::BoardCall& call : board.calls()) {
+    if (!call.core_ran) continue;
+    if (!w.append(call.input, call.core)) throw std::runtime_error("--record: " + path_ + ": " + w.error());
+  }
 }
 
 void ReplaySink::commit() {

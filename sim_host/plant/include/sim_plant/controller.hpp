@@ -1,12 +1,12 @@
 // The controller seam and the nominal ("default" strategy) Quad-SDK-style
 // walking controller.
 //
-// The seam: a controller sees only a ControllerInput (measured joint state,
-// measured joint torque, the gait phase, the body estimate) and returns a
-// ControllerOutput (per-joint impedance commands and the torque they give).
-// Sensors, the observer and the reaction strategies plug in here without
-// touching the plant: a sensor layer fills ControllerInput from the plant, a
-// strategy replaces or wraps NominalController.
+// The seam: a controller is the planner's control law. It sees only a
+// ControllerInput (the joints as the board's status frames report them, the
+// gait phase, the body estimate) and returns a ControllerOutput (per-joint
+// impedance commands, footholds). The planner (sim_planner.hpp) sends the
+// commands over the link; the board's actuator law turns them into torque
+// (or its reaction overrides them), so there is no joint law here.
 //
 // NominalController (Quad-SDK "default", DESIGN.md section 2), every control tick:
 //   Body force law (what the stance feet must put on the robot, m = 13.3 kg):
@@ -27,9 +27,9 @@
 //     re-planned every tick), x by one rest-to-rest Hermite, z by two to the
 //     apex; q_des = IK, qd_des = J^-1 v, qdd_des = J^-1 (a - Jdot qd), tau_ff =
 //     M qdd_des + C qd + G (inverse dynamics of the fixed-base leg).
-//   Joint law kp (q_des - q) + kd (qd_des - qd) + tau_ff, kp 10, kd 1 in both,
-//   saturated at tau_max. An IK failure holds the last valid q_des and is
-//   reported in LegCommand::ik.
+//   Gains kp 10, kd 1 in both (the board's actuator law, kp (q_des - q) +
+//   kd (qd_des - qd) + tau_ff, saturated at tau_max, runs them). An IK
+//   failure holds the last valid q_des and is reported in LegCommand::ik.
 #pragma once
 
 #include <array>
@@ -67,7 +67,8 @@ struct ControllerInput {
   std::array<bool, kLegCount> entrapped{};  ///< the board's ENTRAPPED per leg (escalation)
 };
 
-/// One joint's impedance command: tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff.
+/// One joint's impedance targets as the planner forms them (double), before
+/// the link's quantisation: tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff.
 struct JointCommand {
   double q_des_rad = 0.0;
   double qd_des_radps = 0.0;
@@ -78,24 +79,24 @@ struct JointCommand {
 
 struct LegCommand {
   std::array<JointCommand, kLegJoints> joints{};
-  Vec2d tau_Nm = Vec2d::Zero();  ///< the joint law evaluated and saturated at the torque limits
   bool stance = true;
   IkStatus ik = IkStatus::kOk;   ///< kOk, or why the last IK failed (the previous target is held)
   Vec2d foot_target_m = Vec2d::Zero();  ///< world (x, z) of the toe-centre target
   Vec2d foothold_m = Vec2d::Zero();     ///< world (x, z) of the planned touchdown point (the toe now, in stance)
+  double clearance_m = 0.0;             ///< the swing's apex above the ground (0 in stance)
 };
 
 struct ControllerOutput {
   std::array<LegCommand, kLegCount> legs{};
 };
 
-/// The joint law, saturated at +-tau_max.
-Vec2d joint_law(const std::array<JointCommand, kLegJoints>& cmd, const LegMeasurement& m, const Leg& leg);
-
 class Controller {
  public:
   virtual ~Controller() = default;
   virtual ControllerOutput compute(const ControllerInput& in) = 0;
+  /// True while the controller runs the escalation response the board offers
+  /// (ENTRAPPED -> level 3): the planner acknowledges it in its frames.
+  virtual bool escalation_accepted() const { return false; }
 };
 
 /// What the controller knows of the robot (here: the true model).
@@ -166,17 +167,22 @@ struct NominalControllerConfig {
   bool stance_reach_guard_enabled = true;
   /// The speed command ramps from 0 at this acceleration (start-up).
   double start_acceleration_mps2 = 1.0;
-  /// Escalation, the paper's level 3: while the board reports a leg ENTRAPPED
-  /// (and for one gait period after), swing higher and walk slower.
+  /// Escalation, the paper's level 3: while the board reports a leg ENTRAPPED,
+  /// and for level3_hold_periods gait periods after, swing higher and walk
+  /// slower. The planner acknowledges it in its frames; the board then
+  /// restarts that leg's stuck-swing count at its next lift-off, so ENTRAPPED
+  /// rising again means the leg is still stuck under level 3.
   bool level3_enabled = false;
   double level3_clearance_m = 0.12;
   double level3_speed_factor = 0.6;
+  double level3_hold_periods = 4.0;
 };
 
 class NominalController : public Controller {
  public:
   NominalController(const NominalControllerConfig& config, const RobotModel& model);
   ControllerOutput compute(const ControllerInput& in) override;
+  bool escalation_accepted() const override { return level3_active(); }
 
   /// The ramped speed and acceleration reference at a tick.
   void speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const;

@@ -1,9 +1,12 @@
-// Fixed-tick closed loop: plant + gait scheduler + controller.
+// Fixed-tick closed loop: plant, the board (the firmware's loop on the
+// simulator's port), and the planner at the link's other end.
 //
-// Time is an integer control tick (1 ms default); each tick the controller
-// runs once on the state at that tick and its torques are held over the
-// plant's substeps (1/3 ms default: 3 per tick). Nothing is accumulated in
-// floating-point seconds, so a run is exactly repeatable.
+// Time is an integer control tick (1 ms default). In tick k the board samples
+// the plant and runs (the planner's frame of tick k - 1 arrived before it),
+// the planner reads the board's status of tick k and sends its frame, and the
+// plant steps over [k, k + 1] under the board's torque commands, held over
+// the plant's substeps (1/3 ms default: 3 per tick). Nothing is accumulated
+// in floating-point seconds, so a run is exactly repeatable.
 #pragma once
 
 #include <array>
@@ -17,7 +20,9 @@
 #include "sim_plant/gait.hpp"
 #include "sim_plant/invariants.hpp"
 #include "sim_plant/plant.hpp"
-#include "sim_plant/sim_board.hpp"
+#include "sim_plant/fault_injection.hpp"
+#include "sim_plant/sim_planner.hpp"
+#include "sim_plant/sim_port.hpp"
 
 namespace untangle {
 namespace sim {
@@ -36,7 +41,8 @@ struct SimulationConfig {
   PlantConfig plant{};
   NominalControllerConfig controller{};
   double control_period_s = 1e-3;  ///< must be a whole number of plant steps
-  BoardSettings board{};           ///< sensors, observer, detector: the board the controller reads
+  BoardSettings board{};           ///< sensors, observer, detector, reaction: the board in the loop
+  FaultSchedule faults{};          ///< what the scenario injects into the board's drivers, link and clock
   /// Checked after every plant step (invariants.hpp). body_speed_mps <= 0:
   /// derived from the gait (body_speed_limit_mps).
   InvariantLimits invariants{true, 2.0, 0.0};
@@ -45,7 +51,7 @@ struct SimulationConfig {
 struct LegTickState {
   Vec2d q = Vec2d::Zero();
   Vec2d qd = Vec2d::Zero();
-  Vec2d tau_command_Nm = Vec2d::Zero();  ///< the controller's (saturated) command over the last tick
+  Vec2d tau_command_Nm = Vec2d::Zero();  ///< the board's (saturated) command over the last tick
   Vec2d tau_applied_Nm = Vec2d::Zero();  ///< after the motor envelope, at the last plant step
   Vec2d contact_force_N = Vec2d::Zero(); ///< ground force on the toe (world x, z)
   bool in_contact = false;
@@ -77,6 +83,9 @@ struct TickState {
   Vec2d body_velocity_mps = Vec2d::Zero();
   std::array<LegTickState, kLegCount> legs{};
   bool torso_contact = false;            ///< ground truth: an obstacle presses on the torso
+  uint8_t tick_faults = 0;               ///< the supervisor's TickFault bits this tick
+  uint32_t board_faults = 0;             ///< link::FaultBit this tick
+  bool safe_mode = false;                ///< the board holds every joint damped (link timed out)
   /// Electrical power over the last tick, averaged over its plant steps: per
   /// joint, mechanical tau qd plus copper loss (tau / kt)^2 R, each joint's sum
   /// clamped at 0 (no regeneration credit: a joint that brakes draws nothing
@@ -108,28 +117,28 @@ class Simulation {
   int64_t tick() const { return tick_; }
   int64_t plant_steps_per_tick() const { return substeps_; }
   double control_period_s() const { return config_.control_period_s; }
-  const ControllerOutput& last_output() const { return last_output_; }
-  /// What the controller sees this tick: the board's measurements.
-  ControllerInput controller_input() const;
-  const SimBoard& board() const { return *board_; }
-  const Controller& controller() const { return *controller_; }
+  /// The planner's last controller output (plans, footholds, IK status).
+  const ControllerOutput& last_output() const { return planner_->output(); }
+  const SimPort& port() const { return *port_; }
+  SimPlanner& planner() { return *planner_; }
+  const SimPlanner& planner() const { return *planner_; }
+  const Controller& controller() const { return planner_->controller(); }
 
  private:
   void stand_up();
-  /// Each leg's planned foothold relative to its hip, from the last controller output.
-  std::array<Vec2d, kLegCount> footholds_from_hip() const;
+  /// The board's tick and then the planner's, at the current tick.
+  void run_board_and_planner();
   void record(double energy_J);
 
   SimulationConfig config_;
   Plant plant_;
   GaitScheduler gait_;
-  std::unique_ptr<Controller> controller_;
-  std::unique_ptr<SimBoard> board_;
+  std::unique_ptr<SimPort> port_;
+  std::unique_ptr<SimPlanner> planner_;
   int64_t substeps_ = 10;
   int64_t tick_ = 0;
   InvariantMonitor monitor_;
   std::optional<SimFault> fault_;
-  ControllerOutput last_output_{};
   TickState state_{};
 };
 

@@ -6,7 +6,7 @@
 // window or t_up above what the observer and detector take, an observer gain
 // with K_O T >= 1 as the build holds T (float, or Q20's 1049 / 2^20 s tick).
 // Those limits are not copied here: each is found by asking the board itself
-// (the same SimBoard a trial builds, with every other key at its default)
+// (the same SimPort a trial builds, with every other key at its default)
 // and bisecting on the value, once per process, so the reader, the
 // generator and the messages follow the board if it ever changes.
 #pragma once

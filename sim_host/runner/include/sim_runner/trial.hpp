@@ -31,7 +31,7 @@ class TickSink {
   virtual ~TickSink() = default;
   virtual void tick(const untangle::sim::TickState& s, const LegReaction& reaction) = 0;
   /// The board's exact inputs and outputs of the same tick (for replay files).
-  virtual void board_tick(const untangle::sim::SimBoard& board) { (void)board; }
+  virtual void board_tick(const untangle::sim::SimPort& board) { (void)board; }
 };
 
 /// Forwards every tick to several sinks (a CSV log and a replay file, say).
@@ -44,7 +44,7 @@ class SinkList : public TickSink {
   void tick(const untangle::sim::TickState& s, const LegReaction& reaction) override {
     for (TickSink* k : sinks_) k->tick(s, reaction);
   }
-  void board_tick(const untangle::sim::SimBoard& board) override {
+  void board_tick(const untangle::sim::SimPort& board) override {
     for (TickSink* k : sinks_) k->board_tick(board);
   }
 
@@ -61,7 +61,7 @@ class ReplaySink : public TickSink {
   explicit ReplaySink(std::string path);
   ~ReplaySink() override;
   void tick(const untangle::sim::TickState&, const LegReaction&) override {}
-  void board_tick(const untangle::sim::SimBoard& board) override;
+  void board_tick(const untangle::sim::SimPort& board) override;
   /// Closes and renames; throws std::runtime_error naming what failed.
   void commit();
 
