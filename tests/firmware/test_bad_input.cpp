@@ -331,7 +331,7 @@ TEST(BadInput, ReactionTargetsAreSaturatedLikeAnyCommand) {
       for (int j = 0; j < 2; ++j) {
         const JointTarget<float>& t = out.core.command[i][j];
         const JointCommand<float> c = std::remove_reference_t<decltype(board)>::from_target(t);
-        const ActuatorOutput<float> a = actuator_torque(c, out.core.q_rad[i][j], out.core.qd_radps[i][j], board.limits(i, j));
+        const ActuatorOutput<float> a = actuator_torque(c, out.core.q_rad[i][j], board.damping_speed(i, j), board.limits(i, j));
         CHECK_EQUAL(a.tau_Nm, out.tau_command_Nm[i][j]);
       }
     }

@@ -101,7 +101,14 @@ template <typename Model, int NLegs> struct BoardConfig {
   SwingStrategy strategy = SwingStrategy::kOurs;  ///< until the planner's first frame says otherwise
   TravelDirection travel = TravelDirection::kForward;
   uint32_t link_timeout_ticks = 100;
+  /// The joint speed the actuator law damps with: the angle's difference over
+  /// this many ticks (1: the sensor's one-tick speed). One encoder count over
+  /// one tick is 2 pi / (2^bits T): 24.5 rad/s at 8 bits and 1 ms, 24.5 N m
+  /// through kd = 1, which saturates the joints; over N ticks it is 1/N of it.
+  /// The observer keeps the one-tick speed (it is its own low-pass).
+  int32_t damping_speed_window_ticks = 8;
 };
+constexpr int32_t kMaxDampingSpeedWindowTicks = 16;
 
 /// A parameter value from its wire count of micro-units, without a float in
 /// the way (the whole part and the fraction separately: |count| <= 1e9).

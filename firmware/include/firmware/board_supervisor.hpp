@@ -59,8 +59,13 @@ template <typename Model, int NLegs> class BoardSupervisor {
   /// Configures the core; torque limits come from the legs' parameters.
   /// `hold_kd_Nmsprad` is the safe mode's damping.
   BoardConfigStatus configure(const Config& cfg, T hold_kd_Nmsprad = T(0.5)) {
+    if (cfg.damping_speed_window_ticks < 1 || cfg.damping_speed_window_ticks > kMaxDampingSpeedWindowTicks)
+      return BoardConfigStatus::kBadSensorConfig;
     const BoardConfigStatus s = core_.configure(cfg);
     if (s != BoardConfigStatus::kOk) return s;
+    window_ = cfg.damping_speed_window_ticks;
+    for (int n = 1; n <= window_; ++n) inverse_span_s_[n] = T(1) / (static_cast<T>(n) * cfg.observer.period_s);
+    for (DampingSpeed& d : damping_) d = DampingSpeed{};
     for (int i = 0; i < NLegs; ++i) {
       for (int j = 0; j < kDof; ++j) {
         limits_[i][j].tau_max_Nm = cfg.legs[i].joints[j].tau_max_Nm;
@@ -108,6 +113,7 @@ template <typename Model, int NLegs> class BoardSupervisor {
       if (sf & kJointSensorCurrentRange) faults |= link::kFaultCurrentSensor;
       const bool hold = out.core.link_timed_out || planned.mode == link::BoardMode::kDampedHold ||
                         i >= link::kNumLegs || planned.legs[i].mode == link::LegMode::kDampedHold;
+      update_damping_speed(i, out.core, sf == 0);
       uint8_t af = 0;
       for (int j = 0; j < kDof; ++j) {
         const JointCommand<T> cmd = sf != 0                        ? JointCommand<T>{}
@@ -115,7 +121,7 @@ template <typename Model, int NLegs> class BoardSupervisor {
                                     : out.core.overrides_nominal[i] ? from_target(out.core.command[i][j])
                                                                     : from_wire(planned.legs[i].joints[kWireFirst + j]);
         const ActuatorOutput<T> a =
-            actuator_torque(cmd, out.core.q_rad[i][j], out.core.qd_radps[i][j], limits_[i][j]);
+            actuator_torque(cmd, out.core.q_rad[i][j], damping_[i].qd_radps[j], limits_[i][j]);
         out.tau_command_Nm[i][j] = a.tau_Nm;
         af = static_cast<uint8_t>(af | a.faults);
       }
@@ -191,9 +197,43 @@ template <typename Model, int NLegs> class BoardSupervisor {
   }
 
   const FaultSet& faults() const { return fault_set_; }
+  /// The speed the actuator law damped with in the last tick.
+  T damping_speed(int leg, int joint) const { return damping_[leg].qd_radps[joint]; }
   const ActuatorLimits<T>& limits(int leg, int joint) const { return limits_[leg][joint]; }
 
  private:
+  /// One leg's angles of the last window_ + 1 good ticks (a ring), and the
+  /// speed over them.
+  struct DampingSpeed {
+    T q_rad[kMaxDampingSpeedWindowTicks + 1][kDof] = {};
+    T qd_radps[kDof] = {};
+    int32_t count = 0;  ///< angles held, <= window_ + 1
+    int32_t next = 0;   ///< slot of the next angle
+  };
+
+  /// The leg's damping speed: (q_now - q_oldest) / (span T) over the good
+  /// ticks held; the sensor's speed until two are held. A sensor fault
+  /// empties the window (the angle across it is not a motion).
+  void update_damping_speed(int leg, const CoreOutput& c, bool good) {
+    DampingSpeed& d = damping_[leg];
+    if (!good) {
+      d.count = 0;
+      d.next = 0;
+      for (int j = 0; j < kDof; ++j) d.qd_radps[j] = c.qd_radps[leg][j];
+      return;
+    }
+    const int32_t slots = window_ + 1;
+    for (int j = 0; j < kDof; ++j) d.q_rad[d.next][j] = c.q_rad[leg][j];
+    d.next = d.next + 1 == slots ? 0 : d.next + 1;
+    if (d.count < slots) ++d.count;
+    const int32_t span = d.count - 1;
+    // The oldest angle held: `span` slots behind the newest.
+    const int32_t newest = d.next == 0 ? slots - 1 : d.next - 1;
+    const int32_t oldest = newest - span < 0 ? newest - span + slots : newest - span;
+    for (int j = 0; j < kDof; ++j)
+      d.qd_radps[j] = span == 0 ? c.qd_radps[leg][j] : (d.q_rad[newest][j] - d.q_rad[oldest][j]) * inverse_span_s_[span];
+  }
+
   /// The wire carries abad, hip, knee; a planar leg (hip, knee) takes the last two.
   static constexpr int kWireFirst = link::kJointsPerLeg - kDof;
   static_assert(kWireFirst >= 0, "more joints than the link carries");
@@ -206,6 +246,9 @@ template <typename Model, int NLegs> class BoardSupervisor {
   uint32_t last_tick_ = 0;
   bool have_tick_ = false;
   bool watchdog_reset_unreported_ = false;
+  DampingSpeed damping_[NLegs];
+  int32_t window_ = 1;
+  T inverse_span_s_[kMaxDampingSpeedWindowTicks + 1] = {};
   uint32_t reported_overruns_ = 0;
 };
 

@@ -131,8 +131,8 @@ void Simulation::record(double energy_J) {
     l.in_contact = c.active;
     l.slipping = c.slipping;
     l.slip_m = c.slip_m;
-    l.stance = plan.legs[k].stance;
-    l.phase = gait_.phase(i, tick_ > 0 ? tick_ - 1 : 0).phase;
+    l.stance = !board.core.in_swing[i];
+    l.phase = gait_.phase(i, tick_ > 0 ? tick_ - 1 : 0).phase;  // the plan the board runs came from the last tick
     l.ik = plan.legs[k].ik;
     const SimBoardOutput& b = board.core;
     for (int j = 0; j < kLegJoints; ++j) {

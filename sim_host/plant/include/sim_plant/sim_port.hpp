@@ -13,7 +13,8 @@
 //     rounded to the nearest count;
 //   - current: the torque the motors held over the last tick divided by the
 //     torque constant, plus zero-mean Gaussian noise of current_noise_A RMS
-//     (seeded), quantised at current_lsb_A per count;
+//     (seeded), quantised at current_lsb_A per count; the ADC's range must
+//     cover 1.1 x each joint's saturation current (refused otherwise);
 //   - link: a frame the planner sends in tick k arrives before the board's
 //     tick k + 1; the board's status of tick k reaches the planner in tick k.
 // Faults from the scenario's `faults:` section act on these drivers and the
@@ -49,7 +50,11 @@ enum class BoardScalar : uint8_t {
 struct SensorSettings {
   int encoder_bits = 16;          ///< counts per joint revolution = 2^bits
   double current_noise_A = 0.05;  ///< RMS phase-current noise
-  double current_lsb_A = 0.001;   ///< ADC resolution
+  /// ADC resolution. 2 mA: the int16 ADC then spans +-65.5 A, past the
+  /// saturation current of every Spirit-40 joint (hip 21 N m / 0.546 N m/A =
+  /// 38.5 A). A range below it would put every saturated command at the rail,
+  /// a sensor fault, and the board zeroes a faulted leg's torque.
+  double current_lsb_A = 0.002;
   uint64_t seed = 1;
 };
 

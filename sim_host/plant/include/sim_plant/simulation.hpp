@@ -57,7 +57,7 @@ struct LegTickState {
   bool in_contact = false;
   bool slipping = false;
   double slip_m = 0.0;                   ///< slide of the toe since this contact began
-  bool stance = true;                    ///< the gait's plan at the last tick
+  bool stance = true;                    ///< not in swing on the board this tick (the plan it runs is the last tick's)
   double phase = 0.0;
   IkStatus ik = IkStatus::kOk;
   // What the board sees and concludes (sensors -> observer -> detector).
