@@ -23,7 +23,19 @@ int32_t nearest_to_zero(const FieldSpec& spec) {
   return 0;
 }
 
+// +-2^31: inside, a float rounds to an int32 without overflow; outside (and
+// at -2^31) it is beyond every raw range (|limits| <= 2^30).
+constexpr float kTwoTo31 = 2147483648.0f;
+constexpr uint32_t kTwoTo31Bits = 0x4F000000u;
+constexpr uint32_t kMinusTwoTo31Bits = 0xCF000000u;
+
 }  // namespace
+
+Quantised clamp_raw(int64_t value, const FieldSpec& spec) {
+  if (value > spec.raw_max) return Quantised{spec.raw_max, QuantStatus::kClamped};
+  if (value < spec.raw_min) return Quantised{spec.raw_min, QuantStatus::kClamped};
+  return Quantised{static_cast<int32_t>(value), QuantStatus::kExact};
+}
 
 namespace float_ops {
 
@@ -40,17 +52,12 @@ int32_t round_half_away(float x) {
 Quantised quantise(float value, const FieldSpec& spec) {
   // Scale first; an overflow goes to +-infinity, which still compares correctly.
   const float scaled = value * spec.counts_per_unit;
-  const float lo = static_cast<float>(spec.raw_min);
-  const float hi = static_cast<float>(spec.raw_max);
-  if (scaled >= lo && scaled <= hi) {
-    // float(raw_max) may round up for limits that are not exact floats: clamp again.
-    const int32_t r = round_half_away(scaled);
-    if (r > spec.raw_max) return Quantised{spec.raw_max, QuantStatus::kExact};
-    if (r < spec.raw_min) return Quantised{spec.raw_min, QuantStatus::kExact};
-    return Quantised{r, QuantStatus::kExact};
-  }
-  if (scaled > hi) return Quantised{spec.raw_max, QuantStatus::kClamped};
-  if (scaled < lo) return Quantised{spec.raw_min, QuantStatus::kClamped};
+  // The nearest count, then the integer range: the same count as clamping the
+  // scaled value to [raw_min, raw_max] and rounding it (the limits are whole),
+  // and "clamped" exactly when that nearest count is outside the range.
+  if (scaled > -kTwoTo31 && scaled < kTwoTo31) return clamp_raw(round_half_away(scaled), spec);
+  if (scaled >= kTwoTo31) return Quantised{spec.raw_max, QuantStatus::kClamped};
+  if (scaled <= -kTwoTo31) return Quantised{spec.raw_min, QuantStatus::kClamped};
   return Quantised{nearest_to_zero(spec), QuantStatus::kNotANumber};  // every comparison failed: NaN
 }
 
@@ -68,30 +75,14 @@ Quantised quantise(float value, const FieldSpec& spec) {
   // test and the rounding below see this rounded product, not the exact one
   // (they differ when the product rounds onto or off a half count).
   const uint32_t scaled = fbits::mul(fbits::to_bits(value), fbits::to_bits(spec.counts_per_unit));
-  // The limits as floats, rounded like static_cast<float>(int32_t).
-  const uint32_t lo = fbits::from_int32(spec.raw_min);
-  const uint32_t hi = fbits::from_int32(spec.raw_max);
-  if (fbits::greater_equal(scaled, lo) && fbits::less_equal(scaled, hi)) {
-    // float(raw_max) may round up for limits that are not exact floats: clamp again.
-    const int32_t r = fbits::round_half_away(scaled);
-    if (r > spec.raw_max) return Quantised{spec.raw_max, QuantStatus::kExact};
-    if (r < spec.raw_min) return Quantised{spec.raw_min, QuantStatus::kExact};
-    return Quantised{r, QuantStatus::kExact};
+  // The nearest count, then the integer range, as in float_ops::quantise.
+  if (fbits::greater(scaled, kMinusTwoTo31Bits) && fbits::less(scaled, kTwoTo31Bits)) {
+    return clamp_raw(fbits::round_half_away(scaled), spec);
   }
-  if (fbits::greater(scaled, hi)) return Quantised{spec.raw_max, QuantStatus::kClamped};
-  if (fbits::less(scaled, lo)) return Quantised{spec.raw_min, QuantStatus::kClamped};
+  if (fbits::greater_equal(scaled, kTwoTo31Bits)) return Quantised{spec.raw_max, QuantStatus::kClamped};
+  if (fbits::less_equal(scaled, kMinusTwoTo31Bits)) return Quantised{spec.raw_min, QuantStatus::kClamped};
   return Quantised{nearest_to_zero(spec), QuantStatus::kNotANumber};  // every comparison failed: NaN
 }
-
-}  // namespace integer_ops
-
-Quantised clamp_raw(int64_t value, const FieldSpec& spec) {
-  if (value > spec.raw_max) return Quantised{spec.raw_max, QuantStatus::kClamped};
-  if (value < spec.raw_min) return Quantised{spec.raw_min, QuantStatus::kClamped};
-  return Quantised{static_cast<int32_t>(value), QuantStatus::kExact};
-}
-
-namespace integer_ops {
 
 float dequantise(int32_t raw, const FieldSpec& spec) {
   // Two roundings, as in static_cast<float>(raw) / counts_per_unit: the count

@@ -72,7 +72,9 @@ TEST(Quantisation, RoundsToNearestHalvesAwayFromZero) {
 
 TEST(Quantisation, MatchesDoubleOracleWithinHalfCount) {
   std::mt19937 rng(5);
-  const FieldSpec specs[] = {kGaitPhaseSpec, kFootholdSpec, kClearanceSpec, kJointTorqueSpec, kParamValueSpec};
+  const FieldSpec specs[] = {kGaitPhaseSpec,  kFootholdSpec,  kClearanceSpec, kJointTorqueSpec, kParamValueSpec,
+                             kJointQDesSpec,  kJointQdDesSpec, kJointKpSpec,  kJointKdSpec,     kJointTauFfSpec,
+                             kJointQSpec,     kJointQdSpec,   kJointTauSpec};
   for (const FieldSpec& s : specs) {
     const double lo = s.raw_min / static_cast<double>(s.counts_per_unit);
     const double hi = s.raw_max / static_cast<double>(s.counts_per_unit);
@@ -90,14 +92,66 @@ TEST(Quantisation, MatchesDoubleOracleWithinHalfCount) {
   }
 }
 
+// Every fixed-point field the decoder turns into a float: every in-range count,
+// through both implementations (the FPU's and the integer one) and the public
+// functions, comes back as the same count, reported exact. (The top kd count
+// is the one whose float lies past the range end: 65535 / 1000 gives
+// 65.5350037f, whose product with 1000 rounds to 65535.0039.)
 TEST(Quantisation, EveryRawCountSurvivesDequantiseThenQuantise) {
-  const FieldSpec specs[] = {kGaitPhaseSpec, kFootholdSpec, kClearanceSpec, kJointTorqueSpec};
-  for (const FieldSpec& s : specs) {
+  struct Named {
+    const char* name;
+    FieldSpec spec;
+  };
+  const Named specs[] = {{"gait phase", kGaitPhaseSpec}, {"foothold", kFootholdSpec}, {"clearance", kClearanceSpec},
+                         {"torque estimate", kJointTorqueSpec}, {"q_des", kJointQDesSpec}, {"qd_des", kJointQdDesSpec},
+                         {"kp", kJointKpSpec}, {"kd", kJointKdSpec}, {"tau_ff", kJointTauFfSpec}, {"q", kJointQSpec},
+                         {"qd", kJointQdSpec}, {"tau", kJointTauSpec}};
+  uint32_t counts = 0;
+  for (const Named& n : specs) {
+    const FieldSpec& s = n.spec;
     for (int32_t raw = s.raw_min; raw <= s.raw_max; ++raw) {
-      const Quantised q = quantise(dequantise(raw, s), s);
-      if (q.raw != raw || q.status != QuantStatus::kExact) FAIL("raw count did not survive a round trip");
+      const Quantised q[] = {quantise(dequantise(raw, s), s),
+                             float_ops::quantise(float_ops::dequantise(raw, s), s),
+                             integer_ops::quantise(integer_ops::dequantise(raw, s), s)};
+      for (const Quantised& k : q) {
+        if (k.raw != raw || k.status != QuantStatus::kExact) {
+          FAIL(StringFromFormat("%s: raw %ld came back as %ld, status %d", n.name, static_cast<long>(raw),
+                                static_cast<long>(k.raw), static_cast<int>(k.status))
+                   .asCharString());
+        }
+      }
+      ++counts;
     }
   }
+  LONGS_EQUAL(10001 + 20001 + 5001 + 64001 + 6 * 65535 + 2 * 65536, counts);
+}
+
+// kClamped means "the nearest count is outside the range": a value less than
+// half a count past an end is rounded onto it and reported exact; from half a
+// count on it is saturated and reported. The count is the same either way.
+TEST(Quantisation, ClampedMeansTheNearestCountIsOutsideTheRange) {
+  check_quantised(quantise(65.535f, kJointKdSpec), 65535, QuantStatus::kExact);   // 65535.0039 counts
+  check_quantised(quantise(65.5354f, kJointKdSpec), 65535, QuantStatus::kExact);  // 65535.4 counts
+  check_quantised(quantise(65.5356f, kJointKdSpec), 65535, QuantStatus::kClamped);
+  check_quantised(quantise(1.00004f, kFootholdSpec), 10000, QuantStatus::kExact);
+  check_quantised(quantise(1.00006f, kFootholdSpec), 10000, QuantStatus::kClamped);
+  check_quantised(quantise(-1.00004f, kFootholdSpec), -10000, QuantStatus::kExact);
+  check_quantised(quantise(-1.00006f, kFootholdSpec), -10000, QuantStatus::kClamped);
+  check_quantised(quantise(-0.00004f, kClearanceSpec), 0, QuantStatus::kExact);     // -0.4 counts rounds to 0
+  check_quantised(quantise(-0.00006f, kClearanceSpec), 0, QuantStatus::kClamped);
+  check_quantised(quantise(-0.49999997f, FieldSpec{1.0f, 0, 100}), 0, QuantStatus::kExact);
+  check_quantised(quantise(-0.5f, FieldSpec{1.0f, 0, 100}), 0, QuantStatus::kClamped);  // rounds away, to -1
+  check_quantised(quantise(99.5f, kUnitSpec), 100, QuantStatus::kExact);
+  check_quantised(quantise(100.4f, kUnitSpec), 100, QuantStatus::kExact);
+  check_quantised(quantise(100.5f, kUnitSpec), 100, QuantStatus::kClamped);
+  check_quantised(quantise(-100.5f, kUnitSpec), -100, QuantStatus::kClamped);
+  check_quantised(quantise(4.5f, FieldSpec{1.0f, 5, 10}), 5, QuantStatus::kExact);    // 4.5 rounds away from zero, to 5
+  check_quantised(quantise(-4.5f, FieldSpec{1.0f, -10, -5}), -5, QuantStatus::kExact);
+  check_quantised(quantise(4.4999995f, FieldSpec{1.0f, 5, 10}), 5, QuantStatus::kClamped);
+  // Beyond the int32 range of the conversion: saturated without converting.
+  check_quantised(quantise(2147483648.0f, kUnitSpec), 100, QuantStatus::kClamped);
+  check_quantised(quantise(-2147483648.0f, kUnitSpec), -100, QuantStatus::kClamped);
+  check_quantised(quantise(2147483520.0f, kUnitSpec), 100, QuantStatus::kClamped);  // the largest float below 2^31
 }
 
 TEST(Quantisation, NaNMapsToDefinedValueAndIsFlagged) {
@@ -180,7 +234,7 @@ struct NamedSpec {
 };
 
 // Every spec of the codec, then specs that reach the corner cases: limits that
-// are not exact floats (float(raw_max) rounds up: the second clamp), a scale
+// are not exact floats (float(raw_max) rounds up past raw_max), a scale
 // that is not a power of ten or not exact, products that underflow or
 // overflow, ranges that exclude zero (NaN maps to the end nearest zero), a
 // subnormal scale.
@@ -188,7 +242,11 @@ const NamedSpec kCodecSpecs[] = {
     {"kGaitPhaseSpec", kGaitPhaseSpec},     {"kFootholdSpec", kFootholdSpec},
     {"kClearanceSpec", kClearanceSpec},     {"kParamValueSpec", kParamValueSpec},
     {"kJointTorqueSpec", kJointTorqueSpec}, {"kTimeMsSpec", kTimeMsSpec},
-    {"kWorstTickSpec", kWorstTickSpec},
+    {"kWorstTickSpec", kWorstTickSpec},     {"kJointQDesSpec", kJointQDesSpec},
+    {"kJointQdDesSpec", kJointQdDesSpec},   {"kJointKpSpec", kJointKpSpec},
+    {"kJointKdSpec", kJointKdSpec},         {"kJointTauFfSpec", kJointTauFfSpec},
+    {"kJointQSpec", kJointQSpec},           {"kJointQdSpec", kJointQdSpec},
+    {"kJointTauSpec", kJointTauSpec},
 };
 const NamedSpec kCornerSpecs[] = {
     {"unit", FieldSpec{1.0f, -100, 100}},
@@ -499,9 +557,9 @@ TEST(QuantiseBitExact, QuantiseMatchesReferenceOnEdgeCases) {
   };
   for (const NamedSpec& s : kCodecSpecs) check_spec(s);
   for (const NamedSpec& s : kCornerSpecs) check_spec(s);
-  // The second clamp: float(2^30 - 1) rounds up to 2^30, which passes the
-  // range test, rounds to 2^30 and is put back to raw_max, still "exact".
-  check_quantised(quantise(1073741824.0f / 7.0f, kCornerSpecs[2].spec), 1073741823, QuantStatus::kExact);
+  // float(2^30 - 1) rounds up to 2^30: a value whose product is 2^30 counts
+  // has its nearest count one past raw_max, so it is saturated and reported.
+  check_quantised(quantise(1073741824.0f / 7.0f, kCornerSpecs[2].spec), 1073741823, QuantStatus::kClamped);
   check_quantised(quantise(-0.0f, kFootholdSpec), 0, QuantStatus::kExact);
   check_quantised(quantise(-0.0f, kClearanceSpec), 0, QuantStatus::kExact);  // -0 >= 0
 }
@@ -524,6 +582,100 @@ TEST(QuantiseBitExact, QuantiseMatchesReferenceOnRandomBitPatterns) {
   };
   for (const NamedSpec& s : kCodecSpecs) run(s, 250000);
   for (const NamedSpec& s : kCornerSpecs) run(s, 40000);
+}
+
+namespace {
+
+// The version-1 quantiser, verbatim in its float form: range test on the
+// scaled float against float(raw_min) and float(raw_max), "exact" inside
+// (with a second clamp), "clamped" outside. The current one must give the
+// same count for every input; only the status may differ, and only where the
+// nearest count and the float range test disagree.
+Quantised v1_quantise(float value, const FieldSpec& spec) {
+  const float scaled = value * spec.counts_per_unit;
+  const float lo = static_cast<float>(spec.raw_min);
+  const float hi = static_cast<float>(spec.raw_max);
+  if (scaled >= lo && scaled <= hi) {
+    const int32_t r = reference::round_half_away(scaled);
+    if (r > spec.raw_max) return Quantised{spec.raw_max, QuantStatus::kExact};
+    if (r < spec.raw_min) return Quantised{spec.raw_min, QuantStatus::kExact};
+    return Quantised{r, QuantStatus::kExact};
+  }
+  if (scaled > hi) return Quantised{spec.raw_max, QuantStatus::kClamped};
+  if (scaled < lo) return Quantised{spec.raw_min, QuantStatus::kClamped};
+  const int32_t zero = spec.raw_min > 0 ? spec.raw_min : (spec.raw_max < 0 ? spec.raw_max : 0);
+  return Quantised{zero, QuantStatus::kNotANumber};
+}
+
+// Same count as version 1; a status change only in the two places it may:
+// version 1 "clamped" but the scaled value less than half a count past the
+// end (now exact), or version 1 "exact" through its second clamp (float(limit)
+// rounded past the limit; now clamped). Counts the changes of each kind.
+struct V1Comparison {
+  uint64_t now_exact = 0;
+  uint64_t now_clamped = 0;
+  void check(float value, const NamedSpec& s) {
+    const Quantised now = expect_quantise_matches(value, s);
+    const Quantised old = v1_quantise(value, s.spec);
+    if (now.raw != old.raw) {
+      FAIL(StringFromFormat("quantise(0x%08x, %s): count %ld, version 1 %ld", static_cast<unsigned>(to_bits(value)),
+                            s.name, static_cast<long>(now.raw), static_cast<long>(old.raw))
+               .asCharString());
+    }
+    if (now.status == old.status) return;
+    const double scaled = static_cast<double>(from_bits(fbits::mul(to_bits(value), to_bits(s.spec.counts_per_unit))));
+    const bool within_half_past_end = (scaled > s.spec.raw_max && scaled < s.spec.raw_max + 0.5) ||
+                                      (scaled < s.spec.raw_min && scaled > s.spec.raw_min - 0.5) ||
+                                      (s.spec.raw_min > 0 && scaled == s.spec.raw_min - 0.5) ||
+                                      (s.spec.raw_max < 0 && scaled == s.spec.raw_max + 0.5);
+    if (old.status == QuantStatus::kClamped && now.status == QuantStatus::kExact && within_half_past_end) {
+      ++now_exact;
+      return;
+    }
+    const bool past_end = scaled > s.spec.raw_max || scaled < s.spec.raw_min;
+    if (old.status == QuantStatus::kExact && now.status == QuantStatus::kClamped && past_end) {
+      ++now_clamped;
+      return;
+    }
+    FAIL(StringFromFormat("quantise(0x%08x, %s): status %d, version 1 %d", static_cast<unsigned>(to_bits(value)),
+                          s.name, static_cast<int>(now.status), static_cast<int>(old.status))
+             .asCharString());
+  }
+};
+
+}  // namespace
+
+TEST(QuantiseBitExact, CountIsVersion1sForEveryInputAndOnlyTheStatusNearTheEndsChanged) {
+  V1Comparison cmp;
+  XorShift64 rng{0xC0FFEE11u};
+  const std::vector<uint32_t> specials = special_patterns();
+  const auto run = [&](const NamedSpec& s) {
+    for (uint32_t b : specials) cmp.check(from_bits(b), s);
+    // Within a few counts of each end, densely: every float in a window of a
+    // hundredth of a count around each quarter count.
+    const double cpu = static_cast<double>(s.spec.counts_per_unit);
+    for (int64_t end : {int64_t{s.spec.raw_min}, int64_t{s.spec.raw_max}}) {
+      for (int q = -12; q <= 12; ++q) {
+        float f = static_cast<float>((static_cast<double>(end) + 0.25 * q) / cpu);
+        for (int i = 0; i < 40; ++i) f = next_down(f);
+        for (int i = 0; i < 81; ++i, f = next_up(f)) {
+          cmp.check(f, s);
+          cmp.check(-f, s);
+        }
+      }
+    }
+    // Random patterns, and random values around the range.
+    const double top = static_cast<double>(std::max(std::abs(int64_t{s.spec.raw_min}), std::abs(int64_t{s.spec.raw_max})));
+    for (int i = 0; i < 100000; ++i) {
+      cmp.check(from_bits(rng.next()), s);
+      const double u = (static_cast<double>(rng.next()) / 4294967296.0 * 2.4 - 1.2) * top / cpu;
+      cmp.check(static_cast<float>(u), s);
+    }
+  };
+  for (const NamedSpec& s : kCodecSpecs) run(s);
+  for (const NamedSpec& s : kCornerSpecs) run(s);
+  CHECK(cmp.now_exact > 0);    // reached: e.g. the top kd count's own float
+  CHECK(cmp.now_clamped > 0);  // reached: the corner specs with inexact limits
 }
 
 TEST(QuantiseBitExact, QuantiseMatchesReferenceNearEveryHalfCount) {

@@ -2,7 +2,9 @@
 // the wire is an integer count of a fixed resolution (lsb) within a stated raw
 // range. Quantising clamps first, then rounds to nearest (halves away from
 // zero), so an out-of-range value saturates at the range end instead of
-// wrapping into a neighbouring field (the bug in bgkatz's float_to_uint).
+// wrapping into a neighbouring field (the bug in bgkatz's float_to_uint). The
+// limits are whole counts, so this is the count that rounding and then
+// clamping gives, which is how it is computed: no conversion ever overflows.
 //
 // NaN is never relied on: values are tested with comparisons that NaN fails,
 // and a NaN maps to a defined value and is reported.
@@ -20,7 +22,8 @@ namespace untangle {
 namespace link {
 
 /// One fixed-point field: raw = round(value * counts_per_unit), raw_min <= raw <= raw_max.
-/// |raw_min|, |raw_max| <= 2^30 so that the float comparisons below are exact.
+/// |raw_min|, |raw_max| <= 2^30, so every in-range count is well inside int32
+/// and inside the float-to-int conversion's domain.
 struct FieldSpec {
   float counts_per_unit;  ///< 1 / resolution, e.g. 10000 for 0.1 mm per count of a value in m
   int32_t raw_min;
@@ -28,8 +31,8 @@ struct FieldSpec {
 };
 
 enum class QuantStatus : uint8_t {
-  kExact = 0,     ///< in range (rounded to the nearest count)
-  kClamped = 1,   ///< outside the range (including +-infinity): saturated at the nearer end
+  kExact = 0,     ///< the nearest count is in range (so is a value less than half a count past an end)
+  kClamped = 1,   ///< the nearest count is outside the range (+-infinity too): saturated at the nearer end
   kNotANumber = 2 ///< NaN: mapped to the in-range count nearest zero
 };
 
@@ -46,8 +49,12 @@ int32_t round_half_away(float x);
 
 /// Clamps then rounds `value` into `spec`'s range, as the float code
 /// `scaled = value * counts_per_unit` (single precision, so the product is
-/// rounded to a float before the range test and round_half_away), compared
-/// with float(raw_min) and float(raw_max).
+/// rounded to a float before round_half_away), then the nearest count
+/// round_half_away(scaled) limited to [raw_min, raw_max]; |scaled| >= 2^31
+/// (infinities included) saturates without a conversion. kClamped exactly when
+/// the nearest count was outside the range: so a value the decoder produced
+/// from an in-range count is never reported, even where its float lies a
+/// fraction of a count beyond the range end (65535 / 1000 -> 65.5350037f).
 Quantised quantise(float value, const FieldSpec& spec);
 
 /// Clamps an integer into `spec`'s raw range (for fields already in counts).
