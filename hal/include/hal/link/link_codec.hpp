@@ -45,8 +45,8 @@ constexpr std::size_t kMaxRawFrameSize = kHeaderSize + kMaxPayloadSize + kCrcSiz
 constexpr std::size_t kMaxEncodedFrameSize = cobs_max_encoded_size(kMaxRawFrameSize);       // 244, without delimiter
 constexpr std::size_t kMaxWireFrameSize = kMaxEncodedFrameSize + 1;                        // 245, with delimiter
 
-// The numbers hal/LINK_PROTOCOL.md states (tests/hal/test_codec.cpp checks the
-// document against these constants).
+// The numbers hal/LINK_PROTOCOL.md states (tests/hal/test_protocol_doc.cpp
+// checks the document against these constants).
 static_assert(kLegCommandSize == 47, "leg block size");
 static_assert(kCommandPayloadSize == 232, "PlannerCommand payload size");
 static_assert(kStatusPayloadSize == 127, "BoardStatus payload size");
