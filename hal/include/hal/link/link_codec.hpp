@@ -101,7 +101,7 @@ constexpr uint8_t kLegFlagsReserved = 0xF8u;
 /// still produced; the caller decides whether a clamped value is a fault.
 struct EncodeResult {
   std::size_t length;       ///< wire bytes written, delimiter included; 0 if `out` was too small
-  uint16_t clamped_fields;  ///< values (and a parameter count > kMaxParamUpdates) saturated at a range end, +-infinity included
+  uint16_t clamped_fields;  ///< values whose nearest count is outside the range (+-infinity too), and a parameter count > kMaxParamUpdates: saturated at the range end
   uint16_t nan_fields;      ///< NaN values, sent as the in-range count nearest zero
   uint16_t invalid_fields;  ///< enum values or wire codes outside their set (sent as 0), reserved fault bits (dropped)
 };
