@@ -45,8 +45,8 @@ constexpr std::size_t kMaxRawFrameSize = kHeaderSize + kMaxPayloadSize + kCrcSiz
 constexpr std::size_t kMaxEncodedFrameSize = cobs_max_encoded_size(kMaxRawFrameSize);       // 244, without delimiter
 constexpr std::size_t kMaxWireFrameSize = kMaxEncodedFrameSize + 1;                        // 245, with delimiter
 
-// The numbers hal/LINK_PROTOCOL.md states (tests/hal/test_codec.cpp checks the
-// document against these constants).
+// The numbers hal/LINK_PROTOCOL.md states (tests/hal/test_protocol_doc.cpp
+// checks the document against these constants).
 static_assert(kLegCommandSize == 47, "leg block size");
 static_assert(kCommandPayloadSize == 232, "PlannerCommand payload size");
 static_assert(kStatusPayloadSize == 127, "BoardStatus payload size");
@@ -101,7 +101,7 @@ constexpr uint8_t kLegFlagsReserved = 0xF8u;
 /// still produced; the caller decides whether a clamped value is a fault.
 struct EncodeResult {
   std::size_t length;       ///< wire bytes written, delimiter included; 0 if `out` was too small
-  uint16_t clamped_fields;  ///< values (and a parameter count > kMaxParamUpdates) saturated at a range end, +-infinity included
+  uint16_t clamped_fields;  ///< values whose nearest count is outside the range (+-infinity too), and a parameter count > kMaxParamUpdates: saturated at the range end
   uint16_t nan_fields;      ///< NaN values, sent as the in-range count nearest zero
   uint16_t invalid_fields;  ///< enum values or wire codes outside their set (sent as 0), reserved fault bits (dropped)
 };
