@@ -9,3 +9,9 @@ add_library(hal STATIC
   src/link_receiver.cpp)
 target_include_directories(hal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 untangle_core_flags(hal)
+# The codec's field-by-field (de)serialisation is straight-line code run once
+# per frame, not per leg: on the boards it is built for size (about 1.5 KB of
+# the image's text), the per-leg path stays at -O2.
+if(CMAKE_CROSSCOMPILING)
+  set_source_files_properties(src/link_codec.cpp PROPERTIES COMPILE_OPTIONS "-Os")
+endif()

@@ -108,7 +108,7 @@ template <typename Model, int NLegs> struct BoardConfig {
   /// The observer keeps the one-tick speed (it is its own low-pass).
   int32_t damping_speed_window_ticks = 8;
 };
-constexpr int32_t kMaxDampingSpeedWindowTicks = 16;
+constexpr int32_t kMaxDampingSpeedWindowTicks = 8;
 
 /// A parameter value from its wire count of micro-units, without a float in
 /// the way (the whole part and the fraction separately: |count| <= 1e9).
@@ -135,7 +135,8 @@ template <typename Model, int NLegs> class BoardCore {
   BoardCore(const BoardCore&) = delete;
   BoardCore& operator=(const BoardCore&) = delete;
 
-  BoardConfigStatus configure(const Config& cfg) {
+  // Set-up code runs once: built for size (cold), the per-tick path for speed.
+  __attribute__((cold)) BoardConfigStatus configure(const Config& cfg) {
     Settings s;
     s.observer = cfg.observer;
     s.detector = cfg.detector;
@@ -218,7 +219,9 @@ template <typename Model, int NLegs> class BoardCore {
   /// A newly accepted frame's settings: the requested set with its updates
   /// applied, checked whole. True when the frame's settings were refused
   /// (none of them is taken: a half-applied set could be inconsistent).
-  bool take_new_frame_settings(const link::PlannerCommand& cmd) {
+  // Out of line and built for size: a few dozen instructions per accepted
+  // frame, against the per-leg work of every tick.
+  __attribute__((cold, noinline)) bool take_new_frame_settings(const link::PlannerCommand& cmd) {
     const uint32_t accepted = receiver_.stats().frames_accepted;
     if (accepted == frames_seen_) return false;
     frames_seen_ = accepted;
@@ -274,7 +277,7 @@ template <typename Model, int NLegs> class BoardCore {
 
   /// At a leg's lift-off: the requested settings, if it does not run them yet,
   /// and the planner's acknowledgement of an escalation.
-  void take_settings_at_liftoff(LegChannel& leg) {
+  __attribute__((cold, noinline)) void take_settings_at_liftoff(LegChannel& leg) {
     if (level3_accepted_ && leg.reaction.entrapped()) leg.reaction.acknowledge_escalation();
     if (leg.settings_version == settings_version_) return;
     // Each part was checked when requested, so none of these refuses it now.

@@ -58,7 +58,7 @@ template <typename Model, int NLegs> class BoardSupervisor {
 
   /// Configures the core; torque limits come from the legs' parameters.
   /// `hold_kd_Nmsprad` is the safe mode's damping.
-  BoardConfigStatus configure(const Config& cfg, T hold_kd_Nmsprad = T(0.5)) {
+  __attribute__((cold)) BoardConfigStatus configure(const Config& cfg, T hold_kd_Nmsprad = T(0.5)) {
     if (cfg.damping_speed_window_ticks < 1 || cfg.damping_speed_window_ticks > kMaxDampingSpeedWindowTicks)
       return BoardConfigStatus::kBadSensorConfig;
     const BoardConfigStatus s = core_.configure(cfg);
