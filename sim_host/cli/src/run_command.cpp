@@ -82,6 +82,29 @@ void write_fault(JsonWriter& w, const std::optional<untangle::sim::SimFault>& f)
   w.end_object();
 }
 
+/// The injected faults (fault_injection.hpp's kinds) and what came of them.
+void write_fault_report(JsonWriter& w, const std::optional<sim_runner::FaultReport>& f) {
+  if (!f) return;
+  using untangle::sim::FaultKind;
+  w.key("faults").begin_object();
+  auto per_kind = [&](const char* key, const std::array<int64_t, untangle::sim::kFaultKindCount>& counts) {
+    w.key(key).begin_object();
+    for (int k = 0; k < untangle::sim::kFaultKindCount; ++k)
+      if (counts[static_cast<std::size_t>(k)] != 0 || f->counts.events[static_cast<std::size_t>(k)] != 0)
+        w.key(untangle::sim::fault_kind_name(static_cast<FaultKind>(k))).value(counts[static_cast<std::size_t>(k)]);
+    w.end_object();
+  };
+  per_kind("events", f->counts.events);
+  per_kind("injected_ticks", f->counts.injected_ticks);
+  per_kind("flagged_in_time", f->counts.flagged);
+  w.key("safe_mode_ticks").value(f->counts.safe_mode_ticks);
+  w.key("zero_torque_leg_ticks").value(f->counts.zero_torque_leg_ticks);
+  w.key("rejected_frames").value(f->counts.rejected_frames);
+  w.key("progress_after_m").value(f->progress_after_m);
+  w.key("response").value(f->response);
+  w.end_object();
+}
+
 /// A sim_fault trial: its figures are not figures, every one is null.
 void write_faulted_trial(JsonWriter& w, const TrialMetrics& m) {
   w.begin_object();
@@ -90,6 +113,7 @@ void write_faulted_trial(JsonWriter& w, const TrialMetrics& m) {
   w.key("outcome").value(m.outcome);
   w.key("success").value(false);
   write_fault(w, m.fault);
+  write_fault_report(w, m.faults);
   w.key("obstacles_total").value(m.obstacles_total);
   for (const char* key : {"obstacles_cleared", "distance_m", "duration_s", "P_f_W", "P_o_W", "v_f_mps", "v_o_mps", "retractions",
                           "true_detections", "false_detections", "missed_detections", "contact_episodes",
@@ -109,6 +133,7 @@ void write_trial(JsonWriter& w, const TrialMetrics& m) {
   w.key("outcome").value(m.outcome);
   w.key("success").value(m.success);
   write_fault(w, m.fault);
+  write_fault_report(w, m.faults);
   w.key("obstacles_cleared").value(m.obstacles_cleared);
   w.key("obstacles_total").value(m.obstacles_total);
   w.key("distance_m").value(m.distance_m);

@@ -232,6 +232,12 @@ std::string shown_value(const std::string& text, std::size_t max_chars) {
 
 void check_scenario(const Scenario& s) {
   const double dt = kControlPeriod_s;
+  for (std::size_t k = 0; k < s.faults.size(); ++k) {
+    const std::string key = "faults[" + std::to_string(k) + "].at";
+    if (s.faults[k].at_s >= s.sim.duration_s)
+      throw ScenarioError(s.message(key, "starts at " + num(s.faults[k].at_s) + " s, at or after the trial's end (sim.duration " +
+                                             num(s.sim.duration_s) + " s): it would never act"));
+  }
   const untangle::sim::GaitStatus gs = untangle::sim::validate_gait(s.gait, dt);
   if (gs != untangle::sim::GaitStatus::kOk) throw ScenarioError(gait_refusal_message(s, gs, dt));
   // high_step swings at its own clearance whatever ground_clearance says: the

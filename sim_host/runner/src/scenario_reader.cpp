@@ -464,6 +464,75 @@ void read_obstacles(Reader& r, Scenario& s, const YAML::Node& n, const std::stri
   }
 }
 
+constexpr const char* kLegNames[] = {"FL", "BL", "FR", "BR"};
+constexpr const char* kJointNames[] = {"hip", "knee"};
+
+int index_of_name(Reader& r, const YAML::Node& v, const std::string& path, const char* const* names, int count,
+                  const std::string& what) {
+  const std::string name = r.name(v, path);
+  std::string list;
+  for (int k = 0; k < count; ++k) {
+    if (name == names[k]) return k;
+    list += std::string(k == 0 ? "" : ", ") + names[k];
+  }
+  r.fail(v, path, "unknown " + what + " '" + shown_value(name) + "' (" + list + ")");
+}
+
+void read_fault(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
+  using untangle::sim::FaultKind;
+  if (!n.IsMap()) r.fail(n, path, "expected a mapping (e.g. {kind: link_loss, at: 1.0, duration: 0.2}), got " + Reader::describe(n));
+  std::string kinds;
+  for (int k = 0; k < untangle::sim::kFaultKindCount; ++k)
+    kinds += std::string(k == 0 ? "" : ", ") + untangle::sim::fault_kind_name(static_cast<FaultKind>(k));
+  const YAML::Node kind_node = n["kind"];
+  if (!kind_node) r.fail(n, path, "missing key 'kind' (" + kinds + ")");
+  FaultSpec f;
+  f.source_line = line_of(n);
+  const std::string kind = r.name(kind_node, path + ".kind");
+  if (!untangle::sim::fault_kind_from_name(kind, f.kind))
+    r.fail(kind_node, path + ".kind", "unknown fault kind '" + shown_value(kind) + "' (" + kinds + ")");
+  if (!n["at"]) r.fail(n, path, "missing key 'at' (when it starts, s from the trial's start)");
+  const bool sensor = untangle::sim::fault_kind_is_sensor(f.kind);
+  if (sensor && (!n["leg"] || !n["joint"]))
+    r.fail(n, path, "a " + kind + " fault acts on one joint: give 'leg' (FL, BL, FR, BR) and 'joint' (hip, knee)");
+  std::vector<Reader::Field> fields = {
+      {"kind", [](const YAML::Node&, const std::string&) {}},
+      {"at", [&](const YAML::Node& v, const std::string& p) {
+         f.at_s = r.number_in(v, p, {0.0, 600.0, "s", "a fault's start must be in [0, 600] s", false, true});
+       }},
+      {"duration", [&](const YAML::Node& v, const std::string& p) {
+         f.duration_s = r.number_in(v, p, {0.001, 60.0, "s", "a fault lasts [0.001, 60] s (at least one control tick)"});
+       }}};
+  if (sensor) {
+    fields.push_back({"leg", [&](const YAML::Node& v, const std::string& p) { f.leg = index_of_name(r, v, p, kLegNames, 4, "leg"); }});
+    fields.push_back(
+        {"joint", [&](const YAML::Node& v, const std::string& p) { f.joint = index_of_name(r, v, p, kJointNames, 2, "joint"); }});
+  }
+  if (f.kind == FaultKind::kCountJump)
+    fields.push_back({"counts", [&](const YAML::Node& v, const std::string& p) {
+                        const double c = r.number_in(v, p, {1.0, 1.0e6, "counts",
+                                                            "a count jump's offset must be in [1, 1e6] counts either way",
+                                                            true});
+                        if (c != std::floor(c)) r.fail(v, p, "a count jump's offset is a whole number of counts");
+                        f.counts = static_cast<int32_t>(c);
+                      }});
+  r.read_map(n, path, fields);
+  s.faults.push_back(f);
+}
+
+void read_faults(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
+  if (n.IsNull()) return;
+  if (!n.IsSequence()) r.fail(n, path, "expected a list of faults (- {kind: ..., at: ...}), got " + Reader::describe(n));
+  std::size_t index = 0;
+  for (const YAML::Node& item : n) {
+    if (index == kMaxFaults)
+      r.fail(item, path + "[" + std::to_string(index) + "]",
+             "more than " + std::to_string(kMaxFaults) + " faults: a scenario holds at most " + std::to_string(kMaxFaults));
+    read_fault(r, s, item, path + "[" + std::to_string(index) + "]");
+    ++index;
+  }
+}
+
 /// YAML's tags, shown as written: "tag:yaml.org,2002:str" was "!!str".
 std::string tag_as_written(const std::string& tag) {
   const std::string core = "tag:yaml.org,2002:";
@@ -553,7 +622,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
                 {"gait", [&](const YAML::Node& v, const std::string& p) { read_gait(r, s, v, p); }},
                 {"sensors", [&](const YAML::Node& v, const std::string& p) { read_sensors(r, s, v, p); }},
                 {"sim", [&](const YAML::Node& v, const std::string& p) { read_sim(r, s, v, p); }},
-                {"obstacles", [&](const YAML::Node& v, const std::string& p) { read_obstacles(r, s, v, p); }}});
+                {"obstacles", [&](const YAML::Node& v, const std::string& p) { read_obstacles(r, s, v, p); }},
+                {"faults", [&](const YAML::Node& v, const std::string& p) { read_faults(r, s, v, p); }}});
   } catch (const YAML::Exception& e) {
     // A conversion yaml-cpp itself refused (should not happen: scalars are read as text).
     throw ScenarioError(shown_value(file, 1024) + ":" + std::to_string(e.mark.is_null() ? 0 : e.mark.line + 1) + ": " +

@@ -72,6 +72,16 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
     const int64_t base = static_cast<int64_t>(std::llround(offset * static_cast<double>(period_ticks)));
     offset = static_cast<double>((base + shift) % period_ticks) / static_cast<double>(period_ticks);
   }
+  for (const FaultSpec& f : s.faults) {
+    untangle::sim::FaultEvent e;
+    e.kind = f.kind;
+    e.start_tick = static_cast<int64_t>(std::llround(f.at_s / kControlPeriod_s));
+    e.ticks = std::max<int64_t>(1, static_cast<int64_t>(std::llround(f.duration_s / kControlPeriod_s)));
+    e.leg = f.leg;
+    e.joint = f.joint;
+    e.counts = f.counts;
+    c.faults.events.push_back(e);
+  }
   // The board in the loop: sensors (seeded noise), observer, detector.
   untangle::sim::BoardSettings& b = c.board;
   b.sensors.encoder_bits = s.sensors.encoder_bits;

@@ -79,6 +79,29 @@ MetricsSettings metrics_settings(const Scenario& s, const Plant& plant) {
   return m;
 }
 
+namespace {
+
+constexpr double kWalkedOnProgress_m = 0.10;
+
+FaultReport fault_report(const untangle::sim::Simulation& sim, const std::string& outcome, double travel_sign,
+                         double fault_end_progress_m) {
+  FaultReport r;
+  r.counts = sim.port().fault_counts();
+  r.progress_after_m = travel_sign * sim.state().body_position_m.x() - fault_end_progress_m;
+  const bool holding = sim.state().safe_mode;
+  if (outcome == "sim_fault" || (outcome == "fall" && !holding))
+    r.response = "unsafe";
+  else if (holding)
+    r.response = "stopped_safely";
+  else if (outcome == "success" || r.progress_after_m >= kWalkedOnProgress_m)
+    r.response = "walked_on";
+  else
+    r.response = "halted";
+  return r;
+}
+
+}  // namespace
+
 TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* sink) {
   TrialSimulation t = make_trial_simulation(s, seed);
   untangle::sim::Simulation& sim = *t.sim;
@@ -112,8 +135,14 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
   double best_progress_m = 0.0;
   int64_t best_tick = 0;
   std::string outcome = "timeout";
+  // The last injected fault's end, and the body's progress there.
+  int64_t faults_end_tick = 0;
+  for (const untangle::sim::FaultEvent& e : sim.port().faults().events)
+    faults_end_tick = std::max(faults_end_tick, e.start_tick + e.ticks);
+  double fault_end_progress_m = 0.0;
   while (sim.tick() < max_ticks) {
     sim.step();
+    if (sim.tick() <= faults_end_tick) fault_end_progress_m = d * sim.state().body_position_m.x();
     if (sim.fault()) {
       // The state left physics: this tick is not observed (no metrics, no log
       // row from it; an energy trip can lag one plant step, see
@@ -142,6 +171,7 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
   }
   TrialMetrics m = recorder.finish(outcome);
   m.fault = sim.fault();
+  if (!s.faults.empty()) m.faults = fault_report(sim, outcome, d, fault_end_progress_m);
   m.trial = trial;
   m.seed = seed;
   return m;

@@ -107,6 +107,7 @@
 #include <vector>
 
 #include "sim_obstacles/contact_feature.hpp"
+#include "sim_plant/fault_injection.hpp"
 #include "sim_plant/sim_fault.hpp"
 #include "sim_plant/simulation.hpp"
 
@@ -172,6 +173,21 @@ class ObserverLowPass {
   untangle::sim::Vec2d r_ = untangle::sim::Vec2d::Zero();
 };
 
+/// A trial with injected faults: what was injected, what the board flagged
+/// (fault_injection.hpp), and how the robot came out of it. `response`:
+///   walked_on       the board was out of the damped hold at the end and the
+///                   body advanced >= 0.10 m after the last fault ended (or succeeded);
+///   stopped_safely  the board was in its damped hold (link lost) at the end
+///                   or when the robot came down, and the plant stayed physical;
+///   halted          neither: out of the hold, but the walk did not resume;
+///   unsafe          the plant left physics (sim_fault), or the robot fell
+///                   while the board was not holding it damped.
+struct FaultReport {
+  untangle::sim::FaultCounts counts{};
+  std::string response;
+  double progress_after_m = 0.0;  ///< body travel after the last fault ended
+};
+
 struct TrialMetrics {
   int trial = 0;
   uint64_t seed = 0;
@@ -197,6 +213,7 @@ struct TrialMetrics {
   int64_t contact_timeline_omitted = 0;
   /// The contact that held a stalled or timed-out trial (see above).
   std::optional<ContactEpisode> held_by;
+  std::optional<FaultReport> faults;  ///< set when the scenario injected faults
 };
 
 /// Per-leg geometry the metrics need beyond TickState, computed by the runner

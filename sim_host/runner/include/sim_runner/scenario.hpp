@@ -17,7 +17,9 @@
 #include <string>
 #include <vector>
 
+
 #include "sim_obstacles/obstacle_spec.hpp"
+#include "sim_plant/fault_injection.hpp"
 #include "sim_plant/gait.hpp"
 
 namespace sim_runner {
@@ -70,6 +72,18 @@ struct SimSettings {
   double course_length_m = 3.0;    ///< success: the body passes this (same sign as gait.speed)
 };
 
+/// One entry of the `faults:` section (README, "Fault injection").
+struct FaultSpec {
+  untangle::sim::FaultKind kind = untangle::sim::FaultKind::kSensorDropout;
+  double at_s = 0.0;         ///< start, s from the trial's start
+  double duration_s = 0.001; ///< how long it lasts (at least one control tick)
+  int leg = 0;               ///< sensor kinds: FL 0, BL 1, FR 2, BR 3
+  int joint = 0;             ///< sensor kinds: hip 0, knee 1
+  int32_t counts = 1000;     ///< count_jump: the encoder's offset, counts
+  int source_line = 0;
+};
+constexpr std::size_t kMaxFaults = 64;
+
 struct Scenario {
   std::string file;                ///< as given, for messages
   std::string name;                ///< the file name without directory and extension
@@ -79,6 +93,7 @@ struct Scenario {
   SensorSettings sensors{};
   SimSettings sim{};
   std::vector<untangle::sim::ObstacleSpec> obstacles;  ///< unset values stay unset (obstacle_defaults fills them)
+  std::vector<FaultSpec> faults;   ///< injected into the board's drivers, link and clock
   /// Line of every key the file set, by path ("gait.period", "obstacles[1].x").
   std::map<std::string, int> key_lines;
 
