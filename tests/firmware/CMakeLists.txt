@@ -4,7 +4,7 @@ set(_fw_includes ${PROJECT_SOURCE_DIR}/firmware/target ${PROJECT_SOURCE_DIR}/fir
 
 untangle_add_suite(firmware_tests
   SOURCES test_replay_codec.cpp test_bad_input.cpp test_actuator.cpp test_hal_ports.cpp test_sensor_gap.cpp
-          test_decision_compare.cpp test_fixed_replay.cpp
+          test_decision_compare.cpp test_fixed_replay.cpp test_link_settings.cpp
   LIBS board_core replay_writer fixed_replay_check hal_port_host)
 target_include_directories(firmware_tests PRIVATE ${_fw_includes})
 

@@ -1,0 +1,147 @@
+// The link means what it says: the board takes the planner's per-joint
+// commands, its parameter updates, strategy, direction and escalation
+// acknowledgement, checks them, applies settings at a leg's lift-off (never
+// mid-swing), and refuses a bad set with the documented fault bit.
+#include <cmath>
+#include <cstdint>
+
+#include "fw_test_support.hpp"
+
+#include "CppUTest/TestHarness.h"
+
+using namespace fw_test;
+
+namespace {
+
+/// A board fed still samples and one planner frame per tick.
+struct Rig {
+  Board board;
+  link::LinkTransmitter tx;
+  Board::Output out{};
+  uint32_t t = 0;
+
+  Rig() { CHECK(board.configure(default_planar_board_config<4>()) == BoardConfigStatus::kOk); }
+  void step(const link::PlannerCommand& cmd) {
+    Input in = still_input(t++);
+    add_frame(in, tx, cmd);
+    board.tick(in, out);
+  }
+};
+
+link::ParamUpdate param(link::ParamId id, int32_t micro) { return link::ParamUpdate{id, micro}; }
+
+}  // namespace
+
+TEST_GROUP(LinkSettings){};
+
+// A stance leg runs the planner's impedance command: tau = tau_ff + kp (q_des - q) + kd (0 - qd),
+// the still pose giving qd = 0.
+TEST(LinkSettings, StanceLegRunsThePlannersJointCommand) {
+  Rig r;
+  link::PlannerCommand cmd = walk_command(-1);
+  cmd.legs[2].joints[2] = link::JointCommandWire{1.5f, 0.0f, 10.0f, 1.0f, 0.25f};  // FR knee
+  for (int k = 0; k < 3; ++k) r.step(cmd);
+  DOUBLES_EQUAL(0.25 + 10.0 * (1.5 - static_cast<double>(r.out.core.q_rad[2][1])), r.out.tau_command_Nm[2][1], 1e-5);
+  // The board mode DAMPED_HOLD overrides the joint commands: damping only, the leg still.
+  cmd.mode = link::BoardMode::kDampedHold;
+  r.step(cmd);
+  DOUBLES_EQUAL(0.0, r.out.tau_command_Nm[2][1], 1e-6);
+}
+
+// A parameter update sent mid-swing reaches the swinging leg only at its
+// next lift-off; a stance leg takes it at its own next lift-off.
+TEST(LinkSettings, ParameterUpdateAppliesAtTheNextLiftOffNotMidSwing) {
+  Rig r;
+  link::PlannerCommand swing0 = walk_command(0);
+  for (int k = 0; k < 5; ++k) r.step(swing0);  // leg 0 in swing
+  link::PlannerCommand with = swing0;
+  with.param_count = 1;
+  with.params[0] = param(link::ParamId::kTauContactStart, 3500000);  // 3.5 N m
+  r.step(with);
+  CHECK_FALSE(r.out.core.param_rejected);
+  DOUBLES_EQUAL(3.5, r.board.core().requested_settings().detector.tau_contact_start_Nm, 1e-6);
+  DOUBLES_EQUAL(2.0, r.board.core().detector_config(0).tau_contact_start_Nm, 1e-6);  // mid-swing: unchanged
+  for (int k = 0; k < 5; ++k) r.step(swing0);
+  DOUBLES_EQUAL(2.0, r.board.core().detector_config(0).tau_contact_start_Nm, 1e-6);
+  const link::PlannerCommand stance = walk_command(-1);
+  r.step(stance);  // touchdown
+  DOUBLES_EQUAL(2.0, r.board.core().detector_config(0).tau_contact_start_Nm, 1e-6);
+  r.step(swing0);  // the next lift-off
+  DOUBLES_EQUAL(3.5, r.board.core().detector_config(0).tau_contact_start_Nm, 1e-6);
+  DOUBLES_EQUAL(2.0, r.board.core().detector_config(1).tau_contact_start_Nm, 1e-6);  // leg 1 has not lifted off
+}
+
+// The value is the wire count itself: 0.1 s exactly (100000 micro-units) and
+// a 31-bit count come through without a float in the way.
+TEST(LinkSettings, ParameterValueIsTheExactCount) {
+  DOUBLES_EQUAL(0.1, value_of_micro<double>(100000), 0.0);
+  DOUBLES_EQUAL(806.0928, value_of_micro<double>(806092800), 1e-12);
+  DOUBLES_EQUAL(-999.999999, value_of_micro<double>(-999999999), 1e-12);
+  CHECK_EQUAL(8.060928f, value_of_micro<float>(8060928));
+}
+
+// A set the board cannot run (end threshold above start; an observer gain
+// with K_O T >= 1; an id the board does not own; a fractional swing count)
+// is refused whole: the fault bit is raised and nothing changes.
+TEST(LinkSettings, InvalidUpdateIsRefusedWholeWithTheFault) {
+  const link::ParamUpdate bad[] = {
+      param(link::ParamId::kTauContactEnd, 5000000),    // 5 N m > start 2 N m
+      param(link::ParamId::kObserverGain, 1000000000),  // 1000 /s: K_O T = 1
+      param(link::ParamId::kGroundClearance, 100000),   // the planner's own
+      param(link::ParamId::kEntrappedSwings, 2500000),  // 2.5 swings
+  };
+  for (const link::ParamUpdate& b : bad) {
+    Rig r;
+    link::PlannerCommand cmd = walk_command(-1);
+    cmd.param_count = 2;
+    cmd.params[0] = param(link::ParamId::kRetractVel, 12000000);  // fine alone
+    cmd.params[1] = b;
+    r.step(cmd);
+    CHECK_TRUE(r.out.core.param_rejected);
+    CHECK((r.out.board_faults & link::kFaultParamRejected) != 0);
+    DOUBLES_EQUAL(15.0, r.board.core().requested_settings().reaction.retract_vel_radps, 1e-6);
+    const link::BoardStatus st = r.board.status(LoopTiming{}, 1);
+    CHECK((st.faults & link::kFaultParamRejected) != 0);
+    // The next frame without updates clears the condition.
+    r.step(walk_command(-1));
+    CHECK_FALSE(r.out.core.param_rejected);
+  }
+}
+
+// Strategy and direction from the frame, at the lift-off: default -> always_retract.
+TEST(LinkSettings, StrategyFromTheFrameAppliesAtLiftOff) {
+  Rig r;
+  link::PlannerCommand cmd = walk_command(-1);
+  cmd.strategy = static_cast<uint8_t>(SwingStrategy::kAlwaysRetract);
+  r.step(cmd);
+  CHECK(r.board.core().strategy(0) == SwingStrategy::kOurs);  // boot setting until lift-off
+  link::PlannerCommand swing = walk_command(0);
+  swing.strategy = cmd.strategy;
+  r.step(swing);
+  CHECK(r.board.core().strategy(0) == SwingStrategy::kAlwaysRetract);
+  CHECK(r.out.core.reaction_state[0] == ReactionState::kRetract);  // always_retract retracts at once
+  CHECK(r.board.core().strategy(1) == SwingStrategy::kOurs);
+}
+
+// Status frames report what was measured and decided, in the link's joint slots.
+TEST(LinkSettings, StatusCarriesTheMeasuredJoints) {
+  Rig r;
+  for (int k = 0; k < 3; ++k) r.step(walk_command(-1));
+  const link::BoardStatus st = r.board.status(LoopTiming{}, 1);
+  for (int i = 0; i < 4; ++i) {
+    DOUBLES_EQUAL(r.out.core.q_rad[i][0], st.joints[i][1].q_rad, 0.0);
+    DOUBLES_EQUAL(r.out.core.q_rad[i][1], st.joints[i][2].q_rad, 0.0);
+    DOUBLES_EQUAL(r.out.core.tau_measured_Nm[i][1], st.joints[i][2].tau_Nm, 0.0);
+    DOUBLES_EQUAL(0.0, st.joints[i][0].q_rad, 0.0);  // no ab/ad on a planar leg
+  }
+}
+
+// The watchdog's reset is reported once, in the next status frame.
+TEST(LinkSettings, WatchdogResetIsReportedOnce) {
+  Rig r;
+  r.board.note_watchdog_reset();
+  r.step(walk_command(-1));
+  CHECK((r.board.status(LoopTiming{}, 1).faults & link::kFaultWatchdog) != 0);
+  r.step(walk_command(-1));
+  CHECK((r.board.status(LoopTiming{}, 1).faults & link::kFaultWatchdog) == 0);
+}
