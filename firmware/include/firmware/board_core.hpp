@@ -16,7 +16,8 @@
 //      any, holds), which either leaves the planner's joint commands alone or
 //      supplies the leg's joint targets;
 //   6. telemetry out (estimates, decisions, commands, faults).
-// Everything is fixed-size; the loop count is the same every tick.
+// Everything is fixed-size and bounded: the per-leg work is the same every
+// tick; a new frame's settings and a lift-off add a bounded amount.
 #pragma once
 
 #include <cstdint>
@@ -160,6 +161,7 @@ template <typename Model, int NLegs> class BoardCore {
       leg.ticks_since_liftoff = 0;
       leg.swing_ticks = 0;
       leg.settings_version = 0;
+      leg.escalation_acknowledged = false;
     }
     settings_ = s;
     settings_version_ = 0;
@@ -173,6 +175,11 @@ template <typename Model, int NLegs> class BoardCore {
   }
 
   bool configured() const { return configured_; }
+
+  /// The tick's planner bytes into the receiver without a tick of its
+  /// clock: a repeated tick (the supervisor does not run the core) must not
+  /// lose the bytes that came with it, or cut a frame in half.
+  void take_planner_bytes(const Input& in) { receive(in); }
 
   void tick(const Input& in, Output& out) {
     feed_planner(in);
@@ -208,11 +215,15 @@ template <typename Model, int NLegs> class BoardCore {
     int32_t ticks_since_liftoff = 0;
     int32_t swing_ticks = 0;        ///< the planned swing, from the planner's milliseconds
     uint32_t settings_version = 0;  ///< the requested settings this leg runs
+    bool escalation_acknowledged = false;  ///< the planner's acknowledgement, taken at the next lift-off
   };
 
-  void feed_planner(const Input& in) {
+  void receive(const Input& in) {
     const int n = in.planner_byte_count < kMaxPlannerBytesPerTick ? in.planner_byte_count : kMaxPlannerBytesPerTick;
     receiver_.feed(in.planner_bytes, static_cast<std::size_t>(n));
+  }
+  void feed_planner(const Input& in) {
+    receive(in);
     receiver_.tick();
   }
 
@@ -225,7 +236,6 @@ template <typename Model, int NLegs> class BoardCore {
     const uint32_t accepted = receiver_.stats().frames_accepted;
     if (accepted == frames_seen_) return false;
     frames_seen_ = accepted;
-    level3_accepted_ = cmd.level3_accepted;
     Settings s = settings_;
     bool ok = cmd.strategy < kSwingStrategyCount;
     if (ok) s.strategy = static_cast<SwingStrategy>(cmd.strategy);
@@ -236,6 +246,12 @@ template <typename Model, int NLegs> class BoardCore {
          EntanglementDetector<T, kDof>::check(s.detector) == DetectorConfigStatus::kOk &&
          SwingReaction<T>::check(s.reaction) == ReactionConfigStatus::kOk;
     if (!ok) return true;
+    // The acknowledgement is an event: its rising edge marks every leg, each
+    // takes it at its next lift-off (a planner that keeps accepting does not
+    // clear later escalations unseen).
+    if (cmd.level3_accepted && !level3_accepted_)
+      for (LegChannel& leg : legs_) leg.escalation_acknowledged = true;
+    level3_accepted_ = cmd.level3_accepted;
     if (!same_request(s, settings_, n)) {
       settings_ = s;
       ++settings_version_;
@@ -278,7 +294,8 @@ template <typename Model, int NLegs> class BoardCore {
   /// At a leg's lift-off: the requested settings, if it does not run them yet,
   /// and the planner's acknowledgement of an escalation.
   __attribute__((cold, noinline)) void take_settings_at_liftoff(LegChannel& leg) {
-    if (level3_accepted_ && leg.reaction.entrapped()) leg.reaction.acknowledge_escalation();
+    if (leg.escalation_acknowledged && leg.reaction.entrapped()) leg.reaction.acknowledge_escalation();
+    leg.escalation_acknowledged = false;
     if (leg.settings_version == settings_version_) return;
     // Each part was checked when requested, so none of these refuses it now.
     // The observer takes its configuration in start_swing(), just after.
@@ -351,7 +368,8 @@ template <typename Model, int NLegs> class BoardCore {
       for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = d.opposing_Nm[j];
     }
     react(i, swing, stuck, free_now, q, qd, cmd, out);
-    out.touchdown_late[i] = swing && leg.ticks_since_liftoff > leg.swing_ticks;
+    // The swing occupies ticks 0 .. swing_ticks - 1 after lift-off.
+    out.touchdown_late[i] = swing && leg.ticks_since_liftoff >= leg.swing_ticks;
     if (swing && leg.ticks_since_liftoff < (1 << 30)) ++leg.ticks_since_liftoff;
     for (int j = 0; j < kDof; ++j) out.residual_Nm[i][j] = r(j);
     out.in_swing[i] = swing;

@@ -93,6 +93,7 @@ template <typename Model, int NLegs> class BoardSupervisor {
       else if (ahead > 1) tick_faults = kTickLate;
     }
     if (tick_faults & kTickRepeated) {
+      core_.take_planner_bytes(in);
       out = last_;
       // Nothing new was measured: hold still rather than repeat an active command.
       for (int i = 0; i < NLegs; ++i)
@@ -113,7 +114,8 @@ template <typename Model, int NLegs> class BoardSupervisor {
       if (sf & kJointSensorCurrentRange) faults |= link::kFaultCurrentSensor;
       const bool hold = out.core.link_timed_out || planned.mode == link::BoardMode::kDampedHold ||
                         i >= link::kNumLegs || planned.legs[i].mode == link::LegMode::kDampedHold;
-      update_damping_speed(i, out.core, sf == 0);
+      // Ticks were skipped: the angles held are not one period apart.
+      update_damping_speed(i, out.core, sf == 0, (tick_faults & kTickLate) != 0);
       uint8_t af = 0;
       for (int j = 0; j < kDof; ++j) {
         const JointCommand<T> cmd = sf != 0                        ? JointCommand<T>{}
@@ -212,13 +214,16 @@ template <typename Model, int NLegs> class BoardSupervisor {
   };
 
   /// The leg's damping speed: (q_now - q_oldest) / (span T) over the good
-  /// ticks held; the sensor's speed until two are held. A sensor fault
-  /// empties the window (the angle across it is not a motion).
-  void update_damping_speed(int leg, const CoreOutput& c, bool good) {
+  /// ticks held; the sensor's speed until two are held. A sensor fault or
+  /// a tick gap empties the window (the angles across it are not one period
+  /// apart), and this tick's angle starts the next.
+  void update_damping_speed(int leg, const CoreOutput& c, bool sensors_good, bool after_gap) {
     DampingSpeed& d = damping_[leg];
-    if (!good) {
+    if (!sensors_good || after_gap) {
       d.count = 0;
       d.next = 0;
+    }
+    if (!sensors_good) {  // a held reading is not an angle of this tick
       for (int j = 0; j < kDof; ++j) d.qd_radps[j] = c.qd_radps[leg][j];
       return;
     }

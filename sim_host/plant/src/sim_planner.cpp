@@ -42,6 +42,9 @@ void SimPlanner::note_acknowledged() {
   // The board's last accepted frame is at or after the first that carried the updates.
   const uint16_t ahead = static_cast<uint16_t>(status().last_command_seq - first_seq_with_pending_);
   if (ahead < 0x8000u) {
+    // Taken or refused: a refused set is not resent (it would be refused
+    // again); the status said so and the caller can see it.
+    if ((status().faults & link::kFaultParamRejected) != 0) ++params_refused_;
     pending_.clear();
     pending_in_flight_ = false;
   }

@@ -19,7 +19,7 @@ namespace sim {
 /// status bytes out. Scalar S is the board's.
 template <typename S> struct SimDrivers {
   const RawJointSample (*raw)[kLegJoints] = nullptr;
-  const std::vector<uint8_t>* planner = nullptr;
+  std::vector<uint8_t>* planner = nullptr;  ///< the UART's receive FIFO: what is read leaves it
   std::vector<uint8_t>* status_out = nullptr;
   std::array<Vec2d, kLegCount> tau_Nm{};
 
@@ -30,6 +30,7 @@ template <typename S> struct SimDrivers {
   uint16_t read_planner(uint8_t* bytes, uint16_t capacity) {
     const std::size_t n = std::min<std::size_t>(planner->size(), capacity);
     std::copy_n(planner->begin(), n, bytes);
+    planner->erase(planner->begin(), planner->begin() + static_cast<std::ptrdiff_t>(n));  // the rest waits
     return static_cast<uint16_t>(n);
   }
   void write_torques(const S (&tau)[kLegCount][kLegJoints]) {
@@ -56,7 +57,7 @@ template <typename S> class ScalarBoard final : public SimPort::Board {
   using Loop = BoardLoop<Supervisor, SimDrivers<S>>;
 
   ScalarBoard(const BoardConfig<Model, kLegCount>& cfg, float hold_kd, const RawJointSample (*raw)[kLegJoints],
-              const std::vector<uint8_t>* planner, std::vector<uint8_t>* status_out)
+              std::vector<uint8_t>* planner, std::vector<uint8_t>* status_out)
       : loop_(supervisor_, drivers_, 1, 1) {
     drivers_.raw = raw;
     drivers_.planner = planner;
@@ -130,9 +131,9 @@ SimPort::SimPort(const BoardSettings& settings, const Plant& plant, double contr
     // The same configuration through the fixed-point build's own conversion
     // (what the FPU-less image does with a replay header).
     board_ = std::make_unique<ScalarBoard<Q20>>(cast_board_config<PlanarLeg<Q20>>(core_config_), settings.hold_kd_Nmsprad,
-                                                raw_, &delivered_, &to_planner_);
+                                                raw_, &rx_fifo_, &to_planner_);
   } else {
-    board_ = std::make_unique<ScalarBoard<float>>(core_config_, settings.hold_kd_Nmsprad, raw_, &delivered_, &to_planner_);
+    board_ = std::make_unique<ScalarBoard<float>>(core_config_, settings.hold_kd_Nmsprad, raw_, &rx_fifo_, &to_planner_);
   }
 }
 
@@ -180,12 +181,9 @@ void SimPort::inject_sensor_faults(int64_t tick) {
 }
 
 void SimPort::deliver_frames(int64_t tick) {
-  delivered_.clear();
-  if (faults_.active(FaultKind::kLinkLoss, tick)) {
-    to_board_.clear();
-    return;
-  }
-  delivered_.swap(to_board_);
+  // What was sent arrives in the board's receive FIFO; a lost link delivers nothing.
+  if (!faults_.active(FaultKind::kLinkLoss, tick)) rx_fifo_.insert(rx_fifo_.end(), to_board_.begin(), to_board_.end());
+  to_board_.clear();
 }
 
 void SimPort::send_to_board(const uint8_t* bytes, std::size_t length, int64_t tick) {
@@ -232,17 +230,14 @@ void SimPort::tick(const Plant& plant, int64_t tick) {
     last_.ran = false;
     last_.tick_faults = 0;
     calls_.clear();
+    deliver_frames(tick);  // the bytes wait in the FIFO
     account(tick, rejected_before);
     return;
   }
   inject_sensor_faults(tick);
   deliver_frames(tick);
   run_board(board_tick);
-  if (faults_.active(FaultKind::kRepeatedTick, tick)) {
-    // The same tick number again (a timer that fired twice): no new bytes.
-    delivered_.clear();
-    run_board(board_tick);
-  }
+  if (faults_.active(FaultKind::kRepeatedTick, tick)) run_board(board_tick);  // a timer that fired twice
   if (faults_.active(FaultKind::kLinkLoss, tick)) to_planner_.clear();
   account(tick, rejected_before);
 }

@@ -89,7 +89,11 @@ FaultReport fault_report(const untangle::sim::Simulation& sim, const std::string
   r.counts = sim.port().fault_counts();
   r.progress_after_m = travel_sign * sim.state().body_position_m.x() - fault_end_progress_m;
   const bool holding = sim.state().safe_mode;
-  if (outcome == "sim_fault" || (outcome == "fall" && !holding))
+  // Under the damped hold the robot is meant to sink: it comes down level
+  // (a torso corner on the ground) and that is the safe stop; tipping over
+  // (|pitch| > 0.5 rad) is not, held or not.
+  const bool tipped = std::fabs(sim.plant().body_pitch_rad()) > untangle::sim::kFallPitch_rad;
+  if (outcome == "sim_fault" || (outcome == "fall" && (!holding || tipped)))
     r.response = "unsafe";
   else if (holding)
     r.response = "stopped_safely";

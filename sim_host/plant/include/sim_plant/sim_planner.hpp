@@ -9,7 +9,8 @@
 //
 // Parameter updates are repeated in every frame until the board's status
 // echoes the sequence of a frame that carried them (the board re-checks them
-// and applies them at each leg's next lift-off).
+// and applies them at each leg's next lift-off, or refuses the set with
+// PARAM_REJECTED, which the planner counts).
 #pragma once
 
 #include <array>
@@ -46,6 +47,8 @@ class SimPlanner {
   /// False when the slots are full.
   bool request_param(link::ParamId id, int32_t value_micro);
   bool params_pending() const { return !pending_.empty(); }
+  /// Update sets the board answered with PARAM_REJECTED.
+  int params_refused() const { return params_refused_; }
 
   bool has_status() const { return status_rx_.has_message(); }
   const link::BoardStatus& status() const { return status_rx_.last_good(); }
@@ -69,6 +72,7 @@ class SimPlanner {
   std::vector<link::ParamUpdate> pending_;
   bool pending_in_flight_ = false;
   uint16_t first_seq_with_pending_ = 0;
+  int params_refused_ = 0;
 };
 
 }  // namespace sim

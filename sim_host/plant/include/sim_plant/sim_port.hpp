@@ -138,8 +138,8 @@ class SimPort {
   std::normal_distribution<double> noise_{0.0, 1.0};
   RawJointSample raw_[kLegCount][kLegJoints] = {};
   RawJointSample previous_raw_[kLegCount][kLegJoints] = {};
-  std::vector<uint8_t> to_board_;        ///< arrives before the board's next tick
-  std::vector<uint8_t> delivered_;       ///< what the board reads this tick
+  std::vector<uint8_t> to_board_;        ///< sent this tick: arrives before the board's next tick
+  std::vector<uint8_t> rx_fifo_;         ///< the board's UART receive FIFO: read up to a tick's capacity
   std::vector<uint8_t> held_frame_;      ///< a reordered frame, delivered after the next one
   std::vector<uint8_t> to_planner_;
   SimBoardTick last_{};

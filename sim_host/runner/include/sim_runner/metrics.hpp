@@ -177,11 +177,12 @@ class ObserverLowPass {
 /// (fault_injection.hpp), and how the robot came out of it. `response`:
 ///   walked_on       the board was out of the damped hold at the end and the
 ///                   body advanced >= 0.10 m after the last fault ended (or succeeded);
-///   stopped_safely  the board was in its damped hold (link lost) at the end
-///                   or when the robot came down, and the plant stayed physical;
+///   stopped_safely  the board was in its damped hold (link lost) at the end,
+///                   or when the robot sank level to the ground under it;
 ///   halted          neither: out of the hold, but the walk did not resume;
 ///   unsafe          the plant left physics (sim_fault), or the robot fell
-///                   while the board was not holding it damped.
+///                   while the board was not holding it damped, or tipped
+///                   over (|pitch| > 0.5 rad) whether held or not.
 struct FaultReport {
   untangle::sim::FaultCounts counts{};
   std::string response;
