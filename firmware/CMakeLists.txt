@@ -8,7 +8,7 @@ untangle_core_flags(board_core)
 
 # Replay file codec (core) and its host-only file writer; the HAL ports
 # (hal/ports: host, emulated, null; chosen by UNTANGLE_HAL_PORT).
-target_sources(board_core PRIVATE src/replay.cpp)
+target_sources(board_core PRIVATE src/replay_header.cpp src/replay_tick.cpp src/replay_compare.cpp src/replay_config.cpp)
 # The comparison of two builds by the decision rule: harness code (the host
 # check, the FPU-less replay image), not part of what a board ships.
 add_library(decision_compare STATIC src/decision_compare.cpp)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "firmware/board_config_cast.hpp"
+#include "firmware/board_supervisor.hpp"
 #include "firmware/replay.hpp"
 #include "leg_model/fixed_point.hpp"
 #include "leg_model/planar_leg.hpp"
@@ -32,8 +33,16 @@ FixedCheckResult replay_all(const std::string& path, const std::vector<uint8_t>&
     return res;
   }
   // The cores are large (four legs of models, observers, reactions): heap, host only.
-  auto ref = std::make_unique<BoardCore<DoubleModel, kLegs>>();
-  auto fix = std::make_unique<BoardCore<FixedModel, kLegs>>();
+  // Supervisors (core + actuator policy), as the boards run them: a repeated
+  // tick in the recording is held, not run.
+  auto ref = std::make_unique<BoardSupervisor<DoubleModel, kLegs>>();
+  auto fix = std::make_unique<BoardSupervisor<FixedModel, kLegs>>();
+  auto flt = std::make_unique<BoardSupervisor<FloatModel, kLegs>>();
+  const BoardConfigStatus flt_status = flt->configure(cfg);
+  if (flt_status != BoardConfigStatus::kOk) {
+    res.error = path + ": the float supervisor refused the header's configuration: " + to_string(flt_status);
+    return res;
+  }
   const BoardConfigStatus ref_status = ref->configure(cast_board_config<DoubleModel>(cfg));
   if (ref_status != BoardConfigStatus::kOk) {
     res.error = path + ": the double core refused the header's configuration: " + to_string(ref_status);
@@ -51,9 +60,11 @@ FixedCheckResult replay_all(const std::string& path, const std::vector<uint8_t>&
   DecisionComparator<double, kLegs, kDof> fixed_cmp(limits);
   DecisionComparator<double, kLegs, kDof> float_cmp(limits);
   BoardTickInput<kLegs, kDof> in{};
-  BoardTickOutput<float, kLegs, kDof> recorded{};
-  BoardTickOutput<double, kLegs, kDof> out_ref{};
-  BoardTickOutput<Q20, kLegs, kDof> out_fix{};
+  RecordedOutput<kLegs, kDof> recorded{};
+  RecordedOutput<kLegs, kDof> replayed{};
+  typename BoardSupervisor<DoubleModel, kLegs>::Output out_ref{};
+  typename BoardSupervisor<FixedModel, kLegs>::Output out_fix{};
+  typename BoardSupervisor<FloatModel, kLegs>::Output out_flt{};
   for (uint32_t t = 0; t < header.tick_count; ++t) {
     std::size_t used = 0;
     const ReplayStatus r = decode_tick(bytes.data() + offset, bytes.size() - offset, in, recorded, used);
@@ -64,8 +75,18 @@ FixedCheckResult replay_all(const std::string& path, const std::vector<uint8_t>&
     offset += used;
     ref->tick(in, out_ref);
     fix->tick(in, out_fix);
-    fixed_cmp.add(in.tick, out_ref, out_fix);
-    float_cmp.add(in.tick, out_ref, recorded);
+    flt->tick(in, out_flt);
+    fixed_cmp.add(in.tick, out_ref.core, out_fix.core);
+    float_cmp.add(in.tick, out_ref.core, recorded.core);
+    to_recorded(out_flt, replayed);
+    const OutputDiff d = compare_outputs(replayed, recorded);
+    if (d.differing_fields != 0) {
+      if (res.float_mismatching_ticks == 0) {
+        res.first_float_mismatch = d;
+        res.first_float_mismatch_tick = in.tick;
+      }
+      ++res.float_mismatching_ticks;
+    }
   }
   if (offset != bytes.size()) {
     res.error = path + ": " + std::to_string(bytes.size() - offset) + " bytes after the last record";

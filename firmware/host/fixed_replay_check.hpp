@@ -10,6 +10,7 @@
 #include <string>
 
 #include "firmware/decision_compare.hpp"
+#include "firmware/replay.hpp"
 
 namespace untangle {
 namespace replay {
@@ -20,6 +21,11 @@ struct FixedCheckResult {
   DecisionSummary<double> fixed_vs_double;  ///< Q20 against the double reference
   double max_float_vs_double_residual_Nm = 0.0;  ///< the recording's r against double
   uint32_t float_decision_differing_ticks = 0;   ///< the recording's decisions against double
+  /// Records where this host's float supervisor, fed the recorded inputs,
+  /// differs from the recording in any bit of any field (0: bit-identical).
+  uint32_t float_mismatching_ticks = 0;
+  OutputDiff first_float_mismatch{0, OutputField::kNone, -1, -1};
+  uint32_t first_float_mismatch_tick = 0;
 };
 
 /// Runs the check over one replay file (planar or spirit3, 4 legs). The

@@ -5,7 +5,7 @@
 //
 //   untangle::replay::ReplayWriter w;
 //   if (!w.open("trial0.replay", untangle::replay::make_header(cfg, 1000))) ...
-//   per tick:  w.append(input, output);
+//   per board call:  w.append(input, recorded_output);
 //   w.close();  // patches tick_count into the header, then renames
 #pragma once
 
@@ -31,9 +31,9 @@ class ReplayWriter {
   /// temporary file cannot be created.
   bool open(const std::string& path, const ReplayHeader& header);
 
-  /// One tick. The shape must match the header's legs and dof.
+  /// One call of the board's tick. The shape must match the header's legs and dof.
   template <int NLegs, int Dof>
-  bool append(const BoardTickInput<NLegs, Dof>& in, const BoardTickOutput<float, NLegs, Dof>& out) {
+  bool append(const BoardTickInput<NLegs, Dof>& in, const RecordedOutput<NLegs, Dof>& out) {
     if (NLegs != header_.legs || Dof != header_.dof) return fail("tick shape differs from the header");
     uint8_t buf[kMaxRecordSize];
     std::size_t n = 0;

@@ -1,7 +1,10 @@
 // Replay-check image: configures the board from a replay file's header, runs
 // the fixed-rate loop (SysTick at the recorded rate) over every recorded
-// tick, feeds the recorded HAL inputs and compares every output field bit for
-// bit with what the host's build of the same core produced. One summary line;
+// record (every call of the board's tick, a repeated tick included), feeds the
+// recorded HAL inputs to a BoardSupervisor (core + actuator policy) and
+// compares every output field of the supervisor (the core's, the torque
+// commands, the actuator, tick and board faults) bit for bit with what the
+// host's build of the same supervisor produced. One summary line;
 // exit status 0 only if every tick matched.
 //
 //   qemu-system-arm -M mps2-an386 -nographic -semihosting-config
@@ -38,7 +41,8 @@ Board* g_board = nullptr;
 uint8_t g_buffer[replay::record_size(kLegs, kDof, kMaxPlannerBytesPerTick)];
 Board::Input g_input;
 Board::Output g_output;
-Board::CoreOutput g_expected;
+replay::RecordedOutput<kLegs, kDof> g_expected;
+replay::RecordedOutput<kLegs, kDof> g_replayed;  // g_output as recorded (after the timed part)
 LoopTiming g_timing;
 // Telemetry: one BoardStatus frame every kStatusEveryTicks ticks. On a real
 // board a UART DMA would send g_tx; here the frame is built and counted.
@@ -82,7 +86,7 @@ __attribute__((noinline)) void control_tick() {
 int main() {
   g_board = new (g_board_storage) Board();
   g_tx = new (g_tx_storage) link::LinkTransmitter();
-  port::Log::line("untangle replay check: mps2-an386, BoardCore<PlanarLeg<float>, 4>");
+  port::Log::line("untangle replay check: mps2-an386, BoardSupervisor<PlanarLeg<float>, 4>");
   char cmd[192];
   const char* path = "replay.bin";
   bool assert_test = false;
@@ -103,7 +107,8 @@ int main() {
   const uint32_t ticks = replay_image::run_fixed_rate_loop(
       fd, expected_ticks, g_buffer, g_input, g_expected, g_timing, [] { control_tick(); },
       [&mismatching_ticks, &first, &first_tick] {
-        const replay::OutputDiff d = replay::compare_outputs(g_output.core, g_expected);
+        replay::to_recorded(g_output, g_replayed);
+        const replay::OutputDiff d = replay::compare_outputs(g_replayed, g_expected);
         if (d.differing_fields == 0) return;
         if (mismatching_ticks == 0) {
           first = d;

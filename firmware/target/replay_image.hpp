@@ -85,7 +85,7 @@ replay::ReplayHeader configure_board_from_header(int32_t fd, uint8_t* bytes, std
 /// The next record into `input` and `expected`; false at the end of the file.
 template <int NLegs, int Dof>
 bool read_record(int32_t fd, uint8_t* buffer, BoardTickInput<NLegs, Dof>& input,
-                 BoardTickOutput<float, NLegs, Dof>& expected) {
+                 replay::RecordedOutput<NLegs, Dof>& expected) {
   if (!semihost::read_exact(fd, buffer, 2)) return false;
   std::size_t size = 0;
   replay::ReplayStatus s = replay::peek_record_size(buffer, 2, size);
@@ -104,7 +104,7 @@ bool read_record(int32_t fd, uint8_t* buffer, BoardTickInput<NLegs, Dof>& input,
 /// ticks run.
 template <int NLegs, int Dof, typename ControlTick, typename AfterTick>
 uint32_t run_fixed_rate_loop(int32_t fd, uint32_t expected_ticks, uint8_t* buffer, BoardTickInput<NLegs, Dof>& input,
-                             BoardTickOutput<float, NLegs, Dof>& expected, LoopTiming& timing,
+                             replay::RecordedOutput<NLegs, Dof>& expected, LoopTiming& timing,
                              ControlTick control_tick, AfterTick after_tick) {
   uint32_t ticks = 0;
   uint32_t seen = port::Clock::now_ticks();

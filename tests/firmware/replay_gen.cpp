@@ -1,5 +1,5 @@
 // Writes a replay file of the scripted scenario (replay_scenario.hpp) with the
-// host build of BoardCore<PlanarLeg<float>, 4>. Fails if the scenario did not
+// host build of BoardSupervisor<PlanarLeg<float>, 4>. Fails if the scenario did not
 // do what it is for (a detection on FL, a link timeout), so the emulation
 // check always replays an interesting run.
 //   replay_gen OUT [--ticks N] [--corrupt-output TICK] [--flip-stuck TICK]
@@ -42,14 +42,14 @@ int main(int argc, char** argv) {
   }
   bool ok = true;
   const untangle_test::ScenarioFacts facts =
-      untangle_test::run_scenario(ticks, [&](const BoardTickInput<4, 2>& in, BoardTickOutput<float, 4, 2> out) {
+      untangle_test::run_scenario(ticks, [&](const BoardTickInput<4, 2>& in, replay::RecordedOutput<4, 2> out) {
         if (static_cast<long>(in.tick) == corrupt) {
           uint32_t bits;
-          std::memcpy(&bits, &out.residual_Nm[0][1], sizeof bits);
+          std::memcpy(&bits, &out.core.residual_Nm[0][1], sizeof bits);
           bits ^= 1u;
-          std::memcpy(&out.residual_Nm[0][1], &bits, sizeof bits);
+          std::memcpy(&out.core.residual_Nm[0][1], &bits, sizeof bits);
         }
-        if (static_cast<long>(in.tick) == flip_stuck) out.stuck[0] = !out.stuck[0];
+        if (static_cast<long>(in.tick) == flip_stuck) out.core.stuck[0] = !out.core.stuck[0];
         ok = writer.append(in, out) && ok;
       });
   if (!ok || !writer.close()) {

@@ -1,4 +1,5 @@
-// A scripted input sequence for BoardCore<PlanarLeg<float>, 4>, the fallback
+// A scripted input sequence for BoardSupervisor<PlanarLeg<float>, 4> (core +
+// actuator policy), the fallback
 // for sim_host's `run --record` (which records a simulated scenario): a trot
 // (FL+BR and BL+FR alternate, 540 ms cycle, duty 0.5) with swing trajectories
 // whose measured torques are the rigid-body inverse dynamics (double
@@ -14,7 +15,8 @@
 #include <cstring>
 
 #include "board_defaults.hpp"
-#include "firmware/board_core.hpp"
+#include "firmware/board_supervisor.hpp"
+#include "firmware/replay.hpp"
 #include "hal/link/link_codec.hpp"
 #include "leg_model/planar_leg.hpp"
 #include "leg_model/spirit40_params.hpp"
@@ -46,10 +48,11 @@ inline bool leg_swings(int leg, uint32_t t) {
   return ((t + kCycleTicks - offset) % kCycleTicks) < kCycleTicks / 2u;
 }
 
-/// Runs `ticks` ticks; calls sink(input, output) after each.
+/// Runs `ticks` ticks; calls sink(input, output) after each, with the
+/// supervisor's whole output as a replay records it (replay::RecordedOutput).
 template <typename Sink> ScenarioFacts run_scenario(uint32_t ticks, Sink&& sink) {
   using Model = PlanarLeg<float>;
-  using Core = BoardCore<Model, 4>;
+  using Core = BoardSupervisor<Model, 4>;
   const BoardConfig<Model, 4> cfg = default_planar_board_config<4>();
   static Core core;  // large: not on the stack
   ScenarioFacts facts;
@@ -114,8 +117,9 @@ template <typename Sink> ScenarioFacts run_scenario(uint32_t ticks, Sink&& sink)
       if (t == kCorruptFrameTick) in.planner_bytes[40] ^= 0x5Au;  // bad CRC: rejected
       ++facts.frames_sent;
     }
-    Core::Output out{};
-    core.tick(in, out);
+    Core::Output supervised{};
+    core.tick(in, supervised);
+    const Core::CoreOutput& out = supervised.core;
     if (out.stuck[0]) {
       if (facts.first_stuck_tick == 0) facts.first_stuck_tick = t;
       ++facts.stuck_ticks;
@@ -128,7 +132,9 @@ template <typename Sink> ScenarioFacts run_scenario(uint32_t ticks, Sink&& sink)
       }
     if (!out.link_timed_out) was_live = true;
     if (was_live && out.link_timed_out) ++facts.timed_out_ticks;
-    sink(in, out);
+    replay::RecordedOutput<4, 2> recorded{};
+    replay::to_recorded(supervised, recorded);
+    sink(in, recorded);
     ++facts.ticks;
   }
   return facts;

@@ -318,10 +318,10 @@ TEST(BadInput, ReactionTargetsAreSaturatedLikeAnyCommand) {
   CHECK(board.configure(default_planar_board_config<4>()) == BoardConfigStatus::kOk);
   int overriding = 0;
   int recorded_overrides = 0, raw = 0, faulted = 0;
-  untangle_test::run_scenario(900, [&](const Input& in, const Board::CoreOutput& rec) {
+  untangle_test::run_scenario(900, [&](const Input& in, const replay::RecordedOutput<4, 2>& rec) {
     Board::Output out{};
     board.tick(in, out);
-    for (int i = 0; i < 4; ++i) recorded_overrides += rec.overrides_nominal[i] ? 1 : 0;
+    for (int i = 0; i < 4; ++i) recorded_overrides += rec.core.overrides_nominal[i] ? 1 : 0;
     for (int i = 0; i < 4; ++i) raw += out.core.overrides_nominal[i] ? 1 : 0;
     for (int i = 0; i < 4; ++i) faulted += out.core.sensor_faults[i] != 0 ? 1 : 0;
     CHECK(output_sane(board, out));

@@ -42,7 +42,7 @@ template <typename Mutate> DecisionSummary<double> q20_against_double(Mutate mut
   auto out_ref = std::make_unique<BoardTickOutput<double, 4, 2>>();
   auto out_fix = std::make_unique<BoardTickOutput<Q20, 4, 2>>();
   const untangle_test::ScenarioFacts facts =
-      untangle_test::run_scenario(kTicks, [&](const BoardTickInput<4, 2>& in, const BoardTickOutput<float, 4, 2>&) {
+      untangle_test::run_scenario(kTicks, [&](const BoardTickInput<4, 2>& in, const replay::RecordedOutput<4, 2>&) {
         ref->tick(in, *out_ref);
         fix->tick(in, *out_fix);
         cmp.add(in.tick, *out_ref, *out_fix);
@@ -138,7 +138,7 @@ TEST(FixedReplay, TheFileCheckPassesOnARecordingAndNamesABadFile) {
     replay::ReplayWriter w;
     const auto cfg = default_planar_board_config<4>();
     CHECK_TRUE(w.open(path, replay::make_header(cfg, kDefaultTickRateHz)));
-    untangle_test::run_scenario(kTicks, [&](const BoardTickInput<4, 2>& in, const BoardTickOutput<float, 4, 2>& out) {
+    untangle_test::run_scenario(kTicks, [&](const BoardTickInput<4, 2>& in, const replay::RecordedOutput<4, 2>& out) {
       CHECK_TRUE(w.append(in, out));
     });
     CHECK_TRUE(w.close());
@@ -146,6 +146,7 @@ TEST(FixedReplay, TheFileCheckPassesOnARecordingAndNamesABadFile) {
   const replay::FixedCheckResult r = replay::check_fixed_against_double(path, DecisionLimits<double>{0.05, 2.0, 2.0});
   CHECK_TRUE(r.ok);
   CHECK_TRUE(r.fixed_vs_double.pass());
+  CHECK_EQUAL(0u, r.float_mismatching_ticks);  // the float supervisor reproduces every recorded bit
   CHECK_EQUAL(kTicks, r.fixed_vs_double.ticks);
   CHECK(r.max_float_vs_double_residual_Nm < 1e-3);  // the float recording stands in for double
 

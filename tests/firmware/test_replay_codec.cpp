@@ -26,7 +26,7 @@ namespace {
 
 using Model = PlanarLeg<float>;
 using In = BoardTickInput<4, 2>;
-using Out = BoardTickOutput<float, 4, 2>;
+using Out = RecordedOutput<4, 2>;  // the supervisor's whole output
 
 uint32_t le32(const uint8_t* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
 uint16_t le16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | p[1] << 8); }
@@ -83,7 +83,7 @@ TEST(ReplayCodec, HeaderLayoutIsAsDocumented) {
   LONGS_EQUAL(1224, n);
   LONGS_EQUAL(header_size(4, 2), n);
   CHECK(std::memcmp(buf, "UTRP", 4) == 0);
-  LONGS_EQUAL(1, le16(buf + 4));
+  LONGS_EQUAL(2, le16(buf + 4));
   LONGS_EQUAL(1224, le16(buf + 6));
   LONGS_EQUAL(0, buf[8]);   // planar
   LONGS_EQUAL(4, buf[9]);
@@ -195,7 +195,7 @@ TEST(ReplayCodec, DamagedHeaderGetsItsStatus) {
   bad[0] ^= 0xFFu;
   CHECK(decode_header(bad, n, d, used) == ReplayStatus::kBadMagic);
   std::memcpy(bad, buf, n);
-  bad[4] = 2;
+  bad[4] = 1;  // the previous version (core outputs only)
   CHECK(decode_header(bad, n, d, used) == ReplayStatus::kBadVersion);
   std::memcpy(bad, buf, n);
   bad[6] = 0xFF;
@@ -260,16 +260,26 @@ TEST(ReplayCodec, RecordLayoutIsAsDocumented) {
   const std::size_t p = 88 + in.planner_byte_count;  // first output byte
   LONGS_EQUAL(in.planner_byte_count, le16(buf + 86));
   CHECK(std::memcmp(buf + 88, in.planner_bytes, in.planner_byte_count) == 0);
-  LONGS_EQUAL(bits(out.q_rad[0][0]), le32(buf + p));
-  LONGS_EQUAL(bits(out.residual_Nm[0][1]), le32(buf + p + 4 * (3 * 8 + 1)));
-  LONGS_EQUAL((out.in_swing[2] ? 1 : 0) | (out.stuck[2] ? 2 : 0), buf[p + 160 + 2]);
-  LONGS_EQUAL(out.observer_faults[3], buf[p + 168 + 3]);
-  LONGS_EQUAL(out.link_timed_out ? 1 : 0, buf[p + 172]);
-  LONGS_EQUAL(bits(out.command[1][1].kp_Nmprad), le32(buf + p + 173 + 20 * 3 + 8));
-  LONGS_EQUAL(static_cast<uint8_t>(out.reaction_state[2]), buf[p + 333 + 6]);
-  LONGS_EQUAL((out.overrides_nominal[2] ? 1 : 0) | (out.entrapped[2] ? 2 : 0), buf[p + 333 + 7]);
-  LONGS_EQUAL(out.reaction_faults[3], buf[p + 333 + 11]);
-  LONGS_EQUAL(p + 345 + 4, n);
+  // Offsets of REPLAY_FORMAT.md, "Tick record", for 4 legs x 2 joints.
+  LONGS_EQUAL(bits(out.core.q_rad[0][0]), le32(buf + p));
+  LONGS_EQUAL(bits(out.core.residual_Nm[0][1]), le32(buf + p + 4 * (3 * 8 + 1)));
+  LONGS_EQUAL(out.core.in_swing[2] ? 1 : 0, buf[p + 160 + 2]);
+  LONGS_EQUAL(out.core.stuck[2] ? 1 : 0, buf[p + 164 + 2]);
+  LONGS_EQUAL(out.core.observer_faults[3], buf[p + 172 + 3]);
+  LONGS_EQUAL(out.core.link_timed_out ? 1 : 0, buf[p + 176]);
+  LONGS_EQUAL(out.core.param_rejected ? 1 : 0, buf[p + 177]);
+  LONGS_EQUAL(static_cast<uint8_t>(out.core.reaction_state[2]), buf[p + 178 + 2]);
+  LONGS_EQUAL(out.core.overrides_nominal[2] ? 1 : 0, buf[p + 182 + 2]);
+  LONGS_EQUAL(bits(out.core.command[1][1].kp_Nmprad), le32(buf + p + 186 + 20 * 3 + 8));
+  LONGS_EQUAL(out.core.entrapped[2] ? 1 : 0, buf[p + 346 + 2]);
+  LONGS_EQUAL(out.core.consecutive_stuck_swings[1], buf[p + 350 + 1]);
+  LONGS_EQUAL(out.core.touchdown_late[3] ? 1 : 0, buf[p + 354 + 3]);
+  LONGS_EQUAL(out.core.reaction_faults[3], buf[p + 358 + 3]);
+  LONGS_EQUAL(bits(out.tau_command_Nm[2][1]), le32(buf + p + 362 + 4 * 5));
+  LONGS_EQUAL(out.actuator_faults[1], buf[p + 394 + 1]);
+  LONGS_EQUAL(out.tick_faults, buf[p + 398]);
+  LONGS_EQUAL(out.board_faults, le32(buf + p + 399));
+  LONGS_EQUAL(p + 403 + 4, n);
   LONGS_EQUAL(link::crc32(buf, n - 4), le32(buf + n - 4));
 }
 
@@ -296,7 +306,7 @@ TEST(ReplayCodec, DamagedRecordGetsItsStatus) {
   refresh_crc(bad, n);
   CHECK(decode_tick(bad, n, in, out, used) == ReplayStatus::kBadSize);
   std::memcpy(bad, buf, n);
-  bad[88 + r.in[0].planner_byte_count + 160] = 0x80;  // a leg flag outside its set
+  bad[88 + r.in[0].planner_byte_count + 160] = 2;  // a bool that is neither 0 nor 1
   refresh_crc(bad, n);
   CHECK(decode_tick(bad, n, in, out, used) == ReplayStatus::kBadField);
   LONGS_EQUAL(0, used);
@@ -312,14 +322,17 @@ TEST(ReplayCodec, ComparisonIsByBits) {
   Out a = recorded().out[700];
   Out b = a;
   LONGS_EQUAL(0, compare_outputs(a, b).differing_fields);
-  b.residual_Nm[2][1] = -b.residual_Nm[2][1];
-  if (a.residual_Nm[2][1] == 0.0f) CHECK(bits(a.residual_Nm[2][1]) != bits(b.residual_Nm[2][1]));  // +0 vs -0
-  b.qd_radps[3][0] = std::nextafter(a.qd_radps[3][0], 1e9f);
-  b.stuck[1] = !a.stuck[1];
-  b.command[0][1].tau_ff_Nm = std::nextafter(a.command[0][1].tau_ff_Nm, -1e9f);
+  b.core.residual_Nm[2][1] = -b.core.residual_Nm[2][1];
+  if (a.core.residual_Nm[2][1] == 0.0f) CHECK(bits(a.core.residual_Nm[2][1]) != bits(b.core.residual_Nm[2][1]));  // +0 vs -0
+  b.core.qd_radps[3][0] = std::nextafter(a.core.qd_radps[3][0], 1e9f);
+  b.core.stuck[1] = !a.core.stuck[1];
+  b.core.command[0][1].tau_ff_Nm = std::nextafter(a.core.command[0][1].tau_ff_Nm, -1e9f);
+  b.tau_command_Nm[1][0] = std::nextafter(a.tau_command_Nm[1][0], 1e9f);
+  b.board_faults = a.board_faults ^ 0x4u;
   const OutputDiff d = compare_outputs(a, b);
-  LONGS_EQUAL(4, d.differing_fields);
-  CHECK(d.first == OutputField::kQd);
+  LONGS_EQUAL(6, d.differing_fields);
+  LONGS_EQUAL(4, compare_outputs(a.core, b.core).differing_fields);
+  CHECK(d.first == OutputField::qd_radps);
   LONGS_EQUAL(3, d.leg);
   LONGS_EQUAL(0, d.joint);
   STRCMP_EQUAL("qd_radps", to_string(d.first));
@@ -376,7 +389,7 @@ TEST(ReplayCodec, ScenarioDetectsTheObstacleAndIsRepeatable) {
   const Recorded& r = recorded();
   uint32_t first_stuck = 0;
   for (std::size_t k = 0; k < r.size() && first_stuck == 0; ++k)
-    if (r.out[k].stuck[0]) first_stuck = static_cast<uint32_t>(k);
+    if (r.out[k].core.stuck[0]) first_stuck = static_cast<uint32_t>(k);
   CHECK(first_stuck >= untangle_test::kObstacleStart);
   CHECK(first_stuck < untangle_test::kObstacleStart + 40);
   // Same inputs, same outputs: a second run of the host core is bit-identical.

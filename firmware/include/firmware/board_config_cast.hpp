@@ -8,6 +8,7 @@
 #pragma once
 
 #include "firmware/board_core.hpp"
+#include "firmware/board_output_fields.hpp"
 
 namespace untangle {
 
@@ -93,31 +94,7 @@ BoardConfig<ToModel, NLegs> cast_board_config(const BoardConfig<FromModel, NLegs
 /// float, for a simulator that consumes float).
 template <typename To, typename From, int NLegs, int Dof>
 void cast_tick_output(const BoardTickOutput<From, NLegs, Dof>& in, BoardTickOutput<To, NLegs, Dof>& out) {
-  for (int i = 0; i < NLegs; ++i) {
-    for (int j = 0; j < Dof; ++j) {
-      out.q_rad[i][j] = static_cast<To>(in.q_rad[i][j]);
-      out.qd_radps[i][j] = static_cast<To>(in.qd_radps[i][j]);
-      out.tau_measured_Nm[i][j] = static_cast<To>(in.tau_measured_Nm[i][j]);
-      out.residual_Nm[i][j] = static_cast<To>(in.residual_Nm[i][j]);
-      out.opposing_Nm[i][j] = static_cast<To>(in.opposing_Nm[i][j]);
-      const JointTarget<From>& c = in.command[i][j];
-      out.command[i][j] = JointTarget<To>{static_cast<To>(c.q_des_rad), static_cast<To>(c.qd_des_radps),
-                                          static_cast<To>(c.kp_Nmprad), static_cast<To>(c.kd_Nmsprad),
-                                          static_cast<To>(c.tau_ff_Nm)};
-    }
-    out.in_swing[i] = in.in_swing[i];
-    out.stuck[i] = in.stuck[i];
-    out.sensor_faults[i] = in.sensor_faults[i];
-    out.observer_faults[i] = in.observer_faults[i];
-    out.reaction_state[i] = in.reaction_state[i];
-    out.overrides_nominal[i] = in.overrides_nominal[i];
-    out.entrapped[i] = in.entrapped[i];
-    out.consecutive_stuck_swings[i] = in.consecutive_stuck_swings[i];
-    out.touchdown_late[i] = in.touchdown_late[i];
-    out.reaction_faults[i] = in.reaction_faults[i];
-  }
-  out.link_timed_out = in.link_timed_out;
-  out.param_rejected = in.param_rejected;
+  output_fields::cast_core_fields(in, out);  // the field list: board_output_fields.hpp
 }
 
 }  // namespace untangle

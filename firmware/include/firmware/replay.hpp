@@ -1,16 +1,21 @@
-// Replay files: the exact HAL inputs of every control tick of a host run and
-// the outputs the host's board core produced from them, so that the firmware
-// image can feed the same inputs and compare its outputs bit for bit
-// (DESIGN.md section 5). Layout of every byte: firmware/REPLAY_FORMAT.md.
+// Replay files: the exact HAL inputs of every call of the board's tick in a
+// host run and the outputs the host's board supervisor (core + actuator
+// policy) produced from them, so that the firmware image can feed the same
+// inputs and compare its outputs bit for bit. Layout of every byte:
+// firmware/REPLAY_FORMAT.md. The output fields are the one list of
+// board_output_fields.hpp.
 //
 //   file   = header | tick record * tick_count
 //   header = fixed part (124 bytes) | gains | sensor configs | crc32
-//   record = size u16 | tick | joint samples | planner bytes | outputs | crc32
+//   record = size u16 | tick | joint samples | planner bytes | core outputs |
+//            supervisor outputs | crc32
 //
 // Core code: encode and decode work on caller buffers, never allocate, check
 // every length against the buffer and return a status on every error. All
 // integers little-endian, written byte by byte; floats as IEEE-754 bit
-// patterns (u32). The file writer (std::ofstream) is host-only:
+// patterns (u32). The code lives in firmware/src/replay_header.cpp (header
+// codec), replay_tick.cpp (record codec), replay_compare.cpp (output
+// comparison) and replay_config.cpp (header <-> configuration). The file writer (std::ofstream) is host-only:
 // firmware/host/replay_writer.hpp.
 #pragma once
 
@@ -18,13 +23,14 @@
 #include <cstdint>
 
 #include "firmware/board_core.hpp"
+#include "firmware/board_output_fields.hpp"
 #include "leg_model/leg_params.hpp"
 
 namespace untangle {
 namespace replay {
 
 constexpr uint32_t kMagic = 0x50525455u;  ///< "UTRP" as bytes in the file (LE u32)
-constexpr uint16_t kVersion = 1;
+constexpr uint16_t kVersion = 2;  ///< 2: every board call, the supervisor's whole output
 constexpr int kMaxLegs = 4;
 constexpr int kMaxDof = 3;
 
@@ -46,8 +52,7 @@ constexpr std::size_t kMaxHeaderSize = header_size(kMaxLegs, kMaxDof);
 /// Size of a tick record with `planner_bytes` bytes from the planner.
 constexpr std::size_t record_size(int legs, int dof, std::size_t planner_bytes) {
   return 2u + 4u + kJointSampleSize * static_cast<std::size_t>(legs * dof) + 2u + planner_bytes +
-         20u * static_cast<std::size_t>(legs * dof) + 3u * static_cast<std::size_t>(legs) + 1u +
-         20u * static_cast<std::size_t>(legs * dof) + 3u * static_cast<std::size_t>(legs) + kCrcSize;
+         output_fields::supervised_output_wire_size(legs, dof) + kCrcSize;
 }
 constexpr std::size_t kMaxRecordSize =
     record_size(kMaxLegs, kMaxDof, static_cast<std::size_t>(kMaxPlannerBytesPerTick));
@@ -102,20 +107,30 @@ ReplayStatus decode_header(const uint8_t* in, std::size_t length, ReplayHeader& 
 /// A record's total size from its first 2 bytes.
 ReplayStatus peek_record_size(const uint8_t* in, std::size_t length, std::size_t& size);
 
-/// One tick record. The output's bools are written as 0/1; on decode any
-/// other value is kBadField.
+/// What a record carries as the board's output: the supervisor's Output
+/// (BoardSupervisor::Output) in float.
+template <int NLegs, int Dof> using RecordedOutput = SupervisedTickOutput<float, NLegs, Dof>;
+
+/// One tick record: one call of the board's tick (a repeated tick, where the
+/// supervisor holds its outputs, is a record like any other). The output's
+/// bools are written as 0/1; on decode any other value, or an enum outside
+/// its set, is kBadField.
 template <int NLegs, int Dof>
-ReplayStatus encode_tick(const BoardTickInput<NLegs, Dof>& in, const BoardTickOutput<float, NLegs, Dof>& out,
-                         uint8_t* buf, std::size_t capacity, std::size_t& written);
+ReplayStatus encode_tick(const BoardTickInput<NLegs, Dof>& in, const RecordedOutput<NLegs, Dof>& out, uint8_t* buf,
+                         std::size_t capacity, std::size_t& written);
 template <int NLegs, int Dof>
 ReplayStatus decode_tick(const uint8_t* buf, std::size_t length, BoardTickInput<NLegs, Dof>& in,
-                         BoardTickOutput<float, NLegs, Dof>& out, std::size_t& consumed);
+                         RecordedOutput<NLegs, Dof>& out, std::size_t& consumed);
 
-/// Which output field differs first (field order as in BoardTickOutput).
-enum class OutputField : uint8_t {
-  kNone = 0, kQ, kQd, kTauMeasured, kResidual, kOpposing, kInSwing, kStuck, kSensorFaults, kObserverFaults,
-  kLinkTimedOut, kCommand, kReactionState, kOverridesNominal, kEntrapped, kReactionFaults,
-};
+/// The supervisor's output (BoardSupervisor<Model, N>::Output, or any struct
+/// with its members) as recorded: every field of the list, leaves cast to float.
+template <typename SupervisorOutput, int NLegs, int Dof>
+void to_recorded(const SupervisorOutput& o, RecordedOutput<NLegs, Dof>& r) {
+  output_fields::cast_supervised_fields(o, r);
+}
+
+/// Which output field differs first (field order as in the field list).
+using OutputField = BoardOutputField;
 const char* to_string(OutputField f);
 
 struct OutputDiff {
@@ -126,7 +141,10 @@ struct OutputDiff {
 };
 
 /// Compares every field as bits (floats by their bit patterns: -0 differs
-/// from +0, a NaN only equals the same NaN).
+/// from +0, a NaN only equals the same NaN; a JointTarget is one field).
+template <int NLegs, int Dof>
+OutputDiff compare_outputs(const RecordedOutput<NLegs, Dof>& a, const RecordedOutput<NLegs, Dof>& b);
+/// The core's fields only.
 template <int NLegs, int Dof>
 OutputDiff compare_outputs(const BoardTickOutput<float, NLegs, Dof>& a, const BoardTickOutput<float, NLegs, Dof>& b);
 

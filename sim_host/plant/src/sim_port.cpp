@@ -42,8 +42,8 @@ template <typename S> struct SimDrivers {
 class SimPort::Board {
  public:
   virtual ~Board() = default;
-  /// Runs one tick through the board's loop and fills `out` (float).
-  virtual void tick(uint32_t board_tick, SimBoardTick& out) = 0;
+  /// Runs one tick through the board's loop and fills `out` and `call` (float).
+  virtual void tick(uint32_t board_tick, SimBoardTick& out, BoardCall& call) = 0;
   virtual const SimBoardInput& input() const = 0;
 };
 
@@ -65,9 +65,18 @@ template <typename S> class ScalarBoard final : public SimPort::Board {
     if (s != BoardConfigStatus::kOk) throw std::invalid_argument(std::string("board: ") + to_string(s));
   }
 
-  void tick(uint32_t board_tick, SimBoardTick& out) override {
+  void tick(uint32_t board_tick, SimBoardTick& out, BoardCall& call) override {
     loop_.tick(board_tick, timing_);
     const typename Supervisor::Output& o = loop_.output();
+    call.input = loop_.input();
+    cast_tick_output(o.core, call.core);
+    for (int i = 0; i < kLegCount; ++i) {
+      for (int j = 0; j < kLegJoints; ++j) call.tau_command_Nm[i][j] = static_cast<float>(o.tau_command_Nm[i][j]);
+      call.actuator_faults[i] = o.actuator_faults[i];
+    }
+    call.tick_faults = o.tick_faults;
+    call.board_faults = o.board_faults;
+    call.core_ran = (o.tick_faults & kTickRepeated) == 0;
     if constexpr (std::is_same<S, float>::value) {
       out.core = o.core;
     } else {
@@ -215,8 +224,8 @@ std::vector<uint8_t> SimPort::take_status_bytes() {
 }
 
 void SimPort::run_board(uint32_t board_tick) {
-  board_->tick(board_tick, last_);
-  calls_.push_back(BoardCall{board_->input(), last_.core, (last_.tick_faults & kTickRepeated) == 0});
+  calls_.emplace_back();
+  board_->tick(board_tick, last_, calls_.back());
 }
 
 void SimPort::tick(const Plant& plant, int64_t tick) {

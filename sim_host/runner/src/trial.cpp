@@ -193,11 +193,13 @@ void ReplaySink::board_tick(const untangle::sim::SimPort& board) {
     if (!w.open(path_, untangle::replay::make_header(board.core_config(), 1000)))
       throw std::runtime_error("--record: " + path_ + ": " + w.error());
   }
-  // Every call in which the core ran (a missed tick has none; a repeated
-  // tick's second call holds the outputs without running it).
+  // Every call of the board's loop, with the supervisor's whole output (a
+  // missed tick has none; a repeated tick's second call, where the
+  // supervisor holds its outputs, is a record like any other).
   for (const untangle::sim::BoardCall& call : board.calls()) {
-    if (!call.core_ran) continue;
-    if (!w.append(call.input, call.core)) throw std::runtime_error("--record: " + path_ + ": " + w.error());
+    untangle::replay::RecordedOutput<untangle::sim::kLegCount, untangle::sim::kLegJoints> out;
+    untangle::replay::to_recorded(call, out);
+    if (!w.append(call.input, out)) throw std::runtime_error("--record: " + path_ + ": " + w.error());
   }
 }
 

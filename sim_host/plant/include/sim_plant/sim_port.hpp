@@ -81,12 +81,16 @@ struct SimBoardTick {
   bool ran = false;              ///< false: the board missed this tick (late-tick fault)
 };
 
-/// One call of the board's loop: its exact input and the core's output (for
-/// replay files). `core_ran` is false for a repeated tick (the supervisor
-/// held its outputs and did not run the core).
+/// One call of the board's loop: its exact input and the supervisor's whole
+/// output in float (for replay files). `core_ran` is false for a repeated
+/// tick (the supervisor held its outputs and did not run the core).
 struct BoardCall {
   SimBoardInput input{};
   SimBoardOutput core{};
+  float tau_command_Nm[kLegCount][kLegJoints] = {};  ///< the supervisor's, as it computed them
+  uint8_t actuator_faults[kLegCount] = {};
+  uint8_t tick_faults = 0;
+  uint32_t board_faults = 0;
   bool core_ran = true;
 };
 
