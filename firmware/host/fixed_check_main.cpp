@@ -87,6 +87,14 @@ int main(int argc, char** argv) {
       std::printf("  first violation: tick %u leg %d %s: %s\n", s.first_tick, s.first_leg, untangle::to_string(s.first_signal),
                   untangle::to_string(s.first));
     }
+    if (r.float_mismatching_ticks != 0) {
+      // The host's float supervisor must reproduce the recording bit for bit.
+      all_pass = false;
+      std::printf("  float supervisor differs from the recording in %u records, first tick %u %s[%d][%d]\n",
+                  r.float_mismatching_ticks, r.first_float_mismatch_tick,
+                  untangle::replay::to_string(r.first_float_mismatch.first), r.first_float_mismatch.leg,
+                  r.first_float_mismatch.joint);
+    }
     ticks += s.ticks;
     differing += s.differing_ticks;
     transitions += s.transitions;

@@ -45,7 +45,13 @@ Comparator* g_compare = nullptr;
 uint8_t g_buffer[replay::record_size(kLegs, kDof, kMaxPlannerBytesPerTick)];
 Board::Input g_input;
 Board::Output g_output;
-BoardTickOutput<float, kLegs, kDof> g_expected;
+replay::RecordedOutput<kLegs, kDof> g_expected;
+// The supervisor's own fields: the tick faults must match exactly (they do
+// not depend on the scalar); board and actuator fault differences are
+// counted and reported (saturation near a limit may differ in Q20).
+uint32_t g_tick_fault_violations = 0;
+uint32_t g_first_tick_fault_violation = 0;
+uint32_t g_fault_differing_ticks = 0;
 LoopTiming g_timing;
 constexpr uint32_t kStatusEveryTicks = 10;
 alignas(link::LinkTransmitter) uint8_t g_tx_storage[sizeof(link::LinkTransmitter)];
@@ -76,7 +82,16 @@ __attribute__((noinline)) void control_tick() {
 }
 
 /// The harness's comparison of one tick, after the timed part (also float-free).
-__attribute__((noinline)) void compare_tick() { g_compare->add(g_input.tick, g_expected, g_output.core); }
+__attribute__((noinline)) void compare_tick() {
+  g_compare->add(g_input.tick, g_expected.core, g_output.core);
+  if (g_output.tick_faults != g_expected.tick_faults) {
+    if (g_tick_fault_violations == 0) g_first_tick_fault_violation = g_input.tick;
+    ++g_tick_fault_violations;
+  }
+  bool differs = g_output.board_faults != g_expected.board_faults;
+  for (int i = 0; i < kLegs; ++i) differs = differs || g_output.actuator_faults[i] != g_expected.actuator_faults[i];
+  if (differs) ++g_fault_differing_ticks;
+}
 
 /// A non-negative Q20 value in micro-units, for the log.
 uint32_t micro(Q20 v) {
@@ -102,6 +117,10 @@ void report(uint32_t ticks, uint32_t expected_ticks) {
     n = semihost::append_str(line, sizeof line, n, ",");
     n = semihost::append_str(line, sizeof line, n, to_string(s.first));
   }
+  n = replay_image::append_field(line, sizeof line, n, " tick_fault_violations=", g_tick_fault_violations);
+  if (g_tick_fault_violations != 0)
+    n = replay_image::append_field(line, sizeof line, n, " first_tick_fault=tick:", g_first_tick_fault_violation);
+  n = replay_image::append_field(line, sizeof line, n, " fault_differing_ticks=", g_fault_differing_ticks);
   n = replay_image::append_field(line, sizeof line, n, " overruns=", g_timing.overruns);
   n = replay_image::append_field(line, sizeof line, n, " worst_tick_cycles=", g_timing.worst_sub_ticks);
   replay_image::append_field(line, sizeof line, n, " status_frames=", g_tx_frames);
@@ -136,6 +155,6 @@ int main() {
   semihost::close(fd);
   report(ticks, expected_ticks);
   if (trailing) port::Log::line("replay-check-q20: bytes after the last record");
-  const bool pass = g_compare->summary().pass() && ticks == expected_ticks && !trailing;
+  const bool pass = g_compare->summary().pass() && g_tick_fault_violations == 0 && ticks == expected_ticks && !trailing;
   return pass ? 0 : 1;
 }
