@@ -38,6 +38,12 @@ add_test(NAME firmware.QemuReplaysSimulatorRecording
                  -D IMAGE=${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_replay.elf -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM}
                  -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu -D CASE=simulated
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
+# A recorded fault-injection trial (every fault kind, the supervisor's fault paths) replayed on the target.
+add_test(NAME firmware.QemuReplaysFaultInjectionRecording
+         COMMAND ${CMAKE_COMMAND} -D GEN=$<TARGET_FILE:sim_host> -D SCENARIO=${PROJECT_SOURCE_DIR}/scenarios/replay_faults.yaml
+                 -D IMAGE=${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_replay.elf -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM}
+                 -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu_faults -D CASE=simulated
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
 add_test(NAME firmware.QemuBoardLoopRuns
          COMMAND ${CMAKE_COMMAND} -D GEN=none -D IMAGE=${UNTANGLE_FIRMWARE_IMAGE_DIR}/untangle_board.elf
                  -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM} -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu -D CASE=board
@@ -97,7 +103,7 @@ add_test(NAME firmware.FixedCheckOnSimulatorRecording
          COMMAND ${CMAKE_COMMAND} -D SIM_HOST=$<TARGET_FILE:sim_host> -D CHECK=$<TARGET_FILE:untangle_fixed_check>
                  -D SCENARIO=${PROJECT_SOURCE_DIR}/scenarios/replay_bungee.yaml -D WORK=${CMAKE_CURRENT_BINARY_DIR}/fixed_check
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/fixed_check_test.cmake)
-set_tests_properties(firmware.QemuReplayMatchesHost firmware.QemuReplayReportsMismatch
+set_tests_properties(firmware.QemuReplayMatchesHost firmware.QemuReplayReportsMismatch firmware.QemuReplaysFaultInjectionRecording
                      firmware.QemuFailedAssertEndsRun firmware.QemuMissingReplayFails
                      firmware.QemuBoardLoopRuns firmware.QemuInstructionsPerLeg
                      PROPERTIES TIMEOUT 120)
