@@ -145,3 +145,56 @@ TEST(LinkSettings, WatchdogResetIsReportedOnce) {
   r.step(walk_command(-1));
   CHECK((r.board.status(LoopTiming{}, 1).faults & link::kFaultWatchdog) == 0);
 }
+
+// Escalation: three swings stuck in a row raise ENTRAPPED; the planner's
+// acknowledgement (the rising edge of level3_accepted) restarts the count at
+// the leg's next lift-off, so ENTRAPPED then means stuck again under level 3.
+TEST(LinkSettings, EscalationAcknowledgementRestartsTheCountAtLiftOff) {
+  Rig r;
+  const BoardConfig<Model, 4> cfg = default_planar_board_config<4>();
+  const double per_count = static_cast<double>(cfg.sensors[0][1].torque_constant_NmpA * cfg.sensors[0][1].current_lsb_A);
+  // A knee torque of -8 N m against the still pose: r_knee ~ +8 N m, s_knee = +1 walking forward.
+  const int16_t pushed = static_cast<int16_t>(std::lround(-8.0 / per_count));
+  auto step = [&](const link::PlannerCommand& cmd) {
+    Input in = still_input(r.t++);
+    in.joints[0][1].current_counts = pushed;
+    add_frame(in, r.tx, cmd);
+    r.board.tick(in, r.out);
+  };
+  link::PlannerCommand swing = walk_command(0);
+  link::PlannerCommand stance = walk_command(-1);
+  swing.strategy = stance.strategy = static_cast<uint8_t>(SwingStrategy::kOurs);
+  auto swing_then_stance = [&](bool accepted) {
+    swing.level3_accepted = stance.level3_accepted = accepted;
+    bool stuck = false;
+    for (int k = 0; k < 270; ++k) {
+      step(swing);
+      stuck = stuck || r.out.core.stuck[0];
+    }
+    for (int k = 0; k < 270; ++k) step(stance);
+    return stuck;
+  };
+  for (int n = 1; n <= 3; ++n) {
+    CHECK_TRUE(swing_then_stance(false));
+    LONGS_EQUAL(n, r.out.core.consecutive_stuck_swings[0]);
+  }
+  CHECK_TRUE(r.out.core.entrapped[0]);
+  CHECK_TRUE(r.board.status(LoopTiming{}, 1).legs[0].entrapped);
+  // Accepted during stance: nothing changes until the lift-off.
+  swing.level3_accepted = stance.level3_accepted = true;
+  step(stance);
+  CHECK_TRUE(r.out.core.entrapped[0]);
+  step(swing);  // lift-off: acknowledged
+  CHECK_FALSE(r.out.core.entrapped[0]);
+  LONGS_EQUAL(0, r.out.core.consecutive_stuck_swings[0]);
+  for (int k = 0; k < 269; ++k) step(swing);
+  for (int k = 0; k < 270; ++k) step(stance);
+  LONGS_EQUAL(1, r.out.core.consecutive_stuck_swings[0]);  // still stuck under level 3: counting again
+  // The acknowledgement is an edge: kept true, it does not clear the next escalation.
+  CHECK_TRUE(swing_then_stance(true));
+  CHECK_TRUE(swing_then_stance(true));
+  LONGS_EQUAL(3, r.out.core.consecutive_stuck_swings[0]);
+  CHECK_TRUE(r.out.core.entrapped[0]);
+  step(swing);
+  CHECK_TRUE(r.out.core.entrapped[0]);
+}
