@@ -40,9 +40,23 @@ template <typename T> T wrap_to_pi(T a) {
 }
 }  // namespace detail
 
-/// Joint angles that put the toe centre at `foot_m` (base-frame x, z, as
-/// PlanarLeg::foot_position returns it).
-template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLeg<T>& leg, const Vec2<T>& foot_m) {
+/// What the inverse kinematics needs of one leg's geometry that does not
+/// depend on the target: the link vectors in units of 1/16 m, their squared
+/// lengths, rho = |(a, b)| and alpha = atan2(b, a). Formed once
+/// (SwingReaction::configure) instead of on every call: on the Q20 board that
+/// is a square root, an atan2 and a dozen products per tick. The values are
+/// the ones the per-call form computes, by the same operations, so both give
+/// the same bits.
+template <typename T> struct PlanarIkConstants {
+  Vec2<T> k0;  ///< knee in the upper link's frame, 1/16 m
+  Vec2<T> f0;  ///< foot in the lower link's frame, 1/16 m
+  T k0_sq;     ///< |k0|^2
+  T f0_sq;     ///< |f0|^2
+  T rho;       ///< |(a, b)|, a = k0 . f0, b = k0_x f0_z - k0_z f0_x
+  T alpha;     ///< atan2(b, a)
+};
+
+template <typename T> PlanarIkConstants<T> planar_ik_constants(const PlanarLeg<T>& leg) {
   const auto& p = leg.params();
   // Lengths in units of 1/16 m: a power of two, so float and double compute
   // exactly 16 (or 256) times the same numbers and every angle comes out
@@ -50,28 +64,42 @@ template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLe
   // the squared lengths (0.04 m^2 would be 4e4 LSB in Q20; near a stretched
   // leg acos amplifies that rounding to ~1e-3 rad).
   const T scale = T(16);
+  PlanarIkConstants<T> k;
+  k.k0 = Vec2<T>(p.joints[1].origin_m.x(), p.joints[1].origin_m.z()) * scale;
+  k.f0 = Vec2<T>(p.foot_m.x(), p.foot_m.z()) * scale;
+  k.k0_sq = k.k0.squaredNorm();
+  k.f0_sq = k.f0.squaredNorm();
+  const T a = k.k0.dot(k.f0);
+  const T b = k.k0.x() * k.f0.y() - k.k0.y() * k.f0.x();
+  k.rho = sqrt_value(a * a + b * b);
+  k.alpha = atan2_value(b, a);
+  return k;
+}
+
+/// Joint angles that put the toe centre at `foot_m` (base-frame x, z, as
+/// PlanarLeg::foot_position returns it), with the leg's constants `k`
+/// (planar_ik_constants(leg)).
+template <typename T>
+PlanarIkResult<T> planar_inverse_kinematics(const PlanarLeg<T>& leg, const PlanarIkConstants<T>& k, const Vec2<T>& foot_m) {
+  const auto& p = leg.params();
+  const T scale = T(16);
   const Vec2<T> hip(p.joints[0].origin_m.x(), p.joints[0].origin_m.z());
-  const Vec2<T> k0 = Vec2<T>(p.joints[1].origin_m.x(), p.joints[1].origin_m.z()) * scale;
-  const Vec2<T> f0 = Vec2<T>(p.foot_m.x(), p.foot_m.z()) * scale;
   const Vec2<T> target = (foot_m - hip) * scale;
-  const T a = k0.dot(f0);
-  const T b = k0.x() * f0.y() - k0.y() * f0.x();
-  const T rho = sqrt_value(a * a + b * b);
-  const T c = T(0.5) * (target.squaredNorm() - k0.squaredNorm() - f0.squaredNorm());
+  const T c = T(0.5) * (target.squaredNorm() - k.k0_sq - k.f0_sq);
   PlanarIkResult<T> out{PlanarIkStatus::kUnreachable, Vec2<T>::Zero()};
-  if (!(rho > T(0)) || !in_range(c, -rho, rho)) return out;
-  const T u = c / rho;
+  if (!(k.rho > T(0)) || !in_range(c, -k.rho, k.rho)) return out;
+  const T u = c / k.rho;
   const T spread = atan2_value(sqrt_value(T(1) - u * u), u);  // acos(u)
-  const T alpha = atan2_value(b, a);
   const T s_hip = leg.axis_sign(0);
   const T s_knee = leg.axis_sign(1);
   out.status = PlanarIkStatus::kOutsideJointLimits;
   for (int branch = 0; branch < 2; ++branch) {
-    const T d = detail::wrap_to_pi(branch == 0 ? alpha + spread : alpha - spread);
+    const T d = detail::wrap_to_pi(branch == 0 ? k.alpha + spread : k.alpha - spread);
     const T q_knee = d * s_knee;
     if (!in_range(q_knee, p.joints[1].q_min_rad, p.joints[1].q_max_rad)) continue;
     const SinCos<T> rd = sin_cos(d);
-    const Vec2<T> reach = k0 + Vec2<T>(f0.x() * rd.cos + f0.y() * rd.sin, -f0.x() * rd.sin + f0.y() * rd.cos);
+    const Vec2<T> reach =
+        k.k0 + Vec2<T>(k.f0.x() * rd.cos + k.f0.y() * rd.sin, -k.f0.x() * rd.sin + k.f0.y() * rd.cos);
     // The turn from the target's direction to the reach's (angle(reach) -
     // angle(target)) as one atan2 of their cross and dot products.
     const T t_u = atan2_value(target.x() * reach.y() - target.y() * reach.x(), target.dot(reach));
@@ -82,6 +110,11 @@ template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLe
     return out;
   }
   return out;
+}
+
+/// The same for a caller that keeps no constants: forms them, then solves.
+template <typename T> PlanarIkResult<T> planar_inverse_kinematics(const PlanarLeg<T>& leg, const Vec2<T>& foot_m) {
+  return planar_inverse_kinematics(leg, planar_ik_constants(leg), foot_m);
 }
 
 /// Farthest and nearest toe distances from the hip the chain can reach.

@@ -118,6 +118,15 @@ template <typename T> class SwingReaction {
     inverse_period_ = T(1) / p.period_s;
     t_down_ticks_ = ticks_of(p.t_down_s);
     planar_reach_limits(leg, reach_min_m_, reach_max_m_);
+    ik_ = planar_ik_constants(leg);
+    const auto& j = leg.params().joints;
+    for (int i = 0; i < 2; ++i) {
+      q_low_[i] = j[i].q_min_rad - T(1);
+      q_high_[i] = j[i].q_max_rad + T(1);
+      qd_bound_[i] = T(3) * j[i].qd_max_radps;
+    }
+    reach_far_m_ = p.reach_margin * reach_max_m_;
+    reach_near_m_ = reach_min_m_ + (T(1) - p.reach_margin) * reach_max_m_;
     reset();
     return ReactionConfigStatus::kOk;
   }
@@ -133,8 +142,17 @@ template <typename T> class SwingReaction {
   }
 
   SwingOutput<T> update(const SwingInput<T>& in) {
-    SwingOutput<T> out{};
+    // Every field zero, as SwingOutput<T>{} would be, stored field by field:
+    // the value-initialisation was a memset call (51 instructions a tick on
+    // the Cortex-M3).
+    SwingOutput<T> out;
+    out.state = ReactionState::kNominal;
+    out.overrides_nominal = false;
+    for (JointTarget<T>& j : out.joints) j = {T(0), T(0), T(0), T(0), T(0)};
+    out.entrapped = false;
+    out.consecutive_stuck_swings = 0;
     out.faults = kReactionFaultNone;
+    out.stuck_latched = false;
     if (leg_ == nullptr) {
       out.faults = kReactionFaultInput;
       return out;
@@ -157,10 +175,17 @@ template <typename T> class SwingReaction {
       stuck_this_swing_ = true;
       if (late) latched_ = true;
     }
-    step_state(in, late);
+    // The foothold moved into reach, formed once per tick (a square root):
+    // EXTEND-ADVANCE's exit test and every overriding command use it.
+    const bool have_goal = state_ != ReactionState::kNominal;
+    Vec2<T> goal = have_goal ? foothold(in) : in.foothold_m;
+    step_state(in, late, goal);
     ++ticks_in_state_;
     const bool overrides = state_ != ReactionState::kNominal;
-    if (overrides) command(in, out);
+    if (overrides) {
+      if (!have_goal) goal = foothold(in);
+      command(in, goal, out);
+    }
     return finish(out, overrides);
   }
 
@@ -174,10 +199,9 @@ template <typename T> class SwingReaction {
   int32_t ticks_of(T seconds) const { return static_cast<int32_t>(seconds / params_.period_s + T(0.5)); }
 
   bool valid_input(const SwingInput<T>& in) const {
-    const auto& j = leg_->params().joints;
     for (int i = 0; i < 2; ++i) {
-      if (!in_range(in.q_rad(i), j[i].q_min_rad - T(1), j[i].q_max_rad + T(1))) return false;
-      if (!in_range(in.qd_radps(i), -T(3) * j[i].qd_max_radps, T(3) * j[i].qd_max_radps)) return false;
+      if (!in_range(in.q_rad(i), q_low_[i], q_high_[i])) return false;
+      if (!in_range(in.qd_radps(i), -qd_bound_[i], qd_bound_[i])) return false;
     }
     return in_range(in.foothold_m.x(), T(-4), T(4)) && in_range(in.foothold_m.y(), T(-4), T(4));
   }
@@ -210,7 +234,9 @@ template <typename T> class SwingReaction {
     ticks_in_state_ = 0;
   }
 
-  void step_state(const SwingInput<T>& in, bool late) {
+  /// `goal` is foothold(in), formed by the caller whenever the state is not
+  /// NOMINAL.
+  void step_state(const SwingInput<T>& in, bool late, const Vec2<T>& goal) {
     const bool ours = strategy_ == SwingStrategy::kOurs;
     const bool dwelt = ticks_in_state_ >= min_switch_ticks_;
     switch (state_) {
@@ -228,7 +254,7 @@ template <typename T> class SwingReaction {
       case ReactionState::kExtendAdvance:
         if (ours && in.stuck && !late && dwelt) {
           enter(ReactionState::kRetract);
-        } else if (abs_value(foot(in).x() - foothold(in).x()) <= params_.over_foothold_m ||
+        } else if (abs_value(foot(in).x() - goal.x()) <= params_.over_foothold_m ||
                    ticks_in_state_ >= segment_ticks_) {
           // Over the foothold, or the advance's share of the time is used up
           // (a foot that lags or is held back): descend, so the leg is down by
@@ -253,8 +279,8 @@ template <typename T> class SwingReaction {
   Vec2<T> reachable(const Vec2<T>& target) const {
     const Vec2<T> rel = target - hip();
     const T dist = sqrt_value(rel.squaredNorm());
-    const T far = params_.reach_margin * reach_max_m_;
-    const T near = reach_min_m_ + (T(1) - params_.reach_margin) * reach_max_m_;
+    const T far = reach_far_m_;
+    const T near = reach_near_m_;
     if (dist > far) return hip() + rel * (far / dist);
     if (dist < near) {
       if (dist > T(1e-6)) return hip() + rel * (near / dist);
@@ -283,28 +309,27 @@ template <typename T> class SwingReaction {
     return s * s * (T(3) - T(2) * s);
   }
 
-  void command(const SwingInput<T>& in, SwingOutput<T>& out) {
+  /// `goal` is foothold(in).
+  void command(const SwingInput<T>& in, const Vec2<T>& goal, SwingOutput<T>& out) {
     switch (state_) {
       case ReactionState::kRetract: retract(in, out); break;
       case ReactionState::kExtendAdvance: {
         // Horizontal at the height the foot had when the advance began (as
         // high as retraction left it), lowered only where the leg cannot
         // reach that far at that height.
-        const Vec2<T> goal = foothold(in);
         const T s = segment_progress();
         const Vec2<T> target(segment_start_.x() + (goal.x() - segment_start_.x()) * s, segment_start_.y());
         track(reachable(target), in, out);
         break;
       }
       case ReactionState::kExtendDescend: {
-        const Vec2<T> goal = foothold(in);
         const T s = segment_progress();
         track(reachable(segment_start_ + (goal - segment_start_) * s), in, out);
         break;
       }
       case ReactionState::kNominal: break;
     }
-    if (!(reachable(in.foothold_m) == in.foothold_m)) out.faults |= kReactionFaultFoothold;
+    if (!(goal == in.foothold_m)) out.faults |= kReactionFaultFoothold;
   }
 
   void retract(const SwingInput<T>& in, SwingOutput<T>& out) const {
@@ -328,7 +353,7 @@ template <typename T> class SwingReaction {
   // Out of line: called from both extend states, and inlining it twice costs
   // the board image about 1 KB of its 32 KB text budget.
   __attribute__((noinline)) void track(const Vec2<T>& target, const SwingInput<T>& in, SwingOutput<T>& out) {
-    const PlanarIkResult<T> ik = planar_inverse_kinematics(*leg_, target);
+    const PlanarIkResult<T> ik = planar_inverse_kinematics(*leg_, ik_, target);
     Vec2<T> qd_des = Vec2<T>::Zero();
     if (ik.status == PlanarIkStatus::kOk) {
       // The target's own speed as the damping reference, so kd does not
@@ -380,6 +405,13 @@ template <typename T> class SwingReaction {
   int32_t t_down_ticks_ = 135;
   T reach_min_m_ = T(0);
   T reach_max_m_ = T(0);
+  PlanarIkConstants<T> ik_{};  ///< the leg's inverse-kinematics constants, formed by configure()
+  // Formed once by configure(), from the leg's limits and the parameters.
+  T q_low_[2] = {T(0), T(0)};      ///< valid_input: q within the joint limits -+ 1 rad
+  T q_high_[2] = {T(0), T(0)};
+  T qd_bound_[2] = {T(0), T(0)};   ///< |qd| within 3 qd_max
+  T reach_far_m_ = T(0);           ///< reachable(): reach_margin of the stretched leg
+  T reach_near_m_ = T(0);          ///< and the folded leg's reach plus the rest of it
   ReactionState state_ = ReactionState::kNominal;
   bool in_swing_ = false;
   bool latched_ = false;
