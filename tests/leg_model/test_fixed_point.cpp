@@ -721,6 +721,51 @@ int32_t sqrt_oracle(int32_t raw) {
 // sqrt_value: round to nearest of the exact root, for every raw up to 2^17,
 // a million random ones, the ends, and the raws next to each rounding
 // boundary (n = r^2 + r, just below (r + 1/2)^2). Negative input gives 0.
+// The sin/cos kernel's Q30 product in 32-bit words (detail::q30_mul32)
+// against the exact quotient (__int128) rounded half away from zero and
+// against the 64-bit form (detail::q30_mul), on every operand size, the exact
+// halves of both signs, zero, and the kernel's own extremes (|r| <= pi/4,
+// |coefficient| <= 1 in Q30).
+TEST(FixedPoint, Q30ProductIn32BitWordsIsExact) {
+  using untangle::detail::q30_mul;
+  using untangle::detail::q30_mul32;
+  const auto oracle = [](int32_t a, int32_t b) {
+    return static_cast<int64_t>(div_round_oracle(i128{a} * b, i128{1} << 30));
+  };
+  const auto check = [&](int32_t a, int32_t b) {
+    const int64_t want = oracle(a, b);
+    if (want > INT32_MAX || want < -INT32_MAX) return;  // outside the kernel's domain
+    FXT_EXPECT_EQ(want, q30_mul32(a, b), "q30_mul32(%d, %d)", a, b);
+    FXT_EXPECT_EQ(want, q30_mul(a, b), "q30_mul(%d, %d)", a, b);
+  };
+  std::mt19937 rng(legtest::kSeed + 20u);
+  for (int i = 0; i < 500000; ++i) check(random_raw(rng), random_raw(rng));
+  for (int i = 0; i < 200000; ++i) {
+    const int32_t r = static_cast<int32_t>(rng() % 1686629713u) - 843314856;  // |r| <= pi/4 in Q30
+    const int32_t c = static_cast<int32_t>(rng() % 2147483647u) - 1073741823;  // |c| <= 1 in Q30
+    check(r, r);
+    check(c, r);
+  }
+  // Exact halves: a * b = (2k + 1) 2^29, both signs; and the values next to them.
+  for (int32_t k = 0; k < 2000; ++k) {
+    const int32_t odd = 2 * k + 1;
+    for (const int32_t d : {-1, 0, 1}) {
+      check(odd, (1 << 29) + d);
+      check(-odd, (1 << 29) + d);
+      check(odd, -((1 << 29) + d));
+      check(-odd, -((1 << 29) + d));
+    }
+  }
+  for (const int32_t a : {0, 1, -1, 1 << 30, -(1 << 30), 843314856, -843314856, kMax, kMin})
+    for (const int32_t b : {0, 1, -1, 1 << 29, -(1 << 29), 1 << 30, -(1 << 30), 843314856, -843314856}) check(a, b);
+  CHECK_EQUAL(1, q30_mul32(1, 1 << 29));    // 0.5 -> 1
+  CHECK_EQUAL(-1, q30_mul32(-1, 1 << 29));  // -0.5 -> -1 (away from zero)
+  CHECK_EQUAL(-1, q30_mul32(1, -(1 << 29)));
+  CHECK_EQUAL(0, q30_mul32(1, (1 << 29) - 1));
+  CHECK_EQUAL(0, q30_mul32(-1, (1 << 29) - 1));
+  CHECK_EQUAL(0, q30_mul32(0, -(1 << 29)));
+}
+
 TEST(FixedPoint, SqrtRoundsToNearest) {
   double worst = 0.0;
   const auto check = [&worst](int32_t raw) {

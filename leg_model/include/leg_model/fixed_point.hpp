@@ -245,25 +245,35 @@ template <int F> struct is_fixed_point<Fixed<F>> : std::true_type {};
 
 // ---------------------------------------------------------------- functions
 /// Square root, rounded to nearest: the integer square root of raw * 2^F
-/// (bit by bit, 32 bounded steps). Negative input gives 0.
+/// (digit by digit, two bits of it per step, at most 30 bounded steps).
+/// Negative input gives 0.
 template <int F> Fixed<F> sqrt_value(Fixed<F> x) {
   if (x.raw() <= 0) return Fixed<F>();
-  const uint64_t n = static_cast<uint64_t>(x.raw()) << F;  // < 2^59
-  uint64_t root = 0;
-  uint64_t rem = n;
-  // The highest power of four not above n, from its leading bit (two 32-bit
-  // count-leading-zeros: one instruction each on ARMv7-M, no library call).
+  const uint64_t n = static_cast<uint64_t>(x.raw()) << F;  // < 2^(31+F)
+  // n < 2^59: the root is below 2^29.5, and the remainder n - root^2 stays
+  // at most twice the partial root, so four times it plus the next two bits
+  // of n stays below 2^32 and every step runs in 32-bit words. The bits of n
+  // come from its high word, then from its low word (that loop unrolled:
+  // constant shifts).
   const uint32_t high = static_cast<uint32_t>(n >> 32);
-  const int msb = high != 0u ? 63 - __builtin_clz(high) : 31 - __builtin_clz(static_cast<uint32_t>(n));
-  uint64_t bit = uint64_t{1} << (msb & ~1);
-  while (bit != 0u) {
-    if (rem >= root + bit) {
-      rem -= root + bit;
-      root = (root >> 1) + bit;
-    } else {
-      root >>= 1;
+  const uint32_t low = static_cast<uint32_t>(n);
+  uint32_t root = 0;
+  uint32_t rem = 0;
+  const auto step = [&root, &rem](uint32_t two_bits) {
+    rem = (rem << 2) | two_bits;
+    const uint32_t trial = (root << 2) | 1u;
+    root <<= 1;
+    if (rem >= trial) {
+      rem -= trial;
+      root |= 1u;
     }
-    bit >>= 2;
+  };
+  if (high != 0u) {
+    for (int s = (31 - __builtin_clz(high)) & ~1; s >= 0; s -= 2) step((high >> s) & 3u);
+#pragma GCC unroll 16
+    for (int s = 30; s >= 0; s -= 2) step((low >> s) & 3u);
+  } else {
+    for (int s = (31 - __builtin_clz(low)) & ~1; s >= 0; s -= 2) step((low >> s) & 3u);
   }
   if (rem > root) ++root;  // n - root^2 > root: nearer to root + 1
   return Fixed<F>::from_raw(static_cast<int32_t>(root));
@@ -283,6 +293,20 @@ constexpr int64_t q30_mul(int64_t a, int64_t b) {
   return p < 0 ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
 }
 
+/// The same product for operands and a result that fit 32 bits (|a|, |b| <
+/// 2^31, |a b| / 2^30 < 2^31), as the sin/cos kernel's are: one 32 x 32 -> 64
+/// multiply and a 32-bit result, the same bits as q30_mul. Rounding half away
+/// from zero is floor((p + 2^29 - [p < 0]) / 2^30), formed on the unsigned
+/// pattern (no shift of a negative number): the low 32 bits of the logical
+/// and of the arithmetic shift are the same bits. [p < 0] is taken from the
+/// operands' signs (a ^ b < 0): they differ from the product's only for
+/// p = 0, where either bias gives 0.
+constexpr int32_t q30_mul32(int32_t a, int32_t b) {
+  const uint32_t negative = static_cast<uint32_t>(a ^ b) >> 31;
+  const uint64_t biased = static_cast<uint64_t>(int64_t{a} * b) + ((1u << (kTrigFracBits - 1)) - negative);
+  return static_cast<int32_t>(static_cast<uint32_t>(biased >> kTrigFracBits));
+}
+
 constexpr int64_t q30_const(double v) {
   const double scaled = v * static_cast<double>(kTrigOne);
   return static_cast<int64_t>(scaled < 0 ? scaled - 0.5 : scaled + 0.5);
@@ -292,11 +316,11 @@ constexpr int64_t q30_const(double v) {
 /// terms (to r^13) and seven cosine terms (to r^12): on |r| <= pi/4 the first
 /// omitted terms are below 3e-12 and 2e-10, far under the Q30 step (9e-10).
 struct FixedTrigTable {
-  int64_t sin[7];
-  int64_t cos[7];
+  int32_t sin[7];  ///< |c| <= 1: each fits 32 bits
+  int32_t cos[7];
   constexpr FixedTrigTable() : sin(), cos() {
-    for (int n = 0; n < 7; ++n) sin[n] = q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n + 1));
-    for (int n = 0; n < 7; ++n) cos[n] = q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n));
+    for (int n = 0; n < 7; ++n) sin[n] = static_cast<int32_t>(q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n + 1)));
+    for (int n = 0; n < 7; ++n) cos[n] = static_cast<int32_t>(q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n)));
   }
 };
 constexpr FixedTrigTable kFixedTrig{};
@@ -306,7 +330,10 @@ constexpr FixedTrigTable kFixedTrig{};
 /// sin and cos of a Fixed angle (rad, clamped to +-kMaxTrigArgRad), integer
 /// only: the quadrant k = round(2x / pi) from a Q30 constant, the reduced
 /// angle r = x - k pi/2 with pi/2 in Q40 (exact to 5e-13 per quadrant), the
-/// Taylor polynomials in Q30, then one rounding to Fixed<F>. Error: within one
+/// Taylor polynomials in Q30, then one rounding to Fixed<F>. Every Q30 value
+/// of the polynomials is below 2^31 in magnitude (|r| <= pi/4, |sin|, |cos|,
+/// every partial sum <= 1), so they run in 32-bit words with 32 x 32 -> 64
+/// products (q30_mul32). Error: within one
 /// LSB of Fixed<F> over the joint ranges (tests/leg_model/test_fixed_point).
 template <int F> SinCos<Fixed<F>> sin_cos(Fixed<F> x) {
   using Fx = Fixed<F>;
@@ -323,19 +350,19 @@ template <int F> SinCos<Fixed<F>> sin_cos(Fixed<F> x) {
   // r = x - k pi/2 in Q40 (|x| <= 2^10 so x in Q40 < 2^51), then Q30.
   constexpr int64_t kPio2Q40 = 1727108826179LL;  // round(pi/2 * 2^40)
   const int64_t r40 = raw * (int64_t{1} << (40 - F)) - k * kPio2Q40;
-  const int64_t r = r40 < 0 ? -((-r40 + (int64_t{1} << 9)) >> 10) : ((r40 + (int64_t{1} << 9)) >> 10);
-  const int64_t r2 = q30_mul(r, r);
-  int64_t s = kFixedTrig.sin[6];
-  for (int n = 5; n >= 0; --n) s = q30_mul(s, r2) + kFixedTrig.sin[n];
-  s = q30_mul(s, r);
-  int64_t c = kFixedTrig.cos[6];
-  for (int n = 5; n >= 0; --n) c = q30_mul(c, r2) + kFixedTrig.cos[n];
-  // Q30 -> Q_F, halves away from zero.
-  const auto to_fixed = [](int64_t q30) {
+  const int32_t r = static_cast<int32_t>(r40 < 0 ? -((-r40 + (int64_t{1} << 9)) >> 10) : ((r40 + (int64_t{1} << 9)) >> 10));
+  const int32_t r2 = q30_mul32(r, r);
+  int32_t s = kFixedTrig.sin[6];
+  for (int n = 5; n >= 0; --n) s = q30_mul32(s, r2) + kFixedTrig.sin[n];
+  s = q30_mul32(s, r);
+  int32_t c = kFixedTrig.cos[6];
+  for (int n = 5; n >= 0; --n) c = q30_mul32(c, r2) + kFixedTrig.cos[n];
+  // Q30 -> Q_F, halves away from zero (|q30| <= 2^30: no overflow).
+  const auto to_fixed = [](int32_t q30) {
     constexpr int kDrop = kTrigFracBits - F;
-    const uint64_t m = q30 < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(q30) : static_cast<uint64_t>(q30);
-    const int64_t v = static_cast<int64_t>((m + (uint64_t{1} << (kDrop - 1))) >> kDrop);
-    return Fx::from_raw(static_cast<int32_t>(q30 < 0 ? -v : v));
+    const uint32_t m = q30 < 0 ? 0u - static_cast<uint32_t>(q30) : static_cast<uint32_t>(q30);
+    const int32_t v = static_cast<int32_t>((m + (1u << (kDrop - 1))) >> kDrop);
+    return Fx::from_raw(q30 < 0 ? -v : v);
   };
   const Fx sf = to_fixed(s);
   const Fx cf = to_fixed(c);
@@ -373,10 +400,6 @@ struct CordicTable {
 };
 constexpr CordicTable kCordic{};
 
-/// v / 2^s for |v| < 2^31, toward zero, on the magnitude (no shift of a
-/// negative number).
-constexpr int32_t shift_toward_zero(int32_t v, int s) { return v >= 0 ? (v >> s) : -((-v) >> s); }
-
 }  // namespace detail
 
 /// atan2(y, x) in (-pi, pi], 0 for (0, 0), by CORDIC in 32-bit integers: the
@@ -410,20 +433,28 @@ template <int F> Fixed<F> atan2_value(Fixed<F> y, Fixed<F> x) {
   int32_t cy = yr < 0 ? -my : my;
   // After n rotations the angle left is below atan(2^-(n-1)); 24 leave under
   // 2^-23 rad (0.12 LSB of Q20) for the sum's own rounding.
+  //
+  // cx never decreases and starts >= 0 (each step adds |cy| >> i to it), so
+  // its shift needs no sign handling; cy's is toward zero on the magnitude.
+  // The rotation angles are summed in 32 bits (their total, 1.7433 rad, is
+  // below 2 in Q30) and the half-plane turn added once at the end. Unrolled:
+  // every shift and angle is then a constant.
   constexpr int kSteps = F + 4 < 31 ? F + 4 : 31;
+  int32_t turned = 0;
+#pragma GCC unroll 31
   for (int i = 0; i < kSteps; ++i) {
-    const int32_t dx = shift_toward_zero(cy, i);
-    const int32_t dy = shift_toward_zero(cx, i);
+    const int32_t dy = cx >> i;
     if (cy > 0) {
-      cx += dx;
+      cx += cy >> i;
       cy -= dy;
-      z += kCordic.angle[i];
+      turned += kCordic.angle[i];
     } else {
-      cx -= dx;
+      cx += (-cy) >> i;
       cy += dy;
-      z -= kCordic.angle[i];
+      turned -= kCordic.angle[i];
     }
   }
+  z += turned;
   // Near the negative x axis the sum may pass +-pi by the last angles'
   // rounding: hold it to [-pi, pi], and -pi only for y < 0 (atan2 is in (-pi, pi]).
   if (z > kPiQ30) z = kPiQ30;
