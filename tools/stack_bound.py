@@ -23,7 +23,8 @@ import sys
 EXCEPTION_FRAME = 26 * 4 + 4  # r0-r3, r12, lr, pc, xpsr, s0-s15, fpscr, reserved word; + 4 for 8-byte alignment
 LIBC_LEAF_ALLOWANCE = {  # newlib-nano, Thumb-2: measured from its disassembly (push lists)
     "memcpy": 16, "memset": 16, "memmove": 16, "memcmp": 16, "strlen": 8,
-    # libgcc's 64-bit division (the fixed-point build's x / y): 16 B of its
+    # libgcc's 64-bit division (the fixed-point build's x / y did call it; it
+    # now divides with 32-bit UDIVs, detail::udiv64_32): 16 B of its
     # own, then __udivmoddi4's push of 8 registers (32 B); it calls nothing else
     # (division by zero is a tail branch to __aeabi_idiv0, which returns).
     "__aeabi_uldivmod": 48, "__aeabi_ldivmod": 48 + 8, "__aeabi_idiv0": 0,

@@ -304,6 +304,109 @@ TEST(FixedPoint, DivideRoundsHalfAwayFromZero) {
   }
 }
 
+// The 64/32 division the fixed-point division runs on (detail::udiv64_32:
+// 32-bit divisions only, UDIV on the Cortex-M3) against the host compiler's
+// 64-bit division: every dividend and divisor below 2^12 (spread over both
+// words of the dividend), seeded random pairs of every bit size, exact
+// multiples of the divisor and their neighbours (the remainder at 0 and at
+// d - 1), the divisors that normalise to the digit estimate's worst cases
+// (0x8000xxxx, 0xFFFFxxxx, 2^16 +- 1) and the dividends at the words' edges.
+TEST(FixedPoint, Udiv64By32IsExact) {
+  using untangle::detail::udiv64_32;
+  long checked = 0;
+  const auto check = [&checked](uint64_t n, uint32_t d) {
+    ++checked;
+    const uint64_t want = n / d;
+    const uint64_t got = udiv64_32(n, d);
+    if (want != got)
+      FAIL(StringFromFormat("udiv64_32(%llu, %u) = %llu, want %llu", static_cast<unsigned long long>(n), d,
+                            static_cast<unsigned long long>(got), static_cast<unsigned long long>(want))
+               .asCharString());
+  };
+  for (uint64_t a = 0; a < 4096; ++a)
+    for (uint32_t d = 1; d < 4096; d += 3) {
+      check(a, d);
+      check((a << 32) | (a * 977u), d);
+    }
+  std::mt19937_64 rng(legtest::kSeed + 21u);
+  for (int i = 0; i < 1000000; ++i) {
+    const uint64_t n = rng() >> (rng() % 64u);
+    uint32_t d = static_cast<uint32_t>(rng() >> (32u + rng() % 32u));
+    if (d == 0u) d = 1u;
+    check(n, d);
+    const uint64_t q = rng() >> (rng() % 64u);
+    const unsigned __int128 m = static_cast<unsigned __int128>(q) * d;
+    if ((m >> 64) == 0u) {
+      const uint64_t mm = static_cast<uint64_t>(m);
+      check(mm, d);
+      if (mm != 0u) check(mm - 1u, d);
+      if (mm + (d - 1u) >= mm) check(mm + (d - 1u), d);
+    }
+  }
+  const uint32_t divisors[] = {1u,          2u,          3u,          7u,          0xFFFFu,     0x10000u,
+                               0x10001u,    0x7FFFFFFFu, 0x80000000u, 0x80000001u, 0x8000FFFFu, 0x80010000u,
+                               0xFFFF0000u, 0xFFFF0001u, 0xFFFFFFFEu, 0xFFFFFFFFu, 0x00FF00FFu, 1000u,
+                               65536u,      4096u,       1048576u};
+  const uint64_t dividends[] = {0u,
+                                1u,
+                                0xFFFFFFFFu,
+                                0x100000000u,
+                                0x7FFFFFFFFFFFFFFFu,
+                                0x8000000000000000u,
+                                0xFFFFFFFFFFFFFFFFu,
+                                0x7FFF800000000000u,
+                                0xFFFFFFFF00000000u,
+                                0x80000000FFFFFFFFu,
+                                0x0000FFFF0000FFFFu,
+                                uint64_t{2147483647} << 20,
+                                uint64_t{1} << 51};
+  for (const uint32_t d : divisors)
+    for (const uint64_t n : dividends)
+      for (int e = -3; e <= 3; ++e) check(n + static_cast<uint64_t>(static_cast<int64_t>(e)), d);
+  if (legtest::verbose()) std::printf("\n  [fixed] udiv64_32: %ld quotients equal to the 64-bit division", checked);
+}
+
+// divide_rounded (the rounding of every fixed-point division: a / b,
+// times_ratio, the count helpers) on the 64/32 division against the exact
+// __int128 quotient rounded half away from zero, as before it: both signs of
+// both operands, divisors below and above 2^32, exact halves and their
+// neighbours.
+TEST(FixedPoint, DivideRoundedOn64By32IsExact) {
+  const auto check = [](int64_t num, int64_t den) {
+    const int64_t want = static_cast<int64_t>(div_round_oracle(i128{num}, i128{den}));
+    FXT_EXPECT_EQ(want, Q20::divide_rounded(num, den), "divide_rounded(%lld, %lld)", static_cast<long long>(num),
+                  static_cast<long long>(den));
+  };
+  std::mt19937_64 rng(legtest::kSeed + 22u);
+  const auto signed_of = [&rng](uint64_t mag) {
+    const int64_t m = static_cast<int64_t>(mag);
+    return (rng() & 1u) ? -m : m;
+  };
+  for (int i = 0; i < 500000; ++i) {
+    const int64_t num = signed_of(rng() >> (2u + rng() % 62u));  // |num| < 2^62
+    int64_t den = signed_of(rng() >> (31u + rng() % 33u));       // |den| < 2^33: both sides of 2^32
+    if (den == 0) den = 1;
+    check(num, den);
+    // An exact half: num = (2k + 1) |den| / 2 for an even divisor.
+    const int64_t even = (den / 2) * 2;
+    if (even != 0) {
+      const int64_t k = static_cast<int64_t>(rng() >> (34u + rng() % 30u));
+      const i128 half = (i128{2} * k + 1) * (i128{even < 0 ? -even : even} / 2);
+      if (half < (i128{1} << 62)) {
+        for (int64_t e = -1; e <= 1; ++e) {
+          check(static_cast<int64_t>(half) + e, even);
+          check(-static_cast<int64_t>(half) - e, even);
+        }
+      }
+    }
+  }
+  for (const int64_t den : {int64_t{1}, int64_t{-1}, int64_t{2}, int64_t{-2}, int64_t{3}, int64_t{2147483647},
+                            int64_t{-2147483647}, int64_t{4294967295}, int64_t{4294967296}, int64_t{-4294967296}})
+    for (const int64_t num : {int64_t{0}, int64_t{1}, int64_t{-1}, int64_t{2147483647} << 20, -(int64_t{2147483647} << 20),
+                              (int64_t{1} << 62) - 1, -((int64_t{1} << 62) - 1)})
+      check(num, den);
+}
+
 // Division by tiny and zero divisors: by +-1 LSB the quotient is x * 2^20,
 // exact up to |x| = 2047 LSB and saturated from 2048 LSB; x / 0 is the
 // saturated value of x's sign, 0 / 0 is 0; a small dividend over a large

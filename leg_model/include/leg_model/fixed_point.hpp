@@ -12,8 +12,9 @@
 //     away from zero (so (-a) * b == -(a * b): odd functions stay odd);
 //   - x / 0 is the saturated value of x's sign (0 / 0 is 0): defined, never a
 //     trap. The caller's range checks are what catch it;
-//   - no signed overflow, no shift of a negative number, no float: the only
-//     library calls the compiler may emit are 64-bit integer divisions.
+//   - no signed overflow, no shift of a negative number, no float, and no
+//     library call: the 64-bit divisions are built from 32-bit ones
+//     (detail::udiv64_32; UDIV on the Cortex-M3).
 // Conversions:
 //   - from an integer: exact, saturating;
 //   - from double: constexpr, round half away from zero, saturating, NaN -> 0
@@ -38,6 +39,69 @@
 #include "leg_model/scalar_math.hpp"
 
 namespace untangle {
+
+namespace detail {
+
+/// floor(n / d) for d != 0 (a 64-bit dividend, a 32-bit divisor), with
+/// 32-bit divisions only: on ARMv7-M each is one UDIV, where
+/// the generic 64-bit division (libgcc's __aeabi_ldivmod / __udivmoddi4) ran
+/// about 100 instructions a call on the Cortex-M3. A high word below d gives a
+/// 32-bit quotient, found as two 16-bit digits by Knuth's algorithm D with the
+/// divisor normalised (Hacker's Delight, divlu): each digit's estimate from
+/// one UDIV is at most two too large and is corrected before it is used.
+/// Exact: tests/leg_model/test_fixed_point.cpp checks it against the
+/// compiler's 64-bit division.
+/// The dividend's high word is not zero: out of line (one copy in the image).
+__attribute__((noinline)) constexpr uint64_t udiv64_32_wide(uint64_t n, uint32_t d) {
+  const uint32_t n_high = static_cast<uint32_t>(n >> 32);
+  const uint32_t n_low = static_cast<uint32_t>(n);
+  // The quotient's high word, and the remainder below d that heads the rest.
+  const uint32_t q_high = n_high / d;
+  const uint32_t u1 = n_high - q_high * d;
+  // (u1 : n_low) / d with u1 < d: a 32-bit quotient in two base-2^16 digits.
+  constexpr uint32_t kBase = 65536u;
+  const int s = __builtin_clz(d);  // normalise: the divisor's top bit set
+  const uint32_t v = d << s;
+  const uint32_t v1 = v >> 16;
+  const uint32_t v0 = v & 0xFFFFu;
+  const uint32_t u32 = s == 0 ? u1 : ((u1 << s) | (n_low >> (32 - s)));  // < v
+  const uint32_t u10 = n_low << s;
+  const uint32_t un1 = u10 >> 16;
+  const uint32_t un0 = u10 & 0xFFFFu;
+  uint32_t q1 = u32 / v1;
+  uint32_t rhat = u32 - q1 * v1;
+  while (q1 >= kBase || q1 * v0 > kBase * rhat + un1) {  // rhat < 2^16 whenever the product is formed
+    --q1;
+    rhat += v1;
+    if (rhat >= kBase) break;
+  }
+  const uint32_t u21 = u32 * kBase + un1 - q1 * v;  // the partial remainder, < v (mod 2^32 arithmetic)
+  uint32_t q0 = u21 / v1;
+  rhat = u21 - q0 * v1;
+  while (q0 >= kBase || q0 * v0 > kBase * rhat + un0) {
+    --q0;
+    rhat += v1;
+    if (rhat >= kBase) break;
+  }
+  return (uint64_t{q_high} << 32) | (q1 * kBase + q0);
+}
+
+constexpr uint64_t udiv64_32(uint64_t n, uint32_t d) {
+  const uint32_t n_high = static_cast<uint32_t>(n >> 32);
+  if (n_high == 0u) return static_cast<uint32_t>(n) / d;  // one UDIV
+  return udiv64_32_wide(n, d);
+}
+
+/// v / 2^k rounded to nearest, halves away from zero, on the magnitude (no
+/// shift of a negative number); 0 < k < 63, |v| < 2^63 - 2^(k-1). The same
+/// as Fixed::divide_rounded(v, 2^k), without a division.
+constexpr int64_t round_shift_by(int64_t v, int k) {
+  const uint64_t mag = v < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(v) : static_cast<uint64_t>(v);
+  const uint64_t q = (mag + (uint64_t{1} << (k - 1))) >> k;
+  return v < 0 ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
+}
+
+}  // namespace detail
 
 template <int FracBits> class Fixed {
   static_assert(FracBits >= 8 && FracBits <= 28, "Fixed<F>: 8 <= F <= 28");
@@ -139,12 +203,14 @@ template <int FracBits> class Fixed {
     const uint64_t q = (mag + (static_cast<uint64_t>(kOne) >> 1)) >> FracBits;
     return v < 0 ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
   }
-  /// num / den rounded to nearest, halves away from zero; den != 0.
+  /// num / den rounded to nearest, halves away from zero; den != 0. A divisor below 2^32 (every one the core forms at run
+  /// time: a raw, a count) takes the 64/32 division built from 32-bit
+  /// divisions (detail::udiv64_32); the quotient is the same.
   static constexpr int64_t divide_rounded(int64_t num, int64_t den) {
     const bool negative = (num < 0) != (den < 0);
     const uint64_t n = num < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(num) : static_cast<uint64_t>(num);
     const uint64_t d = den < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(den) : static_cast<uint64_t>(den);
-    const uint64_t q = (n + d / 2u) / d;
+    const uint64_t q = d <= 0xFFFFFFFFu ? detail::udiv64_32(n + d / 2u, static_cast<uint32_t>(d)) : (n + d / 2u) / d;
     return negative ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
   }
 
@@ -486,9 +552,13 @@ template <int F> Fixed<F> angle_of_counts(int32_t counts, int32_t counts_per_rev
   const int32_t turns = counts / counts_per_rev;
   const int32_t rest = counts - turns * counts_per_rev;  // |rest| < counts_per_rev
   const int32_t bounded_turns = turns > kMaxTurns ? kMaxTurns : (turns < -kMaxTurns ? -kMaxTurns : turns);
-  const int64_t turns_q28 = Fx::divide_rounded(int64_t{bounded_turns} * kTwoPiQ40, int64_t{1} << 12);
+  const int64_t turns_q28 = detail::round_shift_by(int64_t{bounded_turns} * kTwoPiQ40, 12);
   const int64_t rest_q28 = Fx::divide_rounded(int64_t{rest} * kTwoPiQ28, counts_per_rev);
-  return Fx::from_raw(Fx::saturate(Fx::divide_rounded(turns_q28 + rest_q28, int64_t{1} << (28 - F))));
+  if constexpr (F == 28) {
+    return Fx::from_raw(Fx::saturate(turns_q28 + rest_q28));
+  } else {
+    return Fx::from_raw(Fx::saturate(detail::round_shift_by(turns_q28 + rest_q28, 28 - F)));
+  }
 }
 
 /// e^{-a} for 0 <= a <= 1 (clamped), in Q30 integer arithmetic: the series of
@@ -503,7 +573,7 @@ template <int F> Fixed<F> exp_neg_unit(Fixed<F> a) {
   int64_t acc = kTrigOne;
   for (int n = 12; n >= 1; --n) acc = kTrigOne - Fixed<F>::divide_rounded(q30_mul(x, acc), n);
   for (int i = 0; i < 4; ++i) acc = q30_mul(acc, acc);
-  return Fixed<F>::from_raw(static_cast<int32_t>(Fixed<F>::divide_rounded(acc, int64_t{1} << (30 - F))));
+  return Fixed<F>::from_raw(static_cast<int32_t>(detail::round_shift_by(acc, 30 - F)));
 }
 
 template <int F> Fixed<F> scaled_count(Fixed<F> per_count, int32_t count) { return per_count.times_count(count); }
