@@ -14,7 +14,7 @@ namespace untangle {
 
 constexpr uint32_t kDefaultTickRateHz = 1000;
 
-template <int NLegs, typename T = float> BoardConfig<PlanarLeg<T>, NLegs> default_planar_board_config() {
+template <int NLegs, typename T = float> UNTANGLE_SETUP BoardConfig<PlanarLeg<T>, NLegs> default_planar_board_config() {
   BoardConfig<PlanarLeg<T>, NLegs> cfg;
   for (int i = 0; i < NLegs; ++i) {
     cfg.legs[i] = spirit40_planar_params<T>(static_cast<Corner>(i));

@@ -90,7 +90,7 @@ __attribute__((noinline)) void control_tick(uint32_t tick) {
 }
 
 /// Set-up, in its own frame: the (large) configuration is gone before the loop starts.
-__attribute__((noinline)) void set_up() {
+UNTANGLE_SETUP void set_up() {
   g_board = new (g_board_storage) Board();
   g_tx = new (g_tx_storage) link::LinkTransmitter();
   const Board::Config cfg = default_planar_board_config<kLegs, S>();

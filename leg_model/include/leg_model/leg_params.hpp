@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "leg_model/scalar_math.hpp"
+#include "leg_model/setup_code.hpp"
 
 namespace untangle {
 
@@ -112,7 +113,7 @@ template <typename T> bool plausible_gravity(const Vec3<T>& g) {
   return in_range(g.x(), T(-100), T(100)) && in_range(g.y(), T(-100), T(100)) && in_range(g.z(), T(-100), T(100));
 }
 
-template <typename T, int N> ParamStatus check_common(const LegParams<T, N>& p) {
+template <typename T, int N> UNTANGLE_SETUP ParamStatus check_common(const LegParams<T, N>& p) {
   for (int i = 0; i < N; ++i) {
     const JointParams<T>& j = p.joints[i];
     const LinkParams<T>& l = p.links[i];

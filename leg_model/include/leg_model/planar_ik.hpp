@@ -56,7 +56,7 @@ template <typename T> struct PlanarIkConstants {
   T alpha;     ///< atan2(b, a)
 };
 
-template <typename T> PlanarIkConstants<T> planar_ik_constants(const PlanarLeg<T>& leg) {
+template <typename T> UNTANGLE_SETUP PlanarIkConstants<T> planar_ik_constants(const PlanarLeg<T>& leg) {
   const auto& p = leg.params();
   // Lengths in units of 1/16 m: a power of two, so float and double compute
   // exactly 16 (or 256) times the same numbers and every angle comes out

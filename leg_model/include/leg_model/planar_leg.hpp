@@ -23,6 +23,10 @@ template <typename T> class PlanarLeg {
   using Params = LegParams<T, 2>;
   using Dynamics = LegDynamics<T, 2>;
 
+  /// No parameters yet (set_params). Out of line, for size (set-up code):
+  /// the members' initializers.
+  UNTANGLE_SETUP PlanarLeg() {}
+
   /// Checks the topology (both axes +-y) and the values.
   static ParamStatus validate(const Params& p) {
     const ParamStatus s = detail::check_common(p);
@@ -35,7 +39,7 @@ template <typename T> class PlanarLeg {
   /// Valid parameters replace the current ones; invalid ones are refused and
   /// the model keeps what it had. A default-constructed model has none: call
   /// this before use (the Spirit-40 set is in spirit40_params.hpp).
-  ParamStatus set_params(const Params& p) {
+  UNTANGLE_SETUP ParamStatus set_params(const Params& p) {
     const ParamStatus s = validate(p);
     if (s != ParamStatus::kOk) return s;
     params_ = p;
@@ -119,10 +123,7 @@ template <typename T> class PlanarLeg {
   /// A point fixed in link `link` (0 upper, 1 lower), given in that link's
   /// joint frame (its y is ignored), in base-frame (x, z).
   Point point_position(const Vector& q, int link, const Vec3<T>& offset) const {
-    Point p;
-    Vec2<T> dp[2];
-    geo_.point(q(0), q(1), link, Vec2<T>(offset.x(), offset.z()), p, dp);
-    return p;
+    return geo_.position(q(0), q(1), link, Vec2<T>(offset.x(), offset.z()));
   }
   /// d(point)/dq: the contact Jacobian of that point. tau = J^T f for a force f there.
   Jacobian point_jacobian(const Vector& q, int link, const Vec3<T>& offset) const {

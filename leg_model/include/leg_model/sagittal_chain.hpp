@@ -108,6 +108,19 @@ template <typename T> struct SagittalGeometry {
   }
 
   /// A point given in link `link`'s frame (0 upper, 1 lower), as (x, z) in the
+  /// parent frame, alone: point() without the Jacobian (the same operations
+  /// for p), for a caller that does not inline point() and so would pay for
+  /// the columns it drops.
+  Vec2<T> position(T q_hip, T q_knee, int link, const Vec2<T>& offset) const {
+    const SinCos<T> ru = sin_cos(upper_angle(q_hip));
+    if (link <= 0) return hip_origin + rotate(ru, offset);
+    const SinCos<T> rl = sin_cos(lower_angle(q_hip, q_knee));
+    const Vec2<T> knee = rotate(ru, knee_origin);
+    const Vec2<T> a = rotate(rl, offset);
+    return hip_origin + knee + a;
+  }
+
+  /// A point given in link `link`'s frame (0 upper, 1 lower), as (x, z) in the
   /// parent frame, with its Jacobian columns.
   void point(T q_hip, T q_knee, int link, const Vec2<T>& offset, Vec2<T>& p, Vec2<T> dp[2]) const {
     const SinCos<T> ru = sin_cos(upper_angle(q_hip));

@@ -38,7 +38,7 @@ template <typename T> class Spirit3Leg {
   }
 
   /// Valid parameters replace the current ones; invalid ones are refused.
-  ParamStatus set_params(const Params& p) {
+  UNTANGLE_SETUP ParamStatus set_params(const Params& p) {
     const ParamStatus s = validate(p);
     if (s != ParamStatus::kOk) return s;
     params_ = p;

@@ -10,7 +10,7 @@ namespace untangle {
 /// into a link, by the parallel-axis theorem. Used for Spirit's toe, which
 /// the URDF gives as its own 0.015 kg link fixed to the lower leg.
 template <typename T>
-LinkParams<T> with_point_mass(const LinkParams<T>& link, T mass_kg, const Vec3<T>& at_m, T sphere_radius_m) {
+UNTANGLE_SETUP LinkParams<T> with_point_mass(const LinkParams<T>& link, T mass_kg, const Vec3<T>& at_m, T sphere_radius_m) {
   LinkParams<T> out;
   out.mass_kg = link.mass_kg + mass_kg;
   out.com_m = (link.mass_kg * link.com_m + mass_kg * at_m) / out.mass_kg;
@@ -27,7 +27,7 @@ LinkParams<T> with_point_mass(const LinkParams<T>& link, T mass_kg, const Vec3<T
 }
 
 /// Spirit-40 parameters for the leg at `corner` (ab/ad, hip, knee).
-template <typename T> LegParams<T, 3> spirit40_leg_params(Corner corner) {
+template <typename T> UNTANGLE_SETUP LegParams<T, 3> spirit40_leg_params(Corner corner) {
   const T side = is_left(corner) ? T(1) : T(-1);   // + left
   const T end = is_front(corner) ? T(1) : T(-1);   // + front
   LegParams<T, 3> p{};
@@ -81,7 +81,7 @@ template <typename T> LegParams<T, 3> spirit40_leg_params(Corner corner) {
 /// The sagittal (hip, knee) part of a spirit3 parameter set: the planar leg
 /// that equals it with ab/ad held at zero. The hip is placed at the ab/ad
 /// origin plus the ab/ad-to-hip offset.
-template <typename T> LegParams<T, 2> sagittal_leg_params(const LegParams<T, 3>& s) {
+template <typename T> UNTANGLE_SETUP LegParams<T, 2> sagittal_leg_params(const LegParams<T, 3>& s) {
   LegParams<T, 2> p{};
   for (int i = 0; i < 2; ++i) {
     p.joints[i] = s.joints[i + 1];
@@ -97,7 +97,7 @@ template <typename T> LegParams<T, 2> sagittal_leg_params(const LegParams<T, 3>&
 }
 
 /// The planar Spirit-40 leg at `corner`.
-template <typename T> LegParams<T, 2> spirit40_planar_params(Corner corner) {
+template <typename T> UNTANGLE_SETUP LegParams<T, 2> spirit40_planar_params(Corner corner) {
   return sagittal_leg_params(spirit40_leg_params<T>(corner));
 }
 

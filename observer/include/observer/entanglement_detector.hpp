@@ -59,8 +59,11 @@ template <typename T, int N> class EntanglementDetector {
   static constexpr int kHip = N - 2;
   static constexpr int kKnee = N - 1;
 
+  /// Out of line, for size (set-up code): the members' initializers.
+  UNTANGLE_SETUP EntanglementDetector() {}
+
   template <typename Params>
-  DetectorConfigStatus configure(const DetectorConfig<T>& cfg, const Params& leg, TravelDirection travel) {
+  UNTANGLE_SETUP DetectorConfigStatus configure(const DetectorConfig<T>& cfg, const Params& leg, TravelDirection travel) {
     if (!in_range(cfg.tau_contact_start_Nm, T(1e-3), T(100)) || !in_range(cfg.tau_contact_end_Nm, T(1e-3), T(100)) ||
         cfg.tau_contact_end_Nm > cfg.tau_contact_start_Nm)
       return DetectorConfigStatus::kBadThreshold;

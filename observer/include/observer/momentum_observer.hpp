@@ -99,16 +99,17 @@ template <typename Model> class MomentumObserver {
   using Config = ObserverConfig<T, kDof>;
 
   /// The model must outlive the observer; it is read, never changed.
-  explicit MomentumObserver(const Model& model) : model_(&model) {}
+  UNTANGLE_SETUP explicit MomentumObserver(const Model& model) : model_(&model) {}
   /// An observer without a model refuses to configure until attach().
-  MomentumObserver() = default;
+  /// (Out of line, for size: every member has its initializer here.)
+  UNTANGLE_SETUP MomentumObserver() {}
   void attach(const Model& model) {
     model_ = &model;
     configured_ = false;
   }
 
   /// Checks and applies a configuration at once, and restarts the filter.
-  ObserverConfigStatus configure(const Config& cfg) {
+  UNTANGLE_SETUP ObserverConfigStatus configure(const Config& cfg) {
     const ObserverConfigStatus s = check(cfg);
     if (s != ObserverConfigStatus::kOk) return s;
     apply(cfg);
@@ -118,7 +119,7 @@ template <typename Model> class MomentumObserver {
 
   /// Checks a configuration now and applies it at the next start_swing(), so a
   /// change made at run time never lands in the middle of a swing.
-  ObserverConfigStatus request_config(const Config& cfg) {
+  UNTANGLE_SETUP ObserverConfigStatus request_config(const Config& cfg) {
     const ObserverConfigStatus s = check(cfg);
     if (s == ObserverConfigStatus::kOk) {
       pending_ = cfg;
@@ -219,7 +220,7 @@ template <typename Model> class MomentumObserver {
   int32_t reset_window_ticks() const { return reset_window_ticks_; }
 
  private:
-  void apply(const Config& cfg) {
+  UNTANGLE_SETUP void apply(const Config& cfg) {
     cfg_ = cfg;
     for (int i = 0; i < kDof; ++i) {
       const T k = cfg.gain_per_s[i];

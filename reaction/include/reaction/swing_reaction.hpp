@@ -96,7 +96,11 @@ template <typename T> struct SwingOutput {
 
 template <typename T> class SwingReaction {
  public:
-  ReactionConfigStatus configure(const ReactionParams<T>& p, const PlanarLeg<T>& leg, SwingStrategy strategy,
+  /// Unconfigured (configure). Out of line, for size (set-up code): the
+  /// members' initializers.
+  UNTANGLE_SETUP SwingReaction() {}
+
+  UNTANGLE_SETUP ReactionConfigStatus configure(const ReactionParams<T>& p, const PlanarLeg<T>& leg, SwingStrategy strategy,
                                  TravelDirection travel) {
     if (!leg.configured()) return ReactionConfigStatus::kModelNotConfigured;
     if (!in_range(p.retract_vel_radps, T(0), T(100)) || !in_range(p.tau_push_Nm, T(0), T(100)) ||
@@ -267,7 +271,9 @@ template <typename T> class SwingReaction {
     }
   }
 
-  Vec2<T> foot(const SwingInput<T>& in) const { return leg_->foot_position(in.q_rad); }
+  // foot() and reachable() are out of line: each had three inlined copies
+  // in update() (about 1 KB of the float board image).
+  __attribute__((noinline)) Vec2<T> foot(const SwingInput<T>& in) const { return leg_->foot_position(in.q_rad); }
   Vec2<T> hip() const {
     const auto& o = leg_->params().joints[0].origin_m;
     return Vec2<T>(o.x(), o.z());
@@ -276,7 +282,7 @@ template <typename T> class SwingReaction {
   /// The foothold, moved into the reachable annulus if it lies outside.
   Vec2<T> foothold(const SwingInput<T>& in) const { return reachable(in.foothold_m); }
 
-  Vec2<T> reachable(const Vec2<T>& target) const {
+  __attribute__((noinline)) Vec2<T> reachable(const Vec2<T>& target) const {
     const Vec2<T> rel = target - hip();
     const T dist = sqrt_value(rel.squaredNorm());
     const T far = reach_far_m_;
