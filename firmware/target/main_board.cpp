@@ -88,7 +88,7 @@ void StubDrivers::write_torques(const S (&tau_Nm)[kLegs][kDof]) {
 __attribute__((noinline)) void control_tick(uint32_t tick) { g_loop->tick(tick, g_timing); }
 
 /// Set-up, in its own frame: the (large) configuration is gone before the loop starts.
-__attribute__((noinline)) void set_up() {
+UNTANGLE_SETUP void set_up() {
   Board* board = new (g_board_storage) Board();
   const Board::Config cfg = default_planar_board_config<kLegs, S>();
   if (board->configure(cfg) != BoardConfigStatus::kOk) port::FaultSink::internal_error(InternalError::kNotConfigured);

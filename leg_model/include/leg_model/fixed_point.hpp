@@ -12,8 +12,9 @@
 //     away from zero (so (-a) * b == -(a * b): odd functions stay odd);
 //   - x / 0 is the saturated value of x's sign (0 / 0 is 0): defined, never a
 //     trap. The caller's range checks are what catch it;
-//   - no signed overflow, no shift of a negative number, no float: the only
-//     library calls the compiler may emit are 64-bit integer divisions.
+//   - no signed overflow, no shift of a negative number, no float, and no
+//     library call: the 64-bit divisions are built from 32-bit ones
+//     (detail::udiv64_32; UDIV on the Cortex-M3).
 // Conversions:
 //   - from an integer: exact, saturating;
 //   - from double: constexpr, round half away from zero, saturating, NaN -> 0
@@ -38,6 +39,69 @@
 #include "leg_model/scalar_math.hpp"
 
 namespace untangle {
+
+namespace detail {
+
+/// floor(n / d) for d != 0 (a 64-bit dividend, a 32-bit divisor), with
+/// 32-bit divisions only: on ARMv7-M each is one UDIV, where
+/// the generic 64-bit division (libgcc's __aeabi_ldivmod / __udivmoddi4) ran
+/// about 100 instructions a call on the Cortex-M3. A high word below d gives a
+/// 32-bit quotient, found as two 16-bit digits by Knuth's algorithm D with the
+/// divisor normalised (Hacker's Delight, divlu): each digit's estimate from
+/// one UDIV is at most two too large and is corrected before it is used.
+/// Exact: tests/leg_model/test_fixed_point.cpp checks it against the
+/// compiler's 64-bit division.
+/// The dividend's high word is not zero: out of line (one copy in the image).
+__attribute__((noinline)) constexpr uint64_t udiv64_32_wide(uint64_t n, uint32_t d) {
+  const uint32_t n_high = static_cast<uint32_t>(n >> 32);
+  const uint32_t n_low = static_cast<uint32_t>(n);
+  // The quotient's high word, and the remainder below d that heads the rest.
+  const uint32_t q_high = n_high / d;
+  const uint32_t u1 = n_high - q_high * d;
+  // (u1 : n_low) / d with u1 < d: a 32-bit quotient in two base-2^16 digits.
+  constexpr uint32_t kBase = 65536u;
+  const int s = __builtin_clz(d);  // normalise: the divisor's top bit set
+  const uint32_t v = d << s;
+  const uint32_t v1 = v >> 16;
+  const uint32_t v0 = v & 0xFFFFu;
+  const uint32_t u32 = s == 0 ? u1 : ((u1 << s) | (n_low >> (32 - s)));  // < v
+  const uint32_t u10 = n_low << s;
+  const uint32_t un1 = u10 >> 16;
+  const uint32_t un0 = u10 & 0xFFFFu;
+  uint32_t q1 = u32 / v1;
+  uint32_t rhat = u32 - q1 * v1;
+  while (q1 >= kBase || q1 * v0 > kBase * rhat + un1) {  // rhat < 2^16 whenever the product is formed
+    --q1;
+    rhat += v1;
+    if (rhat >= kBase) break;
+  }
+  const uint32_t u21 = u32 * kBase + un1 - q1 * v;  // the partial remainder, < v (mod 2^32 arithmetic)
+  uint32_t q0 = u21 / v1;
+  rhat = u21 - q0 * v1;
+  while (q0 >= kBase || q0 * v0 > kBase * rhat + un0) {
+    --q0;
+    rhat += v1;
+    if (rhat >= kBase) break;
+  }
+  return (uint64_t{q_high} << 32) | (q1 * kBase + q0);
+}
+
+constexpr uint64_t udiv64_32(uint64_t n, uint32_t d) {
+  const uint32_t n_high = static_cast<uint32_t>(n >> 32);
+  if (n_high == 0u) return static_cast<uint32_t>(n) / d;  // one UDIV
+  return udiv64_32_wide(n, d);
+}
+
+/// v / 2^k rounded to nearest, halves away from zero, on the magnitude (no
+/// shift of a negative number); 0 < k < 63, |v| < 2^63 - 2^(k-1). The same
+/// as Fixed::divide_rounded(v, 2^k), without a division.
+constexpr int64_t round_shift_by(int64_t v, int k) {
+  const uint64_t mag = v < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(v) : static_cast<uint64_t>(v);
+  const uint64_t q = (mag + (uint64_t{1} << (k - 1))) >> k;
+  return v < 0 ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
+}
+
+}  // namespace detail
 
 template <int FracBits> class Fixed {
   static_assert(FracBits >= 8 && FracBits <= 28, "Fixed<F>: 8 <= F <= 28");
@@ -139,12 +203,14 @@ template <int FracBits> class Fixed {
     const uint64_t q = (mag + (static_cast<uint64_t>(kOne) >> 1)) >> FracBits;
     return v < 0 ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
   }
-  /// num / den rounded to nearest, halves away from zero; den != 0.
+  /// num / den rounded to nearest, halves away from zero; den != 0. A divisor below 2^32 (every one the core forms at run
+  /// time: a raw, a count) takes the 64/32 division built from 32-bit
+  /// divisions (detail::udiv64_32); the quotient is the same.
   static constexpr int64_t divide_rounded(int64_t num, int64_t den) {
     const bool negative = (num < 0) != (den < 0);
     const uint64_t n = num < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(num) : static_cast<uint64_t>(num);
     const uint64_t d = den < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(den) : static_cast<uint64_t>(den);
-    const uint64_t q = (n + d / 2u) / d;
+    const uint64_t q = d <= 0xFFFFFFFFu ? detail::udiv64_32(n + d / 2u, static_cast<uint32_t>(d)) : (n + d / 2u) / d;
     return negative ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
   }
 
@@ -245,25 +311,35 @@ template <int F> struct is_fixed_point<Fixed<F>> : std::true_type {};
 
 // ---------------------------------------------------------------- functions
 /// Square root, rounded to nearest: the integer square root of raw * 2^F
-/// (bit by bit, 32 bounded steps). Negative input gives 0.
+/// (digit by digit, two bits of it per step, at most 30 bounded steps).
+/// Negative input gives 0.
 template <int F> Fixed<F> sqrt_value(Fixed<F> x) {
   if (x.raw() <= 0) return Fixed<F>();
-  const uint64_t n = static_cast<uint64_t>(x.raw()) << F;  // < 2^59
-  uint64_t root = 0;
-  uint64_t rem = n;
-  // The highest power of four not above n, from its leading bit (two 32-bit
-  // count-leading-zeros: one instruction each on ARMv7-M, no library call).
+  const uint64_t n = static_cast<uint64_t>(x.raw()) << F;  // < 2^(31+F)
+  // n < 2^59: the root is below 2^29.5, and the remainder n - root^2 stays
+  // at most twice the partial root, so four times it plus the next two bits
+  // of n stays below 2^32 and every step runs in 32-bit words. The bits of n
+  // come from its high word, then from its low word (that loop unrolled:
+  // constant shifts).
   const uint32_t high = static_cast<uint32_t>(n >> 32);
-  const int msb = high != 0u ? 63 - __builtin_clz(high) : 31 - __builtin_clz(static_cast<uint32_t>(n));
-  uint64_t bit = uint64_t{1} << (msb & ~1);
-  while (bit != 0u) {
-    if (rem >= root + bit) {
-      rem -= root + bit;
-      root = (root >> 1) + bit;
-    } else {
-      root >>= 1;
+  const uint32_t low = static_cast<uint32_t>(n);
+  uint32_t root = 0;
+  uint32_t rem = 0;
+  const auto step = [&root, &rem](uint32_t two_bits) {
+    rem = (rem << 2) | two_bits;
+    const uint32_t trial = (root << 2) | 1u;
+    root <<= 1;
+    if (rem >= trial) {
+      rem -= trial;
+      root |= 1u;
     }
-    bit >>= 2;
+  };
+  if (high != 0u) {
+    for (int s = (31 - __builtin_clz(high)) & ~1; s >= 0; s -= 2) step((high >> s) & 3u);
+#pragma GCC unroll 16
+    for (int s = 30; s >= 0; s -= 2) step((low >> s) & 3u);
+  } else {
+    for (int s = (31 - __builtin_clz(low)) & ~1; s >= 0; s -= 2) step((low >> s) & 3u);
   }
   if (rem > root) ++root;  // n - root^2 > root: nearer to root + 1
   return Fixed<F>::from_raw(static_cast<int32_t>(root));
@@ -283,6 +359,20 @@ constexpr int64_t q30_mul(int64_t a, int64_t b) {
   return p < 0 ? -static_cast<int64_t>(q) : static_cast<int64_t>(q);
 }
 
+/// The same product for operands and a result that fit 32 bits (|a|, |b| <
+/// 2^31, |a b| / 2^30 < 2^31), as the sin/cos kernel's are: one 32 x 32 -> 64
+/// multiply and a 32-bit result, the same bits as q30_mul. Rounding half away
+/// from zero is floor((p + 2^29 - [p < 0]) / 2^30), formed on the unsigned
+/// pattern (no shift of a negative number): the low 32 bits of the logical
+/// and of the arithmetic shift are the same bits. [p < 0] is taken from the
+/// operands' signs (a ^ b < 0): they differ from the product's only for
+/// p = 0, where either bias gives 0.
+constexpr int32_t q30_mul32(int32_t a, int32_t b) {
+  const uint32_t negative = static_cast<uint32_t>(a ^ b) >> 31;
+  const uint64_t biased = static_cast<uint64_t>(int64_t{a} * b) + ((1u << (kTrigFracBits - 1)) - negative);
+  return static_cast<int32_t>(static_cast<uint32_t>(biased >> kTrigFracBits));
+}
+
 constexpr int64_t q30_const(double v) {
   const double scaled = v * static_cast<double>(kTrigOne);
   return static_cast<int64_t>(scaled < 0 ? scaled - 0.5 : scaled + 0.5);
@@ -292,11 +382,11 @@ constexpr int64_t q30_const(double v) {
 /// terms (to r^13) and seven cosine terms (to r^12): on |r| <= pi/4 the first
 /// omitted terms are below 3e-12 and 2e-10, far under the Q30 step (9e-10).
 struct FixedTrigTable {
-  int64_t sin[7];
-  int64_t cos[7];
+  int32_t sin[7];  ///< |c| <= 1: each fits 32 bits
+  int32_t cos[7];
   constexpr FixedTrigTable() : sin(), cos() {
-    for (int n = 0; n < 7; ++n) sin[n] = q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n + 1));
-    for (int n = 0; n < 7; ++n) cos[n] = q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n));
+    for (int n = 0; n < 7; ++n) sin[n] = static_cast<int32_t>(q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n + 1)));
+    for (int n = 0; n < 7; ++n) cos[n] = static_cast<int32_t>(q30_const(((n % 2) ? -1.0 : 1.0) * inverse_factorial(2 * n)));
   }
 };
 constexpr FixedTrigTable kFixedTrig{};
@@ -306,7 +396,10 @@ constexpr FixedTrigTable kFixedTrig{};
 /// sin and cos of a Fixed angle (rad, clamped to +-kMaxTrigArgRad), integer
 /// only: the quadrant k = round(2x / pi) from a Q30 constant, the reduced
 /// angle r = x - k pi/2 with pi/2 in Q40 (exact to 5e-13 per quadrant), the
-/// Taylor polynomials in Q30, then one rounding to Fixed<F>. Error: within one
+/// Taylor polynomials in Q30, then one rounding to Fixed<F>. Every Q30 value
+/// of the polynomials is below 2^31 in magnitude (|r| <= pi/4, |sin|, |cos|,
+/// every partial sum <= 1), so they run in 32-bit words with 32 x 32 -> 64
+/// products (q30_mul32). Error: within one
 /// LSB of Fixed<F> over the joint ranges (tests/leg_model/test_fixed_point).
 template <int F> SinCos<Fixed<F>> sin_cos(Fixed<F> x) {
   using Fx = Fixed<F>;
@@ -323,19 +416,19 @@ template <int F> SinCos<Fixed<F>> sin_cos(Fixed<F> x) {
   // r = x - k pi/2 in Q40 (|x| <= 2^10 so x in Q40 < 2^51), then Q30.
   constexpr int64_t kPio2Q40 = 1727108826179LL;  // round(pi/2 * 2^40)
   const int64_t r40 = raw * (int64_t{1} << (40 - F)) - k * kPio2Q40;
-  const int64_t r = r40 < 0 ? -((-r40 + (int64_t{1} << 9)) >> 10) : ((r40 + (int64_t{1} << 9)) >> 10);
-  const int64_t r2 = q30_mul(r, r);
-  int64_t s = kFixedTrig.sin[6];
-  for (int n = 5; n >= 0; --n) s = q30_mul(s, r2) + kFixedTrig.sin[n];
-  s = q30_mul(s, r);
-  int64_t c = kFixedTrig.cos[6];
-  for (int n = 5; n >= 0; --n) c = q30_mul(c, r2) + kFixedTrig.cos[n];
-  // Q30 -> Q_F, halves away from zero.
-  const auto to_fixed = [](int64_t q30) {
+  const int32_t r = static_cast<int32_t>(r40 < 0 ? -((-r40 + (int64_t{1} << 9)) >> 10) : ((r40 + (int64_t{1} << 9)) >> 10));
+  const int32_t r2 = q30_mul32(r, r);
+  int32_t s = kFixedTrig.sin[6];
+  for (int n = 5; n >= 0; --n) s = q30_mul32(s, r2) + kFixedTrig.sin[n];
+  s = q30_mul32(s, r);
+  int32_t c = kFixedTrig.cos[6];
+  for (int n = 5; n >= 0; --n) c = q30_mul32(c, r2) + kFixedTrig.cos[n];
+  // Q30 -> Q_F, halves away from zero (|q30| <= 2^30: no overflow).
+  const auto to_fixed = [](int32_t q30) {
     constexpr int kDrop = kTrigFracBits - F;
-    const uint64_t m = q30 < 0 ? static_cast<uint64_t>(0) - static_cast<uint64_t>(q30) : static_cast<uint64_t>(q30);
-    const int64_t v = static_cast<int64_t>((m + (uint64_t{1} << (kDrop - 1))) >> kDrop);
-    return Fx::from_raw(static_cast<int32_t>(q30 < 0 ? -v : v));
+    const uint32_t m = q30 < 0 ? 0u - static_cast<uint32_t>(q30) : static_cast<uint32_t>(q30);
+    const int32_t v = static_cast<int32_t>((m + (1u << (kDrop - 1))) >> kDrop);
+    return Fx::from_raw(q30 < 0 ? -v : v);
   };
   const Fx sf = to_fixed(s);
   const Fx cf = to_fixed(c);
@@ -373,10 +466,6 @@ struct CordicTable {
 };
 constexpr CordicTable kCordic{};
 
-/// v / 2^s for |v| < 2^31, toward zero, on the magnitude (no shift of a
-/// negative number).
-constexpr int32_t shift_toward_zero(int32_t v, int s) { return v >= 0 ? (v >> s) : -((-v) >> s); }
-
 }  // namespace detail
 
 /// atan2(y, x) in (-pi, pi], 0 for (0, 0), by CORDIC in 32-bit integers: the
@@ -410,20 +499,28 @@ template <int F> Fixed<F> atan2_value(Fixed<F> y, Fixed<F> x) {
   int32_t cy = yr < 0 ? -my : my;
   // After n rotations the angle left is below atan(2^-(n-1)); 24 leave under
   // 2^-23 rad (0.12 LSB of Q20) for the sum's own rounding.
+  //
+  // cx never decreases and starts >= 0 (each step adds |cy| >> i to it), so
+  // its shift needs no sign handling; cy's is toward zero on the magnitude.
+  // The rotation angles are summed in 32 bits (their total, 1.7433 rad, is
+  // below 2 in Q30) and the half-plane turn added once at the end. Unrolled:
+  // every shift and angle is then a constant.
   constexpr int kSteps = F + 4 < 31 ? F + 4 : 31;
+  int32_t turned = 0;
+#pragma GCC unroll 31
   for (int i = 0; i < kSteps; ++i) {
-    const int32_t dx = shift_toward_zero(cy, i);
-    const int32_t dy = shift_toward_zero(cx, i);
+    const int32_t dy = cx >> i;
     if (cy > 0) {
-      cx += dx;
+      cx += cy >> i;
       cy -= dy;
-      z += kCordic.angle[i];
+      turned += kCordic.angle[i];
     } else {
-      cx -= dx;
+      cx += (-cy) >> i;
       cy += dy;
-      z -= kCordic.angle[i];
+      turned -= kCordic.angle[i];
     }
   }
+  z += turned;
   // Near the negative x axis the sum may pass +-pi by the last angles'
   // rounding: hold it to [-pi, pi], and -pi only for y < 0 (atan2 is in (-pi, pi]).
   if (z > kPiQ30) z = kPiQ30;
@@ -455,9 +552,13 @@ template <int F> Fixed<F> angle_of_counts(int32_t counts, int32_t counts_per_rev
   const int32_t turns = counts / counts_per_rev;
   const int32_t rest = counts - turns * counts_per_rev;  // |rest| < counts_per_rev
   const int32_t bounded_turns = turns > kMaxTurns ? kMaxTurns : (turns < -kMaxTurns ? -kMaxTurns : turns);
-  const int64_t turns_q28 = Fx::divide_rounded(int64_t{bounded_turns} * kTwoPiQ40, int64_t{1} << 12);
+  const int64_t turns_q28 = detail::round_shift_by(int64_t{bounded_turns} * kTwoPiQ40, 12);
   const int64_t rest_q28 = Fx::divide_rounded(int64_t{rest} * kTwoPiQ28, counts_per_rev);
-  return Fx::from_raw(Fx::saturate(Fx::divide_rounded(turns_q28 + rest_q28, int64_t{1} << (28 - F))));
+  if constexpr (F == 28) {
+    return Fx::from_raw(Fx::saturate(turns_q28 + rest_q28));
+  } else {
+    return Fx::from_raw(Fx::saturate(detail::round_shift_by(turns_q28 + rest_q28, 28 - F)));
+  }
 }
 
 /// e^{-a} for 0 <= a <= 1 (clamped), in Q30 integer arithmetic: the series of
@@ -472,7 +573,7 @@ template <int F> Fixed<F> exp_neg_unit(Fixed<F> a) {
   int64_t acc = kTrigOne;
   for (int n = 12; n >= 1; --n) acc = kTrigOne - Fixed<F>::divide_rounded(q30_mul(x, acc), n);
   for (int i = 0; i < 4; ++i) acc = q30_mul(acc, acc);
-  return Fixed<F>::from_raw(static_cast<int32_t>(Fixed<F>::divide_rounded(acc, int64_t{1} << (30 - F))));
+  return Fixed<F>::from_raw(static_cast<int32_t>(detail::round_shift_by(acc, 30 - F)));
 }
 
 template <int F> Fixed<F> scaled_count(Fixed<F> per_count, int32_t count) { return per_count.times_count(count); }

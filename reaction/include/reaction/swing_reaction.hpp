@@ -100,10 +100,14 @@ template <typename T> struct SwingOutput {
 
 template <typename T> class SwingReaction {
  public:
+  /// Unconfigured (configure). Out of line, for size (set-up code): the
+  /// members' initializers.
+  UNTANGLE_SETUP SwingReaction() {}
+
   /// Checks the parameters and the leg, applies them and starts from nothing
   /// (nominal, nothing latched, no stuck swings counted).
-  ReactionConfigStatus configure(const ReactionParams<T>& p, const PlanarLeg<T>& leg, SwingStrategy strategy,
-                                 TravelDirection travel) {
+  UNTANGLE_SETUP ReactionConfigStatus configure(const ReactionParams<T>& p, const PlanarLeg<T>& leg,
+                                                SwingStrategy strategy, TravelDirection travel) {
     if (!leg.configured()) return ReactionConfigStatus::kModelNotConfigured;
     if (check(p) != ReactionConfigStatus::kOk) return ReactionConfigStatus::kBadParam;
     leg_ = &leg;
@@ -115,7 +119,8 @@ template <typename T> class SwingReaction {
   /// A run-time change (the planner's parameter update, strategy or
   /// direction): checked, and applied only between swings, keeping the latch
   /// and the stuck-swing count. kBadParam (nothing changed) mid-swing too.
-  ReactionConfigStatus change_settings(const ReactionParams<T>& p, SwingStrategy strategy, TravelDirection travel) {
+  UNTANGLE_SETUP ReactionConfigStatus change_settings(const ReactionParams<T>& p, SwingStrategy strategy,
+                                                      TravelDirection travel) {
     if (leg_ == nullptr) return ReactionConfigStatus::kModelNotConfigured;
     if (in_swing_ || check(p) != ReactionConfigStatus::kOk) return ReactionConfigStatus::kBadParam;
     apply(p, strategy, travel);
@@ -150,8 +155,17 @@ template <typename T> class SwingReaction {
   }
 
   SwingOutput<T> update(const SwingInput<T>& in) {
-    SwingOutput<T> out{};
+    // Every field zero, as SwingOutput<T>{} would be, stored field by field:
+    // the value-initialisation was a memset call (51 instructions a tick on
+    // the Cortex-M3).
+    SwingOutput<T> out;
+    out.state = ReactionState::kNominal;
+    out.overrides_nominal = false;
+    for (JointTarget<T>& j : out.joints) j = {T(0), T(0), T(0), T(0), T(0)};
+    out.entrapped = false;
+    out.consecutive_stuck_swings = 0;
     out.faults = kReactionFaultNone;
+    out.stuck_latched = false;
     if (leg_ == nullptr) {
       out.faults = kReactionFaultInput;
       return out;
@@ -174,10 +188,17 @@ template <typename T> class SwingReaction {
       stuck_this_swing_ = true;
       if (late) latched_ = true;
     }
-    step_state(in, late);
+    // The foothold moved into reach, formed once per tick (a square root):
+    // EXTEND-ADVANCE's exit test and every overriding command use it.
+    const bool have_goal = state_ != ReactionState::kNominal;
+    Vec2<T> goal = have_goal ? foothold(in) : in.foothold_m;
+    step_state(in, late, goal);
     ++ticks_in_state_;
     const bool overrides = state_ != ReactionState::kNominal;
-    if (overrides) command(in, out);
+    if (overrides) {
+      if (!have_goal) goal = foothold(in);
+      command(in, goal, out);
+    }
     return finish(out, overrides);
   }
 
@@ -190,25 +211,35 @@ template <typename T> class SwingReaction {
   const ReactionParams<T>& params() const { return params_; }
 
  private:
-  void apply(const ReactionParams<T>& p, SwingStrategy strategy, TravelDirection travel) {
+  /// The parameters and everything formed from them and the leg (leg_ set).
+  UNTANGLE_SETUP void apply(const ReactionParams<T>& p, SwingStrategy strategy, TravelDirection travel) {
     params_ = p;
     strategy_ = strategy;
+    const PlanarLeg<T>& leg = *leg_;
     const T d = travel == TravelDirection::kForward ? T(1) : T(-1);
-    hip_back_sign_ = sign_of(d * leg_->params().joints[0].axis.y());
-    knee_forward_sign_ = -sign_of(d * leg_->params().joints[1].axis.y());
+    hip_back_sign_ = sign_of(d * leg.params().joints[0].axis.y());
+    knee_forward_sign_ = -sign_of(d * leg.params().joints[1].axis.y());
     min_switch_ticks_ = ticks_of(p.min_switch_s);
     inverse_period_ = T(1) / p.period_s;
     t_down_ticks_ = ticks_of(p.t_down_s);
-    planar_reach_limits(*leg_, reach_min_m_, reach_max_m_);
+    planar_reach_limits(leg, reach_min_m_, reach_max_m_);
+    ik_ = planar_ik_constants(leg);
+    const auto& j = leg.params().joints;
+    for (int i = 0; i < 2; ++i) {
+      q_low_[i] = j[i].q_min_rad - T(1);
+      q_high_[i] = j[i].q_max_rad + T(1);
+      qd_bound_[i] = T(3) * j[i].qd_max_radps;
+    }
+    reach_far_m_ = p.reach_margin * reach_max_m_;
+    reach_near_m_ = reach_min_m_ + (T(1) - p.reach_margin) * reach_max_m_;
   }
 
   int32_t ticks_of(T seconds) const { return static_cast<int32_t>(seconds / params_.period_s + T(0.5)); }
 
   bool valid_input(const SwingInput<T>& in) const {
-    const auto& j = leg_->params().joints;
     for (int i = 0; i < 2; ++i) {
-      if (!in_range(in.q_rad(i), j[i].q_min_rad - T(1), j[i].q_max_rad + T(1))) return false;
-      if (!in_range(in.qd_radps(i), -T(3) * j[i].qd_max_radps, T(3) * j[i].qd_max_radps)) return false;
+      if (!in_range(in.q_rad(i), q_low_[i], q_high_[i])) return false;
+      if (!in_range(in.qd_radps(i), -qd_bound_[i], qd_bound_[i])) return false;
     }
     return in_range(in.foothold_m.x(), T(-4), T(4)) && in_range(in.foothold_m.y(), T(-4), T(4));
   }
@@ -241,7 +272,9 @@ template <typename T> class SwingReaction {
     ticks_in_state_ = 0;
   }
 
-  void step_state(const SwingInput<T>& in, bool late) {
+  /// `goal` is foothold(in), formed by the caller whenever the state is not
+  /// NOMINAL.
+  void step_state(const SwingInput<T>& in, bool late, const Vec2<T>& goal) {
     const bool ours = strategy_ == SwingStrategy::kOurs;
     const bool dwelt = ticks_in_state_ >= min_switch_ticks_;
     switch (state_) {
@@ -259,7 +292,7 @@ template <typename T> class SwingReaction {
       case ReactionState::kExtendAdvance:
         if (ours && in.stuck && !late && dwelt) {
           enter(ReactionState::kRetract);
-        } else if (abs_value(foot(in).x() - foothold(in).x()) <= params_.over_foothold_m ||
+        } else if (abs_value(foot(in).x() - goal.x()) <= params_.over_foothold_m ||
                    ticks_in_state_ >= segment_ticks_) {
           // Over the foothold, or the advance's share of the time is used up
           // (a foot that lags or is held back): descend, so the leg is down by
@@ -272,7 +305,9 @@ template <typename T> class SwingReaction {
     }
   }
 
-  Vec2<T> foot(const SwingInput<T>& in) const { return leg_->foot_position(in.q_rad); }
+  // foot() and reachable() are out of line: each had three inlined copies
+  // in update() (about 1 KB of the float board image).
+  __attribute__((noinline)) Vec2<T> foot(const SwingInput<T>& in) const { return leg_->foot_position(in.q_rad); }
   Vec2<T> hip() const {
     const auto& o = leg_->params().joints[0].origin_m;
     return Vec2<T>(o.x(), o.z());
@@ -281,11 +316,11 @@ template <typename T> class SwingReaction {
   /// The foothold, moved into the reachable annulus if it lies outside.
   Vec2<T> foothold(const SwingInput<T>& in) const { return reachable(in.foothold_m); }
 
-  Vec2<T> reachable(const Vec2<T>& target) const {
+  __attribute__((noinline)) Vec2<T> reachable(const Vec2<T>& target) const {
     const Vec2<T> rel = target - hip();
     const T dist = sqrt_value(rel.squaredNorm());
-    const T far = params_.reach_margin * reach_max_m_;
-    const T near = reach_min_m_ + (T(1) - params_.reach_margin) * reach_max_m_;
+    const T far = reach_far_m_;
+    const T near = reach_near_m_;
     if (dist > far) return hip() + rel * (far / dist);
     if (dist < near) {
       if (dist > T(1e-6)) return hip() + rel * (near / dist);
@@ -314,28 +349,27 @@ template <typename T> class SwingReaction {
     return s * s * (T(3) - T(2) * s);
   }
 
-  void command(const SwingInput<T>& in, SwingOutput<T>& out) {
+  /// `goal` is foothold(in).
+  void command(const SwingInput<T>& in, const Vec2<T>& goal, SwingOutput<T>& out) {
     switch (state_) {
       case ReactionState::kRetract: retract(in, out); break;
       case ReactionState::kExtendAdvance: {
         // Horizontal at the height the foot had when the advance began (as
         // high as retraction left it), lowered only where the leg cannot
         // reach that far at that height.
-        const Vec2<T> goal = foothold(in);
         const T s = segment_progress();
         const Vec2<T> target(segment_start_.x() + (goal.x() - segment_start_.x()) * s, segment_start_.y());
         track(reachable(target), in, out);
         break;
       }
       case ReactionState::kExtendDescend: {
-        const Vec2<T> goal = foothold(in);
         const T s = segment_progress();
         track(reachable(segment_start_ + (goal - segment_start_) * s), in, out);
         break;
       }
       case ReactionState::kNominal: break;
     }
-    if (!(reachable(in.foothold_m) == in.foothold_m)) out.faults |= kReactionFaultFoothold;
+    if (!(goal == in.foothold_m)) out.faults |= kReactionFaultFoothold;
   }
 
   void retract(const SwingInput<T>& in, SwingOutput<T>& out) const {
@@ -359,7 +393,7 @@ template <typename T> class SwingReaction {
   // Out of line: called from both extend states, and inlining it twice costs
   // the board image about 1 KB of its 32 KB text budget.
   __attribute__((noinline)) void track(const Vec2<T>& target, const SwingInput<T>& in, SwingOutput<T>& out) {
-    const PlanarIkResult<T> ik = planar_inverse_kinematics(*leg_, target);
+    const PlanarIkResult<T> ik = planar_inverse_kinematics(*leg_, ik_, target);
     Vec2<T> qd_des = Vec2<T>::Zero();
     if (ik.status == PlanarIkStatus::kOk) {
       // The target's own speed as the damping reference, so kd does not
@@ -411,6 +445,13 @@ template <typename T> class SwingReaction {
   int32_t t_down_ticks_ = 135;
   T reach_min_m_ = T(0);
   T reach_max_m_ = T(0);
+  PlanarIkConstants<T> ik_{};  ///< the leg's inverse-kinematics constants, formed by configure()
+  // Formed once by configure(), from the leg's limits and the parameters.
+  T q_low_[2] = {T(0), T(0)};      ///< valid_input: q within the joint limits -+ 1 rad
+  T q_high_[2] = {T(0), T(0)};
+  T qd_bound_[2] = {T(0), T(0)};   ///< |qd| within 3 qd_max
+  T reach_far_m_ = T(0);           ///< reachable(): reach_margin of the stretched leg
+  T reach_near_m_ = T(0);          ///< and the folded leg's reach plus the rest of it
   ReactionState state_ = ReactionState::kNominal;
   bool in_swing_ = false;
   bool latched_ = false;
