@@ -38,8 +38,9 @@ static_assert(static_cast<uint8_t>(SwingStrategy::kAlwaysRetract) + 1 == kSwingS
 static_assert(kReactionStateCount == link::kReactionStateCount, "reaction wire codes are ReactionState's values");
 static_assert(static_cast<uint8_t>(ReactionState::kExtendDescend) + 1 == kReactionStateCount, "dense state codes");
 
-/// Most planner bytes a single tick carries: two whole command frames (a
-/// repeated or late one beside this tick's) and the senders' flush bytes.
+/// Most planner bytes a single tick reads from the UART's receive FIFO: two
+/// whole command frames and their flush bytes, so a backlog (a repeated frame,
+/// a missed tick) drains within a tick or two; the rest waits in the FIFO.
 constexpr int kMaxPlannerBytesPerTick = 2 * static_cast<int>(link::kMaxWireFrameSize) + 2;
 
 template <int NLegs, int Dof> struct BoardTickInput {
