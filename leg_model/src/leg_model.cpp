@@ -1,6 +1,7 @@
 // Explicit instantiations: the float (motor board) and double (reference)
 // builds of both models are compiled here, so the cross build proves that the
 // core compiles for the target and links no heap.
+#include "leg_model/planar_ik.hpp"
 #include "leg_model/planar_leg.hpp"
 #include "leg_model/spirit3_leg.hpp"
 #include "leg_model/spirit40_params.hpp"
@@ -28,5 +29,9 @@ template class Spirit3Leg<float>;
 template class Spirit3Leg<double>;
 template LegParams<float, 3> spirit40_leg_params<float>(Corner);
 template LegParams<double, 3> spirit40_leg_params<double>(Corner);
+// The planar IK belongs to the leg: the reaction (board) and the simulator's
+// controller both solve with it.
+template PlanarIkResult<float> planar_inverse_kinematics<float>(const PlanarLeg<float>&, const Vec2<float>&);
+template PlanarIkResult<double> planar_inverse_kinematics<double>(const PlanarLeg<double>&, const Vec2<double>&);
 
 }  // namespace untangle

@@ -15,7 +15,5 @@ const char* to_string(ReactionConfigStatus s) {
 
 template class SwingReaction<float>;
 template class SwingReaction<double>;
-template PlanarIkResult<float> planar_inverse_kinematics<float>(const PlanarLeg<float>&, const Vec2<float>&);
-template PlanarIkResult<double> planar_inverse_kinematics<double>(const PlanarLeg<double>&, const Vec2<double>&);
 
 }  // namespace untangle

@@ -22,7 +22,7 @@
 
 #include <cstdint>
 
-#include "hal/joint_sensor.hpp"
+#include "firmware/joint_sensor.hpp"
 #include "hal/link/frames.hpp"
 #include "hal/link/link_receiver.hpp"
 #include "leg_model/spirit40_params.hpp"

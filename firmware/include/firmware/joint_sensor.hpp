@@ -1,4 +1,5 @@
-// Joint sensing on the motor board: raw encoder counts and phase-current ADC
+// Joint sensing on the motor board (board code, above leg_model: it converts
+// with the scalar type's own arithmetic, Q20 included): raw encoder counts and phase-current ADC
 // counts in, joint angle, velocity estimate and joint torque out.
 //
 // Conventions
@@ -21,16 +22,11 @@
 
 #include <cstdint>
 
+#include "hal/joint_sample.hpp"
 #include "leg_model/scalar_math.hpp"
 
 namespace untangle {
 
-/// One joint's raw inputs for one control tick, as the ADC/encoder drivers give them.
-struct RawJointSample {
-  int32_t encoder_counts;   ///< absolute joint-side count
-  int16_t current_counts;   ///< signed phase-current ADC reading (q-axis)
-  uint32_t sample_tick;     ///< the control tick this was sampled at (freshness)
-};
 
 enum JointSensorFault : uint8_t {
   kJointSensorOk = 0,
