@@ -9,8 +9,11 @@ its first output line (tick, sensors, observer, detector, empty); the empty
 segment is the markers' own cost and is subtracted from the others. These are
 instructions, not cycles (QEMU models no pipeline or wait states).
 
-Exit status: 0 when the typical-path target holds (observer + detector per
-leg <= --leg-target instructions), 1 otherwise, 2 when the run itself failed.
+Exit status: 0 when the targets hold (observer + detector + reaction per leg
+on the typical path <= --leg-target instructions, and with --worst-target the
+worst path, EXTEND-ADVANCE with the inverse kinematics, <= that), 1
+otherwise, 2 when the run itself failed. Every measured tick counts: the
+maximum over the ticks is what is held against a target.
 """
 import argparse
 import os
@@ -40,7 +43,11 @@ def main():
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--machine", default="mps2-an386", choices=sorted(CPU_OF_MACHINE),
                     help="QEMU -M: mps2-an386 (Cortex-M4F, default) or mps2-an385 (Cortex-M3)")
-    ap.add_argument("--leg-target", type=int, default=1500)
+    ap.add_argument("--leg-target", type=int, default=1500,
+                    help="typical path per leg (observer + detector + reaction, nominal swing): fail above this")
+    ap.add_argument("--worst-target", type=int,
+                    help="worst path per leg (observer + detector + the costlier of RETRACT and "
+                         "EXTEND-ADVANCE): fail above this")
     ap.add_argument("--keep-log", help="keep the exec trace at this path")
     a = ap.parse_args()
 
@@ -119,6 +126,11 @@ def main():
     ok = max(typical) <= a.leg_target
     print(f"target: observer + detector + reaction per leg, typical path <= {a.leg_target}: "
           f"{'HOLDS' if ok else 'EXCEEDED'} (max {max(typical)}); worst path max {max(worst)}")
+    if a.worst_target is not None:
+        worst_ok = max(worst) <= a.worst_target
+        print(f"target: per leg, worst path (EXTEND-ADVANCE with the inverse kinematics) <= {a.worst_target}: "
+              f"{'HOLDS' if worst_ok else 'EXCEEDED'} (max {max(worst)})")
+        ok = ok and worst_ok
     return 0 if ok else 1
 
 

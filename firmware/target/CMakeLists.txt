@@ -8,8 +8,9 @@
 #   mps2-an385 (Cortex-M3, no FPU, preset cortex-m3): the fixed-point images
 #     untangle_board_q20.elf, untangle_replay_q20.elf (checked by the decision
 #     rule), untangle_bench_q20.elf, each declared float-free as a whole image
-# Every build prints arm-none-eabi-size, fails on heap / exception / unwinder
-# symbols in the linked image (cmake/NoHeapScan.cmake), checks text and static
+# Every build prints arm-none-eabi-size, fails on heap / exception / unwinder /
+# stdio / libm symbols in the linked image (cmake/NoHeapScan.cmake, NO_LIBM:
+# the core carries its own sin/cos, exp, atan2 and sqrt), checks text and static
 # RAM against their budgets and the loop's worst-case stack against its bound;
 # an image declared float-free also fails on any soft-float helper, libm call
 # or FP instruction reachable from its roots (tools/float_free_check.py).
@@ -18,7 +19,14 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-set(UNTANGLE_FW_TEXT_BUDGET 32768 CACHE STRING "board image text + rodata budget, bytes (issue 5 target)")
+set(_fw_text_budget_default 28672)
+set(UNTANGLE_FW_TEXT_BUDGET ${_fw_text_budget_default} CACHE STRING "board image text + rodata budget, bytes (28 KB)")
+# A build directory configured before the budget came down to 28 KB caches
+# 32768: a budget may be set lower, never above the default.
+if(UNTANGLE_FW_TEXT_BUDGET GREATER _fw_text_budget_default)
+  message(STATUS "UNTANGLE_FW_TEXT_BUDGET ${UNTANGLE_FW_TEXT_BUDGET} is above the ${_fw_text_budget_default} B budget: using ${_fw_text_budget_default}")
+  set(UNTANGLE_FW_TEXT_BUDGET ${_fw_text_budget_default} CACHE STRING "board image text + rodata budget, bytes (28 KB)" FORCE)
+endif()
 # The fixed-point board image's: every Q20 multiply is inlined (a 64-bit
 # product, its rounding and saturation), so the same loop is about twice the
 # float image's code; 96 KB leaves a 128 KB-flash Cortex-M3 room for a boot
@@ -79,8 +87,10 @@ separate_arguments(_fw_cflags UNIX_COMMAND "${CMAKE_C_FLAGS}")
 execute_process(COMMAND ${CMAKE_C_COMPILER} ${_fw_cflags} -print-file-name=libm.a
                 OUTPUT_VARIABLE _fw_libm OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
 set(_fw_libm_arg "")
+set(_fw_libm_archive "")
 if(_rc EQUAL 0 AND IS_ABSOLUTE "${_fw_libm}" AND EXISTS "${_fw_libm}")
   set(_fw_libm_arg --libm ${_fw_libm})
+  set(_fw_libm_archive ${_fw_libm})  # the image scan (NoHeapScan.cmake) forbids every function it defines too
 endif()
 
 # untangle_firmware_image(<name> <main.cpp>
@@ -137,7 +147,7 @@ function(untangle_firmware_image name main_source)
     ${CMAKE_BINARY_DIR}/reaction/CMakeFiles/reaction.dir)
   set(_checks
     COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${name}>
-    COMMAND ${CMAKE_COMMAND} -D NM=${CMAKE_NM} -D LIBS=$<TARGET_FILE:${name}>
+    COMMAND ${CMAKE_COMMAND} -D NM=${CMAKE_NM} -D LIBS=$<TARGET_FILE:${name}> -D NO_LIBM=ON -DLIBM_ARCHIVE=${_fw_libm_archive}
             -P ${PROJECT_SOURCE_DIR}/cmake/NoHeapScan.cmake
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/size_check.py --size ${CMAKE_SIZE}
             --elf $<TARGET_FILE:${name}> --text-budget ${_text_budget}
@@ -228,19 +238,20 @@ endif()
 message(STATUS "firmware images for ${UNTANGLE_FW_MACHINE} (${_fw_cpu}): ${_fw_list}")
 
 # Instruction counts per tick under QEMU (not part of ALL: it takes a few seconds).
-# Typical-path targets per leg: 1,500 for the float M4F (issue 5), 4,000 for
-# the Q20 M3 (about a third of a 72 MHz Cortex-M3's 1 ms tick for four legs,
-# link and telemetry; tests/firmware/CMakeLists.txt).
+# Targets per leg: the float M4F's typical path 1,500 (issue 5); the Q20 M3's
+# typical path 3,000 and worst path (EXTEND-ADVANCE with the inverse
+# kinematics) 6,000. The same targets fail CTest firmware.QemuInstructionsPerLeg
+# / firmware.QemuQ20InstructionsPerLeg (tests/firmware/CMakeLists.txt).
 if(UNTANGLE_FW_MACHINE STREQUAL "mps2-an385")
-  set(_fw_leg_target 4000)
+  set(_fw_target_args --leg-target 3000 --worst-target 6000)
 else()
-  set(_fw_leg_target 1500)
+  set(_fw_target_args --leg-target 1500)
 endif()
 if(_fw_bench)
   add_custom_target(firmware_bench
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/qemu_icount.py
             --elf $<TARGET_FILE:${_fw_bench}> --nm ${CMAKE_NM} --machine ${UNTANGLE_FW_MACHINE}
-            --leg-target ${_fw_leg_target}
+            ${_fw_target_args}
     DEPENDS ${_fw_bench}
     USES_TERMINAL
     VERBATIM)

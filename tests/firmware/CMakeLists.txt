@@ -82,12 +82,17 @@ add_test(NAME firmware.QemuQ20BoardLoopRuns
          COMMAND ${CMAKE_COMMAND} -D GEN=none -D IMAGE=${UNTANGLE_FIXED_IMAGE_DIR}/untangle_board_q20.elf -D MACHINE=mps2-an385
                  -D QEMU=${UNTANGLE_QEMU_SYSTEM_ARM} -D WORK=${CMAKE_CURRENT_BINARY_DIR}/qemu_q20 -D CASE=board
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/qemu_replay_test.cmake)
-# Q20 instructions per leg (typical path), against 4,000: a 72 MHz Cortex-M3
-# then spends about a third of its 1 ms tick on four legs, link and telemetry.
+# Q20 instructions per leg on the Cortex-M3, exact and repeatable (QEMU's
+# exec trace, tools/qemu_icount.py): fails when the typical path (observer +
+# detector + reaction, nominal swing) exceeds 3,000 or the worst path
+# (EXTEND-ADVANCE with the inverse kinematics) exceeds 6,000 on any measured
+# tick, and prints the figures (firmware_bench in the cortex-m3 build runs
+# the same check).
 add_test(NAME firmware.QemuQ20InstructionsPerLeg
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/qemu_icount.py
                  --elf ${UNTANGLE_FIXED_IMAGE_DIR}/untangle_bench_q20.elf --nm ${UNTANGLE_ARM_NM}
-                 --qemu ${UNTANGLE_QEMU_SYSTEM_ARM} --machine mps2-an385 --leg-target 4000)
+                 --qemu ${UNTANGLE_QEMU_SYSTEM_ARM} --machine mps2-an385
+                 --leg-target 3000 --worst-target 6000)
 set_tests_properties(firmware.QemuQ20ReplayKeepsDecisions firmware.QemuQ20ReplayReportsFlippedDecision
                      firmware.QemuQ20ReplaysSimulatorRecording firmware.QemuQ20BoardLoopRuns
                      firmware.QemuQ20InstructionsPerLeg PROPERTIES TIMEOUT 120)
