@@ -65,9 +65,11 @@ template <typename T> struct SagittalGeometry {
   }
   /// S v: the derivative direction of a rotated vector.
   static Vec2<T> perp(const Vec2<T>& v) { return Vec2<T>(v.y(), -v.x()); }
+  /// s v for an axis sign s (times_sign: exact, no multiply in fixed point).
+  static Vec2<T> signed_by(T s, const Vec2<T>& v) { return Vec2<T>(times_sign(s, v.x()), times_sign(s, v.y())); }
 
-  T upper_angle(T q_hip) const { return hip_sign * q_hip; }
-  T lower_angle(T q_hip, T q_knee) const { return hip_sign * q_hip + knee_sign * q_knee; }
+  T upper_angle(T q_hip) const { return times_sign(hip_sign, q_hip); }
+  T lower_angle(T q_hip, T q_knee) const { return times_sign(hip_sign, q_hip) + times_sign(knee_sign, q_knee); }
 
   /// COM positions and derivatives of both bodies.
   void evaluate(T q_hip, T q_knee, SagittalState<T>& s) const {
@@ -81,7 +83,7 @@ template <typename T> struct SagittalGeometry {
 
     SagittalBody<T>& u = s.body[0];
     u.p = hip_origin + cu;
-    u.dp[0] = sh * perp(cu);
+    u.dp[0] = signed_by(sh, perp(cu));
     u.dp[1] = Vec2<T>::Zero();
     u.ddp[0][0] = -cu;
     u.ddp[0][1] = Vec2<T>::Zero();
@@ -95,10 +97,10 @@ template <typename T> struct SagittalGeometry {
     SagittalBody<T>& l = s.body[1];
     const Vec2<T> reach = knee + cl;  // hip -> lower COM
     l.p = hip_origin + reach;
-    l.dp[0] = sh * perp(reach);
-    l.dp[1] = sk * perp(cl);
+    l.dp[0] = signed_by(sh, perp(reach));
+    l.dp[1] = signed_by(sk, perp(cl));
     l.ddp[0][0] = -reach;
-    l.ddp[0][1] = -(sh * sk) * cl;
+    l.ddp[0][1] = signed_by(-times_sign(sh, sk), cl);
     l.ddp[1][0] = l.ddp[0][1];
     l.ddp[1][1] = -cl;
     l.sin_theta = rl.sin;

@@ -46,6 +46,19 @@ template <typename T> bool reciprocal_representable(T x) {
 /// -1, 0 or +1.
 template <typename T> constexpr T sign_of(T x) { return x > T(0) ? T(1) : (x < T(0) ? T(-1) : T(0)); }
 
+/// s * x for a sign s of -1, 0 or +1 (a joint axis sign). The product is
+/// exact in every type, so the fixed-point type, whose multiply is a 64-bit
+/// product with its rounding and saturation, negates or selects instead:
+/// the same value, bit for bit. float and double multiply (one instruction
+/// with an FPU).
+template <typename T> constexpr T times_sign(T s, T x) {
+  if constexpr (is_fixed_point<T>::value) {
+    return s < T(0) ? -x : (s > T(0) ? x : T(0));
+  } else {
+    return s * x;
+  }
+}
+
 // ----------------------------------------------------------------- sin, cos
 /// Per-type constants for sin/cos. pi/2 is split in three (Cody-Waite) so that
 /// k * kPio2Hi is exact for the |k| that kMaxTrigArgRad allows.
