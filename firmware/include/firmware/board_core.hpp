@@ -25,6 +25,7 @@
 #include "firmware/joint_sensor.hpp"
 #include "hal/link/frames.hpp"
 #include "hal/link/link_receiver.hpp"
+#include "leg_model/setup_code.hpp"
 #include "leg_model/spirit40_params.hpp"
 #include "observer/entanglement_detector.hpp"
 #include "observer/momentum_observer.hpp"
@@ -130,7 +131,7 @@ template <typename Model, int NLegs> class BoardCore {
   using Output = BoardTickOutput<T, NLegs, kDof>;
   using Vector = typename Model::Vector;
 
-  BoardCore() : receiver_(100) {
+  UNTANGLE_SETUP BoardCore() : receiver_(100) {
     for (LegChannel& leg : legs_) leg.observer.attach(leg.model);
   }
   // The observers point at the models inside this object: not copyable.
@@ -138,7 +139,7 @@ template <typename Model, int NLegs> class BoardCore {
   BoardCore& operator=(const BoardCore&) = delete;
 
   // Set-up code runs once: built for size (cold), the per-tick path for speed.
-  __attribute__((cold)) BoardConfigStatus configure(const Config& cfg) {
+  UNTANGLE_SETUP BoardConfigStatus configure(const Config& cfg) {
     Settings s;
     s.observer = cfg.observer;
     s.detector = cfg.detector;
@@ -233,7 +234,7 @@ template <typename Model, int NLegs> class BoardCore {
   /// (none of them is taken: a half-applied set could be inconsistent).
   // Out of line and built for size: a few dozen instructions per accepted
   // frame, against the per-leg work of every tick.
-  __attribute__((cold, noinline)) bool take_new_frame_settings(const link::PlannerCommand& cmd) {
+  UNTANGLE_SETUP bool take_new_frame_settings(const link::PlannerCommand& cmd) {
     const uint32_t accepted = receiver_.stats().frames_accepted;
     if (accepted == frames_seen_) return false;
     frames_seen_ = accepted;
@@ -294,7 +295,7 @@ template <typename Model, int NLegs> class BoardCore {
 
   /// At a leg's lift-off: the requested settings, if it does not run them yet,
   /// and the planner's acknowledgement of an escalation.
-  __attribute__((cold, noinline)) void take_settings_at_liftoff(LegChannel& leg) {
+  UNTANGLE_SETUP void take_settings_at_liftoff(LegChannel& leg) {
     if (leg.escalation_acknowledged && leg.reaction.entrapped()) leg.reaction.acknowledge_escalation();
     leg.escalation_acknowledged = false;
     if (leg.settings_version == settings_version_) return;

@@ -52,13 +52,13 @@ template <typename Model, int NLegs> class BoardSupervisor {
     uint32_t board_faults;           ///< link::FaultBit of this tick
   };
 
-  BoardSupervisor() = default;
+  UNTANGLE_SETUP BoardSupervisor() {}
   BoardSupervisor(const BoardSupervisor&) = delete;
   BoardSupervisor& operator=(const BoardSupervisor&) = delete;
 
   /// Configures the core; torque limits come from the legs' parameters.
   /// `hold_kd_Nmsprad` is the safe mode's damping.
-  __attribute__((cold)) BoardConfigStatus configure(const Config& cfg, T hold_kd_Nmsprad = T(0.5)) {
+  UNTANGLE_SETUP BoardConfigStatus configure(const Config& cfg, T hold_kd_Nmsprad = T(0.5)) {
     if (cfg.damping_speed_window_ticks < 1 || cfg.damping_speed_window_ticks > kMaxDampingSpeedWindowTicks)
       return BoardConfigStatus::kBadSensorConfig;
     const BoardConfigStatus s = core_.configure(cfg);

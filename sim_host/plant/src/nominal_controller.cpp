@@ -324,6 +324,7 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   if (config_.stance_friction_compensation) ff -= leg.friction(qd_des);
   for (int j = 0; j < kLegJoints; ++j) {
     JointCommand& c = out.joints[static_cast<size_t>(j)];
+    c.mode = ActuatorMode::kImpedance;
     c.q_des_rad = mem.q_des(j);
     c.qd_des_radps = qd_des(j);
     c.kp_Nmprad = config_.kp_stance_Nmprad;
@@ -389,6 +390,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const Vec2d ff = dyn.mass * qdd_des + dyn.coriolis + dyn.gravity;
   for (int j = 0; j < kLegJoints; ++j) {
     JointCommand& c = out.joints[static_cast<size_t>(j)];
+    c.mode = ActuatorMode::kImpedance;
     c.q_des_rad = mem.q_des(j);
     c.qd_des_radps = qd_des(j);
     c.kp_Nmprad = config_.kp_swing_Nmprad;

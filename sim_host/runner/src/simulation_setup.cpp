@@ -46,21 +46,6 @@ int64_t initial_phase_shift_ticks(uint64_t seed, int64_t period_ticks) {
   return static_cast<int64_t>(seeded_value(seed, kPhaseStream) % static_cast<uint64_t>(spread));
 }
 
-namespace {
-
-untangle::SwingStrategy swing_strategy_of(Strategy s) {
-  switch (s) {
-    case Strategy::kOurs: return untangle::SwingStrategy::kOurs;
-    case Strategy::kDefault: return untangle::SwingStrategy::kDefault;
-    case Strategy::kHighStep: return untangle::SwingStrategy::kHighStep;
-    case Strategy::kKneeForward: return untangle::SwingStrategy::kKneeForward;
-    case Strategy::kAlwaysRetract: return untangle::SwingStrategy::kAlwaysRetract;
-  }
-  return untangle::SwingStrategy::kDefault;
-}
-
-}  // namespace
-
 SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   SimulationConfig c;
   c.control_period_s = kControlPeriod_s;
@@ -98,7 +83,7 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   b.detector.free_on_knee_only = s.controller.free_on_knee_only;
   // The strategy: the reaction runs on the board (ours, always_retract); the
   // two open-loop baselines change what the planner asks for.
-  b.strategy = swing_strategy_of(s.controller.strategy);
+  b.strategy = s.controller.strategy;
   b.reaction.retract_vel_radps = static_cast<float>(s.controller.retract_vel_radps);
   b.reaction.tau_push_Nm = static_cast<float>(s.controller.tau_push_Nm);
   b.reaction.min_switch_s = static_cast<float>(s.controller.min_switch_s);

@@ -35,6 +35,7 @@
 #include <array>
 #include <cstdint>
 
+#include "hal/actuator.hpp"
 #include "sim_plant/gait.hpp"
 #include "sim_plant/leg_ik.hpp"
 #include "sim_plant/plant.hpp"
@@ -67,15 +68,9 @@ struct ControllerInput {
   std::array<bool, kLegCount> entrapped{};  ///< the board's ENTRAPPED per leg (escalation)
 };
 
-/// One joint's impedance targets as the planner forms them (double), before
-/// the link's quantisation: tau = kp (q_des - q) + kd (qd_des - qd) + tau_ff.
-struct JointCommand {
-  double q_des_rad = 0.0;
-  double qd_des_radps = 0.0;
-  double kp_Nmprad = 0.0;
-  double kd_Nmsprad = 0.0;
-  double tau_ff_Nm = 0.0;
-};
+/// One joint's impedance targets as the planner forms them: the board's own
+/// command type (hal/actuator.hpp) in double, before the link quantises it.
+using JointCommand = ::untangle::JointCommand<double>;
 
 struct LegCommand {
   std::array<JointCommand, kLegJoints> joints{};

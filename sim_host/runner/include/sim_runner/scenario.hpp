@@ -19,6 +19,7 @@
 
 
 #include "sim_obstacles/obstacle_spec.hpp"
+#include "reaction/swing_reaction.hpp"
 #include "sim_plant/fault_injection.hpp"
 #include "sim_plant/gait.hpp"
 
@@ -30,7 +31,9 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Strategy { kOurs, kDefault, kHighStep, kKneeForward, kAlwaysRetract };
+/// The swing strategy: the reaction layer's enum itself (one source for the
+/// scenario, the board and the link's wire code).
+using Strategy = untangle::SwingStrategy;
 
 /// "ours", "default", "high_step", "knee_forward", "always_retract".
 const char* strategy_name(Strategy s);
@@ -38,10 +41,9 @@ const char* strategy_name(Strategy s);
 bool parse_strategy(const std::string& name, Strategy& s);
 
 /// `controller:`. The reaction's parameters use the Quad-SDK names and
-/// defaults (DESIGN.md section 2); they are read and range-checked now and
-/// take effect when the reaction (issue 4) lands.
+/// defaults; the board takes them at boot, range-checked here first.
 struct ControllerSettings {
-  Strategy strategy = Strategy::kOurs;  ///< the product's method; only `default` runs today
+  Strategy strategy = Strategy::kOurs;  ///< the product's method
   double retract_vel_radps = 15.0;
   double tau_push_Nm = 2.0;
   double tau_contact_start_Nm = 2.0;
