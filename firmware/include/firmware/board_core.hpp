@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "firmware/joint_sensor.hpp"
 #include "hal/link/frames.hpp"
@@ -155,9 +156,11 @@ template <typename Model, int NLegs> class BoardCore {
         return BoardConfigStatus::kBadDetectorConfig;
       for (int j = 0; j < kDof; ++j)
         if (!leg.sensors[j].configure(cfg.sensors[i][j])) return BoardConfigStatus::kBadSensorConfig;
-      if (leg.sagittal.set_params(sagittal_params(cfg.legs[i])) != ParamStatus::kOk)
-        return BoardConfigStatus::kBadLegParams;
-      if (leg.reaction.configure(s.reaction, leg.sagittal, s.strategy, s.travel) != ReactionConfigStatus::kOk)
+      if constexpr (!kPlanar) {
+        if (leg.sagittal_copy.set_params(sagittal_leg_params(cfg.legs[i])) != ParamStatus::kOk)
+          return BoardConfigStatus::kBadLegParams;
+      }
+      if (leg.reaction.configure(s.reaction, sagittal(leg), s.strategy, s.travel) != ReactionConfigStatus::kOk)
         return BoardConfigStatus::kBadReactionConfig;
       leg.was_swing = false;
       leg.ticks_since_liftoff = 0;
@@ -205,10 +208,15 @@ template <typename Model, int NLegs> class BoardCore {
   const ObserverConfig<T, kDof>& observer_config(int leg) const { return legs_[leg].observer.config(); }
 
  private:
+  static constexpr bool kPlanar = std::is_same<Model, PlanarLeg<T>>::value;
+  struct NoCopy {};
+
   /// Everything the board keeps for one leg.
   struct LegChannel {
     Model model;
-    PlanarLeg<T> sagittal;  ///< the hip-knee chain the reaction works on
+    /// The hip-knee chain the reaction works on, when it is not the model
+    /// itself (spirit3: its sagittal part, ab/ad at zero); see sagittal().
+    std::conditional_t<kPlanar, NoCopy, PlanarLeg<T>> sagittal_copy;
     MomentumObserver<Model> observer;
     EntanglementDetector<T, kDof> detector;
     SwingReaction<T> reaction;
@@ -310,10 +318,16 @@ template <typename Model, int NLegs> class BoardCore {
   static constexpr int kHip = kDof - 2;
   static constexpr int kKnee = kDof - 1;
 
-  /// The hip-knee chain the reaction works on: the leg itself when planar,
-  /// its sagittal part (ab/ad at zero) when spirit3.
-  static LegParams<T, 2> sagittal_params(const LegParams<T, 2>& p) { return p; }
-  static LegParams<T, 2> sagittal_params(const LegParams<T, 3>& p) { return sagittal_leg_params(p); }
+  /// The hip-knee chain the reaction works on: the leg's own model when
+  /// planar (no second copy: 316 B of RAM per leg in float), its sagittal
+  /// part when spirit3.
+  static const PlanarLeg<T>& sagittal(const LegChannel& leg) {
+    if constexpr (kPlanar) {
+      return leg.model;
+    } else {
+      return leg.sagittal_copy;
+    }
+  }
 
   /// A leg swings when a live planner says so; on a timed-out link every leg
   /// is held (damped hold), never in swing.
@@ -391,7 +405,7 @@ template <typename Model, int NLegs> class BoardCore {
     in.qd_radps = Vec2<T>(qd(kHip), qd(kKnee));
     // The planner gives the foothold relative to the hip; the reaction works
     // in the chain's base frame.
-    const auto& hip = leg.sagittal.params().joints[0].origin_m;
+    const auto& hip = sagittal(leg).params().joints[0].origin_m;
     const link::LegCommand& planned = cmd.legs[i < link::kNumLegs ? i : 0];
     in.foothold_m =
         Vec2<T>(hip.x() + static_cast<T>(planned.foothold_x_m), hip.z() + static_cast<T>(planned.foothold_z_m));
