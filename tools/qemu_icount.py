@@ -104,7 +104,7 @@ def main():
     net = {k: [x - overhead for x in v] for k, v in per.items() if k != "empty"}
     ticks = len(net["tick"])
     print(f"instructions under QEMU ({a.machine}, {CPU_OF_MACHINE[a.machine]}, -O2), {ticks} ticks on the typical path "
-          f"(FL in swing past t_up, three legs in stance, a 125-byte planner frame every 10 ticks); "
+          f"(FL in swing past t_up, three legs in stance, a 245-byte planner frame every 10 ticks); "
           f"marker overhead {overhead} subtracted; {total_lines} instructions traced in all")
     print(f"{'segment':<28}{'min':>8}{'median':>8}{'max':>8}")
     for k, v in net.items():
