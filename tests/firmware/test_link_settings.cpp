@@ -198,3 +198,41 @@ TEST(LinkSettings, EscalationAcknowledgementRestartsTheCountAtLiftOff) {
   step(swing);
   CHECK_TRUE(r.out.core.entrapped[0]);
 }
+
+// A repeated tick does not run the core but keeps its planner bytes: a frame
+// split across it is whole on the next tick.
+TEST(LinkSettings, RepeatedTickKeepsItsPlannerBytes) {
+  Rig r;
+  r.step(walk_command(-1));
+  const uint32_t accepted = r.board.core().link_stats().frames_accepted;
+  Input frame = still_input(r.t);
+  add_frame(frame, r.tx, walk_command(-1));
+  const uint16_t half = static_cast<uint16_t>(frame.planner_byte_count / 2);
+  Input first = still_input(r.t);
+  first.planner_byte_count = half;
+  std::memcpy(first.planner_bytes, frame.planner_bytes, half);
+  r.board.tick(first, r.out);
+  Input repeated = still_input(r.t);  // the same tick number again
+  repeated.planner_byte_count = static_cast<uint16_t>(frame.planner_byte_count - half);
+  std::memcpy(repeated.planner_bytes, frame.planner_bytes + half, repeated.planner_byte_count);
+  r.board.tick(repeated, r.out);
+  CHECK((r.out.tick_faults & kTickRepeated) != 0);
+  LONGS_EQUAL(accepted + 1, r.board.core().link_stats().frames_accepted);
+  LONGS_EQUAL(0, r.board.core().link_stats().rejected_total());
+}
+
+// TOUCHDOWN_LATE: still in swing on the first tick past the planned swing.
+TEST(LinkSettings, TouchdownLateFromTheFirstTickPastThePlannedSwing) {
+  Rig r;
+  link::PlannerCommand swing = walk_command(0);
+  swing.legs[0].swing_duration_ms = 10;  // 10 ticks: swing ticks 0..9 after lift-off
+  for (int k = 0; k < 10; ++k) {
+    r.step(swing);
+    CHECK_FALSE(r.out.core.touchdown_late[0]);
+  }
+  r.step(swing);  // the 11th tick in swing
+  CHECK_TRUE(r.out.core.touchdown_late[0]);
+  CHECK_TRUE(r.board.status(LoopTiming{}, 1).legs[0].touchdown_late);
+  r.step(walk_command(-1));  // touchdown
+  CHECK_FALSE(r.out.core.touchdown_late[0]);
+}

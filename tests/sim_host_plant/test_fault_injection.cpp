@@ -9,6 +9,7 @@
 //                 live again with the first frame back;
 //   late tick: flagged in the first tick the board runs again;
 //   repeated tick: flagged, the core not run, zero torque that tick.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -87,17 +88,19 @@ TEST(FaultInjection, DamagedFramesAreRejectedAndTheLinkStaysLive) {
     Simulation sim(with_fault(kind, 5));
     run_to(sim, kAt);
     const uint32_t before = sim.port().last().rejected_frames;
-    run_to(sim, kAt + 8);
+    // Through the window and after it, tick by tick: the board keeps running
+    // the planner's commands (its last good frame), never the hold.
+    for (int64_t k = kAt; k < kAt + 50; ++k) {
+      run_to(sim, k);
+      CHECK_TEXT(!sim.state().safe_mode && !sim.port().last().core.link_timed_out, fault_kind_name(kind));
+      for (int i = 0; i < kLegCount; ++i) CHECK_TEXT(!leg_unpowered(sim, i), fault_kind_name(kind));
+    }
     const uint32_t rejected = sim.port().last().rejected_frames - before;
     if (kind == FaultKind::kFrameDrop) {
       LONGS_EQUAL(0, rejected);  // nothing arrives to reject
     } else {
       CHECK_TEXT(rejected >= 1, fault_kind_name(kind));
       LONGS_EQUAL(1, sim.port().fault_counts().flagged[static_cast<size_t>(kind)]);
-    }
-    for (int64_t k = kAt; k < kAt + 50; ++k) {
-      run_to(sim, k);
-      CHECK_TEXT(!sim.state().safe_mode, fault_kind_name(kind));
     }
     run_to(sim, 3000);
     CHECK_TEXT(!sim.fault() && !has_fallen(sim.plant()) && sim.state().body_position_m.x() > 0.5, fault_kind_name(kind));
@@ -116,14 +119,18 @@ TEST(FaultInjection, LinkLossPastTheTimeoutHoldsDampedThenRecovers) {
   run_to(sim, kAt + timeout - 2);
   CHECK_TRUE(sim.state().safe_mode);
   CHECK((sim.state().board_faults & link::kFaultLinkTimeout) != 0);
-  // The damped hold: no spring, damping only, so |tau| <= kd |qd| + nothing else.
+  // The damped hold: no spring, no feed-forward: tau = -kd qd_damping on
+  // every joint (the speed the actuator law damps with), within its limit.
   for (int64_t k = kAt + timeout - 2; k < kAt + 150 && !has_fallen(sim.plant()); ++k) {
     run_to(sim, k);
+    const SimBoardTick& b = sim.port().last();
     for (int i = 0; i < kLegCount; ++i) {
       const size_t l = static_cast<size_t>(i);
-      for (int j = 0; j < kLegJoints; ++j)
-        CHECK(std::fabs(sim.port().last().tau_command_Nm[l](j)) <=
-              static_cast<double>(cfg.board.hold_kd_Nmsprad) * std::fabs(static_cast<double>(sim.port().last().core.qd_radps[i][j])) + 0.5 * 3.0);
+      for (int j = 0; j < kLegJoints; ++j) {
+        const double limit = sim.plant().leg(i).params().joints[j].tau_max_Nm;
+        const double want = std::clamp(-static_cast<double>(cfg.board.hold_kd_Nmsprad) * b.damping_speed_radps[l](j), -limit, limit);
+        DOUBLES_EQUAL(want, b.tau_command_Nm[l](j), 1e-5);
+      }
     }
   }
   LONGS_EQUAL(1, sim.port().fault_counts().flagged[static_cast<size_t>(FaultKind::kLinkLoss)]);

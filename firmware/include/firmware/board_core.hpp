@@ -41,8 +41,9 @@ static_assert(kReactionStateCount == link::kReactionStateCount, "reaction wire c
 static_assert(static_cast<uint8_t>(ReactionState::kExtendDescend) + 1 == kReactionStateCount, "dense state codes");
 
 /// Most planner bytes a single tick reads from the UART's receive FIFO: two
-/// whole command frames and their flush bytes, so a backlog (a repeated frame,
-/// a missed tick) drains within a tick or two; the rest waits in the FIFO.
+/// whole command frames and their flush bytes. With one new frame a tick, a
+/// backlog of N frames (after N missed ticks) drains one frame a tick, over
+/// N ticks; a duplicated frame is read with the one it copies.
 constexpr int kMaxPlannerBytesPerTick = 2 * static_cast<int>(link::kMaxWireFrameSize) + 2;
 
 template <int NLegs, int Dof> struct BoardTickInput {
@@ -240,9 +241,8 @@ template <typename Model, int NLegs> class BoardCore {
   /// A newly accepted frame's settings: the requested set with its updates
   /// applied, checked whole. True when the frame's settings were refused
   /// (none of them is taken: a half-applied set could be inconsistent).
-  // Out of line and built for size: a few dozen instructions per accepted
-  // frame, against the per-leg work of every tick.
-  UNTANGLE_SETUP bool take_new_frame_settings(const link::PlannerCommand& cmd) {
+  // Out of line (one copy; it runs once per accepted frame, not per leg).
+  __attribute__((noinline)) bool take_new_frame_settings(const link::PlannerCommand& cmd) {
     const uint32_t accepted = receiver_.stats().frames_accepted;
     if (accepted == frames_seen_) return false;
     frames_seen_ = accepted;
@@ -256,11 +256,11 @@ template <typename Model, int NLegs> class BoardCore {
          EntanglementDetector<T, kDof>::check(s.detector) == DetectorConfigStatus::kOk &&
          SwingReaction<T>::check(s.reaction) == ReactionConfigStatus::kOk;
     if (!ok) return true;
-    // The acknowledgement is an event: its rising edge marks every leg, each
-    // takes it at its next lift-off (a planner that keeps accepting does not
-    // clear later escalations unseen).
+    // The acknowledgement is an event: its rising edge marks the legs that are
+    // ENTRAPPED now, each takes it at its next lift-off (a planner that keeps
+    // accepting does not clear later escalations unseen).
     if (cmd.level3_accepted && !level3_accepted_)
-      for (LegChannel& leg : legs_) leg.escalation_acknowledged = true;
+      for (LegChannel& leg : legs_) leg.escalation_acknowledged = leg.reaction.entrapped();
     level3_accepted_ = cmd.level3_accepted;
     if (!same_request(s, settings_, n)) {
       settings_ = s;

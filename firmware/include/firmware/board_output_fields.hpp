@@ -114,10 +114,11 @@ template <typename Leaf> constexpr std::size_t wire_size() {
   else if constexpr (std::is_same<Leaf, JointTarget<float>>::value)
     return 20u;
   else
-    return 0u;  // not a wire type (static_assert in the codec)
+    return 0u;  // not a wire type: field_wire_size refuses it
 }
 
 template <typename M> constexpr std::size_t field_wire_size(int legs, int dof) {
+  static_assert(wire_size<std::remove_all_extents_t<M>>() != 0, "a field of the list has no wire encoding");
   return wire_size<std::remove_all_extents_t<M>>() * element_count<M>(legs, dof);
 }
 

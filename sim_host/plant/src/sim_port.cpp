@@ -84,6 +84,10 @@ template <typename S> class ScalarBoard final : public SimPort::Board {
       cast_tick_output(o.core, out.core);
     }
     out.tau_command_Nm = drivers_.tau_Nm;
+    for (int i = 0; i < kLegCount; ++i)
+      for (int j = 0; j < kLegJoints; ++j)
+        out.damping_speed_radps[static_cast<size_t>(i)](j) =
+            static_cast<double>(static_cast<float>(supervisor_.damping_speed(i, j)));
     for (int i = 0; i < kLegCount; ++i) out.actuator_faults[static_cast<size_t>(i)] = o.actuator_faults[i];
     out.tick_faults = o.tick_faults;
     out.board_faults = o.board_faults;
@@ -257,7 +261,9 @@ int64_t SimPort::first_visible_tick(const FaultEvent& e) const {
     case FaultKind::kFrameCorrupt:
     case FaultKind::kFrameDuplicate: return e.start_tick + 1;  // the frame arrives in the next tick
     case FaultKind::kFrameReorder: return e.start_tick + 2;    // the held frame comes after the next one
-    case FaultKind::kLinkLoss: return e.start_tick + static_cast<int64_t>(settings_.link_timeout_ticks) + 1;
+    // The last frame arrived in start - 1 and the receiver counts that tick
+    // as the timeout's first: the hold begins in start + timeout - 2.
+    case FaultKind::kLinkLoss: return e.start_tick + static_cast<int64_t>(settings_.link_timeout_ticks) - 2;
     case FaultKind::kLateTick: return e.start_tick + e.ticks;  // the first tick the board runs again
     default: return e.start_tick;                              // sensor kinds, repeated tick: their own tick
   }

@@ -108,7 +108,7 @@ constexpr uint32_t kFaultMask = 0x7Fu;
 struct LegStatus {
   bool stuck;                        ///< detector output now
   bool entrapped;                    ///< ENTRAPPED: N consecutive stuck swings (escalation)
-  bool touchdown_late;               ///< the last touchdown came after the planned one
+  bool touchdown_late;               ///< still in swing past the planned swing duration (cleared at touchdown)
   uint8_t reaction;                  ///< ReactionState wire code, < kReactionStateCount
   uint8_t consecutive_stuck_swings;  ///< saturates at 255
 };

@@ -74,6 +74,7 @@ struct BoardSettings {
 struct SimBoardTick {
   SimBoardOutput core{};
   std::array<Vec2d, kLegCount> tau_command_Nm{};  ///< what went to the motors
+  std::array<Vec2d, kLegCount> damping_speed_radps{};  ///< the speed the actuator law damped with
   std::array<uint8_t, kLegCount> actuator_faults{};
   uint8_t tick_faults = 0;       ///< TickFault bits
   uint32_t board_faults = 0;     ///< link::FaultBit of this tick
