@@ -12,6 +12,10 @@
 #include "sim_cli/dynamics_command.hpp"
 #include "sim_cli/json_writer.hpp"
 
+#include "firmware/replay.hpp"
+#include "hal/link/link_codec.hpp"
+#include "hal/version.hpp"
+
 // CppUTest last: its leak detector redefines `new`.
 #include <CppUTest/TestHarness.h>
 
@@ -132,6 +136,36 @@ TEST(DynamicsArgs, TopLevelHelpListsOnlyExistingSubcommands) {
   CHECK(r.out.find("dynamics") != std::string::npos);
   CHECK(r.out.find("run ") != std::string::npos);
   STRCMP_EQUAL(r.out.c_str(), run_sim_host({"-h"}).out.c_str());
+}
+
+TEST(DynamicsArgs, VersionPrintsTheReleaseAndTheWireFormats) {
+  const Run r = run_sim_host({"--version"});
+  LONGS_EQUAL(0, r.status);
+  STRCMP_EQUAL("", r.err.c_str());
+  STRCMP_EQUAL(("sim_host (untangle) " + std::string(UNTANGLE_VERSION_STRING) + "\n" +
+                "link protocol version " + std::to_string(untangle::link::kProtocolVersion) + "\n" +
+                "replay format version " + std::to_string(untangle::replay::kVersion) + "\n")
+                   .c_str(),
+               r.out.c_str());
+  STRCMP_EQUAL("sim_host (untangle) 0.2.0\nlink protocol version 2\nreplay format version 2\n", r.out.c_str());
+  STRCMP_EQUAL(sim_cli::version_text().c_str(), r.out.c_str());
+  CHECK(run_sim_host({"--help"}).out.find("--version") != std::string::npos);
+}
+
+TEST(DynamicsArgs, VersionTakesNoArguments) {
+  const Run r = run_sim_host({"--version", "dynamics"});
+  LONGS_EQUAL(2, r.status);
+  STRCMP_EQUAL("", r.out.c_str());
+  STRCMP_EQUAL("sim_host: --version takes no arguments (try sim_host --help)\n", r.err.c_str());
+}
+
+TEST(DynamicsArgs, VersionConstantsAgree) {
+  LONGS_EQUAL(UNTANGLE_VERSION_MAJOR, untangle::kVersionMajor);
+  LONGS_EQUAL(UNTANGLE_VERSION_MINOR, untangle::kVersionMinor);
+  LONGS_EQUAL(UNTANGLE_VERSION_PATCH, untangle::kVersionPatch);
+  const std::string joined = std::to_string(untangle::kVersionMajor) + "." + std::to_string(untangle::kVersionMinor) +
+                             "." + std::to_string(untangle::kVersionPatch);
+  STRCMP_EQUAL(joined.c_str(), untangle::kVersionString);
 }
 
 // ------------------------------------------------------------ dispatcher errors

@@ -2,6 +2,7 @@
 
 #include <exception>
 #include <ostream>
+#include <string>
 
 #include "sim_cli/args.hpp"
 #include "sim_cli/dynamics_command.hpp"
@@ -9,6 +10,10 @@
 #include "sim_cli/run_command.hpp"
 #include "sim_runner/scenario.hpp"
 #include "sim_cli/soak_command.hpp"
+
+#include "firmware/replay.hpp"
+#include "hal/link/link_codec.hpp"
+#include "hal/version.hpp"
 
 namespace sim_cli {
 
@@ -33,10 +38,17 @@ std::string top_usage() {
     name.resize(12, ' ');
     text += "  " + name + s.summary + "\n";
   }
-  text += "\n`sim_host <subcommand> --help` describes one subcommand.\n";
+  text += "\n`sim_host <subcommand> --help` describes one subcommand; `sim_host --version` prints the\n"
+          "version with the link protocol and replay format versions.\n";
   text += "exit status: 0 success, 2 bad command line, scenario or output directory, 3 a trial ended in a\n"
           "sim_fault (the simulator left physics; its figures are not results), 1 internal error\n";
   return text;
+}
+
+std::string version_text() {
+  return std::string("sim_host (untangle) ") + UNTANGLE_VERSION_STRING + "\n" +
+         "link protocol version " + std::to_string(static_cast<unsigned>(untangle::link::kProtocolVersion)) + "\n" +
+         "replay format version " + std::to_string(static_cast<unsigned>(untangle::replay::kVersion)) + "\n";
 }
 
 namespace {
@@ -76,6 +88,14 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   const std::string& first = args.front();
   if (first == "-h" || first == "--help") {
     out << top_usage();
+    return kExitOk;
+  }
+  if (first == "--version") {
+    if (args.size() > 1) {
+      err << "sim_host: --version takes no arguments (try sim_host --help)\n";
+      return kExitUsage;
+    }
+    out << version_text();
     return kExitOk;
   }
   const Subcommand* s = find_subcommand(first);

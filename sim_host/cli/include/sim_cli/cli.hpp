@@ -35,6 +35,10 @@ SubcommandList subcommands();
 /// The top-level usage text (generated from the table).
 std::string top_usage();
 
+/// `sim_host --version`: "sim_host (untangle) X.Y.Z", then the link protocol
+/// and replay format versions, one line each.
+std::string version_text();
+
 /// Runs one subcommand under the error policy above (exposed for tests).
 int run_subcommand(const Subcommand& s, const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
