@@ -1,4 +1,4 @@
-# The 4-bungee course of Table I (DESIGN.md section 3): anchors A-D. Positions
+# The 4-bungee course of Table I (docs/METHOD.md section 7): anchors A-D. Positions
 # and heights are assumed (after the reference's simulation world); bungee
 # stiffness 250 N/m below 8 cm deflection, 70 N/m beyond (paper).
 robot: spirit40

@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 THRESHOLD_NM = 2.0
-# Spirit's axes walking forward: s_hip = -1, s_knee = +1 (DESIGN.md s.2);
+# Spirit's axes walking forward: s_hip = -1, s_knee = +1 (docs/METHOD.md section 3);
 # plotted as s_j r_j so "opposing travel" is up for both joints.
 SIGNS = {"hip": -1.0, "knee": 1.0}
 

@@ -2,7 +2,7 @@
 """Exact instruction counts per control tick of the benchmark image under QEMU.
 
 Runs untangle_bench.elf with `-singlestep -d exec,nochain` (every executed
-instruction is its own translation block and is logged once: DESIGN.md s.6),
+instruction is its own translation block and is logged once),
 then counts the log lines between each entry to bench_begin() and the next
 entry to bench_end(). The image measures, per tick, the segments it names in
 its first output line (tick, sensors, observer, detector, empty); the empty

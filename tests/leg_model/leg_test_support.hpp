@@ -121,7 +121,7 @@ template <typename A, typename B> double max_abs_diff(const A& a, const B& b) {
 // ------------------------------------------------------------------------
 // Independent forward kinematics: homogeneous transforms built from
 // Eigen::AngleAxis about each joint's own axis, straight from the parameter
-// set (DESIGN s.5 frame convention: joint frames parallel to the base at
+// set (the frame convention of docs/METHOD.md section 1: joint frames parallel to the base at
 // q = 0, joint origins in the previous joint's frame). It shares nothing with
 // sagittal_chain.hpp, so a sign or frame slip there shows up against it.
 // ------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 // Kinematics: point positions against an independent Eigen::AngleAxis chain,
 // Jacobians against finite differences of the positions, and the Spirit-40
-// standing pose from the DESIGN's numbers.
+// standing pose from the numbers of docs/METHOD.md section 1.
 #include "leg_test_support.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -141,7 +141,7 @@ TEST(Kinematics, JacobianTransposeIsVirtualWork) {
   }
 }
 
-// DESIGN s.2: stand angles (0, 0.76, 1.52) give ~0.30 m stand height. With the
+// docs/METHOD.md section 1: stand angles (0, 0.76, 1.52) give ~0.30 m stand height. With the
 // hip axis -y and the knee +y, the upper link points down-back at 0.76 rad and
 // the lower link down-forward at 0.76 rad: the toe centre sits straight below
 // the hip at 2 * 0.206 * sin(0.76) = 0.2838 m, i.e. 0.3038 m to the toe's

@@ -121,7 +121,7 @@ TEST(Params, Spirit40SetsAreValid) {
   CHECK_FALSE(Planar().configured());
 }
 
-// DESIGN s.2 numbers reach the parameter set: reflected rotor N^2 J of 3.1e-3,
+// The numbers of docs/METHOD.md section 1 reach the parameter set: reflected rotor N^2 J of 3.1e-3,
 // 3.1e-3, 1.8e-2 kg m^2, and the toe (0.015 kg at the foot point) folded into
 // the lower link: mass 0.111 kg, COM moved toward the toe.
 TEST(Params, Spirit40Values) {
@@ -138,7 +138,7 @@ TEST(Params, Spirit40Values) {
                      0.4 * 0.015 * 0.02 * 0.02;
   DOUBLES_EQUAL(iyy, p.links[2].inertia_diag_kgm2.y(), 1e-15);
   DOUBLES_EQUAL(1.3e-5 + 0.4 * 0.015 * 0.02 * 0.02, p.links[2].inertia_diag_kgm2.x(), 1e-15);
-  // Left upper COM at y = -0.041 (DESIGN: (-0.040, -+0.041, 0), upper sign left).
+  // Left upper COM at y = -0.041 (the URDF: (-0.040, -+0.041, 0), upper sign left).
   DOUBLES_EQUAL(-0.041, p.links[1].com_m.y(), 0.0);
   DOUBLES_EQUAL(0.041, untangle::spirit40_leg_params<double>(Corner::kBackRight).links[1].com_m.y(), 0.0);
 }

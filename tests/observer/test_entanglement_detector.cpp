@@ -57,7 +57,7 @@ SwingReference<Planar::Vector> planar_swing_for_latency() {
 
 TEST_GROUP(DetectorSigns){};
 
-// The worked example of DESIGN.md: Spirit axes, forward travel: s_hip = -1,
+// The worked example of docs/METHOD.md section 3: Spirit axes, forward travel: s_hip = -1,
 // s_knee = +1; ab/ad takes no part; reversing travel flips both.
 TEST(DetectorSigns, SpiritWorkedExample) {
   for (Corner c : kCorners) {

@@ -1,6 +1,6 @@
 // `sim_host dynamics` output: the numbers printed are the model's numbers to
-// the last bit, M prints symmetric, and the key sets and shapes are as in
-// DESIGN.md section 5 (plus the documented extra keys).
+// the last bit, M prints symmetric, and the key sets and shapes are as the
+// README describes `sim_host dynamics` (plus the documented extra keys).
 #include <algorithm>
 #include <cstdint>
 #include <cstring>

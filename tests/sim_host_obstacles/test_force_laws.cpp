@@ -1,5 +1,5 @@
 // Force laws and the obstacle spec: values at chosen deflections, against the
-// numbers of DESIGN.md section 3 worked by hand.
+// numbers of docs/METHOD.md section 7 worked by hand.
 #include <cmath>
 #include <string>
 #include <vector>

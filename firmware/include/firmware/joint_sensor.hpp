@@ -10,7 +10,7 @@
 //            observer is the low-pass, and a filter here would add lag that
 //            shows up as a false residual M qdd * lag.
 //   torque = torque_constant * current_lsb * current_counts (joint side, after
-//            the gearbox; the torque constants of DESIGN.md s.2 include it).
+//            the gearbox; the torque constants of docs/METHOD.md section 1 include it).
 // A reading carries the tick it was sampled at; one that is not from this
 // tick is stale and treated as missing. A count that jumps further than the
 // joint can move in the elapsed time, a count beyond one turn either side of

@@ -1,7 +1,7 @@
 // Actuator commands: what the board asks of each joint's motor driver, and
 // the one function that turns a command into the torque actually sent.
 //
-// Two kinds of command (DESIGN.md section 4):
+// Two kinds of command:
 //   torque     tau = tau_ff
 //   impedance  tau = tau_ff + kp (q_des - q) + kd (qd_des - qd)
 // The result is always finite and within [-tau_max, tau_max]: a non-finite

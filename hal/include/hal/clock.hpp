@@ -1,5 +1,5 @@
-// Monotonic time for the control loop, in integer ticks (DESIGN.md section 4:
-// never a float seconds counter). A port provides a clock as a static class:
+// Monotonic time for the control loop, in integer ticks (never a float
+// seconds counter; docs/METHOD.md section 8). A port provides a clock as a static class:
 //
 //   struct Clock {
 //     static uint32_t now_ticks();       // control ticks since start; wraps at 2^32

@@ -3,7 +3,7 @@
 // Why not <cmath>: glibc and newlib differ in the last bit of sin, cos and exp,
 // and a fixed-point build has no libm at all. Everything here is a fixed
 // sequence of +, -, * and comparisons, so with -ffp-contract=off the float
-// build gives the same bits on the host and on the Cortex-M4F (DESIGN.md s.4).
+// build gives the same bits on the host and on the Cortex-M4F (docs/METHOD.md section 8).
 //
 // Nothing here relies on NaN, infinity or denormals: arguments are clamped to a
 // stated range before any conversion to an integer.

@@ -1,5 +1,5 @@
 // The Spirit-40 leg, from Quad-SDK's spirit_description URDF and the paper's
-// identification (DESIGN.md section 2). The default parameter set of the library.
+// identification (docs/METHOD.md section 1). The default parameter set of the library.
 #pragma once
 
 #include "leg_model/leg_params.hpp"

@@ -1,4 +1,4 @@
-// Stuck / free detection from the observer's estimate (DESIGN.md section 2).
+// Stuck / free detection from the observer's estimate (docs/METHOD.md section 3).
 //
 // Obstacles can only push on the front of a leg. For a pitch joint whose link
 // hangs below it (the paper's assumption about legs), a force against the

@@ -13,7 +13,7 @@
 // terms (tau_f - beta), and the measured torque as the motors held it over
 // the step (see TorqueSampling). Taking u at one end of the step instead (the
 // reference's explicit Euler) leaves an error of order T; both of these are
-// of order T^2 (DESIGN.md section 2; measured in tests/observer).
+// of order T^2 (docs/METHOD.md section 2; measured in tests/observer).
 //
 // Re-initialisation: for a window after lift-off the observer holds
 // p_hat := p (r = 0), so the large stance torques do not linger into swing.

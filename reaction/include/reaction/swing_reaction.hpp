@@ -1,4 +1,4 @@
-// The swing-leg disentanglement reaction (DESIGN.md section 2, the paper's
+// The swing-leg disentanglement reaction (docs/METHOD.md section 4, the paper's
 // "retract, extend-advance, extend-descend"), per leg, for the sagittal
 // hip-knee chain. Core code: no heap, no exceptions, no libm, bounded work.
 //

@@ -78,7 +78,7 @@ std::vector<double> parse_joint_values(const ScannedOptions& opts, const std::st
 }
 
 /// The parameter set decides what is in range, so the check is against the
-/// same numbers the model will use, not a copy of the table in DESIGN.md.
+/// same numbers the model will use, not a copy of the table in docs/METHOD.md.
 template <int N> void check_ranges(const untangle::LegParams<double, N>& p, const DynamicsRequest& r) {
   const std::string leg = std::string(to_string(r.leg)) + " " + corner_name(r.corner);
   for (int i = 0; i < N; ++i) {
@@ -150,7 +150,7 @@ void write_per_joint(JsonWriter& w, const char* key, const untangle::LegParams<d
   w.end_array();
 }
 
-/// The model it used: DESIGN.md section 5's keys, then friction and limits.
+/// The model it used: the documented keys, then friction and limits.
 template <int N>
 void write_model(JsonWriter& w, const untangle::LegParams<double, N>& p, const char* const* joint_names,
                  const char* const* link_names) {

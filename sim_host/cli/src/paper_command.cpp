@@ -4,7 +4,7 @@
 // (ours on soft bungee, rope, rigid bar, mixed: 3 trials each; net: 4), the
 // figures (Fig. 5: estimates with and without re-initialisation and into a
 // wire; Fig. 7: front legs into soft, rope and rigid), and each headline claim
-// of DESIGN.md s.3 marked HOLDS or DEVIATES with the figures behind it. The
+// of docs/METHOD.md section 7 marked HOLDS or DEVIATES with the figures behind it. The
 // scenarios are written into DIR/scenarios so any row can be rerun with
 // `sim_host run`. make test does not gate on these claims (they are results).
 #include "sim_cli/paper_command.hpp"
@@ -43,7 +43,7 @@ using sim_runner::Strategy;
 using sim_runner::TrialMetrics;
 
 // ------------------------------------------------------------ the scenarios
-// Common part: Spirit-40 at 0.5 m/s, T = 0.54 s, body 0.27 m (DESIGN.md s.3).
+// Common part: Spirit-40 at 0.5 m/s, T = 0.54 s, body 0.27 m (docs/METHOD.md section 7).
 const char* kGait = "gait: {period: 0.54, duty: 0.5, speed: 0.5, body_height: 0.27, ground_clearance: 0.07}\n";
 const char* kNetGait = "gait: {period: 0.54, duty: 0.5, speed: 0.4, body_height: 0.35, ground_clearance: 0.07}\n";
 const char* kVinesGait = "gait: {period: 0.54, duty: 0.5, speed: 0.4, body_height: 0.27, ground_clearance: 0.07}\n";
@@ -180,7 +180,7 @@ std::string ratio(int a, int b) { return std::to_string(a) + "/" + std::to_strin
 std::string table1_text(const std::vector<RowResult>& rows, const std::vector<RowResult>& free) {
   std::string t =
       "Table I: the 4-bungee course (ours, simulated | paper, hardware). Bungee positions and heights assumed\n"
-      "(DESIGN.md s.3); stiffness 250 N/m below 8 cm, 70 N/m beyond (paper). P_f, v_f: the same strategy\n"
+      "(docs/METHOD.md); stiffness 250 N/m below 8 cm, 70 N/m beyond (paper). P_f, v_f: the same strategy\n"
       "walking freely (no obstacles, 3 trials); P_o, v_o: on the course, while in contact.\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-15s %-11s %-13s %-13s %-13s %-13s %-13s\n", "strategy", "success", "cleared",
@@ -224,7 +224,7 @@ struct Claim {
 };
 
 std::string claims_text(const std::vector<Claim>& claims) {
-  std::string t = "Claims (DESIGN.md s.3; the planar simulator reproduces shape, not watts):\n";
+  std::string t = "Claims (docs/METHOD.md; the planar simulator reproduces shape, not watts):\n";
   for (const Claim& c : claims) t += std::string("  ") + (c.holds ? "HOLDS    " : "DEVIATES ") + c.text + ": " + c.evidence + "\n";
   return t;
 }

@@ -281,7 +281,7 @@ void check_scenario(const Scenario& s) {
                                                : "")));
     }
   }
-  // The observer's discrete update is refused at K_O T >= 1 (DESIGN.md section 2).
+  // The observer's discrete update is refused at K_O T >= 1 (docs/METHOD.md section 2).
   if (c.observer_gain_per_s * dt >= 1.0)
     throw ScenarioError(s.message("controller.observer_gain", num(c.observer_gain_per_s) + " 1/s is too high: K_O T must be < 1 at the " +
                                                                   num(dt * 1e3) + " ms control tick"));

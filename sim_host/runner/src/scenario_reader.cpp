@@ -271,7 +271,7 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
     return [&r, &target, range](const YAML::Node& v, const std::string& p) { target = r.number_in(v, p, range); };
   };
   // Ranges: what the joints and the detector can physically mean (speed and
-  // torque limits of DESIGN.md section 2), not tuning advice.
+  // torque limits of docs/METHOD.md section 1), not tuning advice.
   r.read_map(n, path,
              {{"strategy",
                [&](const YAML::Node& v, const std::string& p) {
@@ -366,7 +366,7 @@ void read_sim(Reader& r, Scenario& s, const YAML::Node& n, const std::string& pa
                }}});
 }
 
-/// The keys each obstacle type takes (besides type and x), DESIGN.md section 5.
+/// The keys each obstacle type takes (besides type and x), as docs/SCENARIO.md lists them.
 std::vector<std::string> obstacle_keys(ObstacleType t) {
   switch (t) {
     case ObstacleType::kBungee:
@@ -385,7 +385,7 @@ struct ObstacleTypeName {
   const char* name;
 };
 // The runner's own copy of the names (sim_obstacles' parse_obstacle_type is not
-// built yet); the list is DESIGN.md section 5's.
+// built yet); the list is docs/SCENARIO.md's.
 constexpr ObstacleTypeName kObstacleTypes[] = {{ObstacleType::kBungee, "bungee"}, {ObstacleType::kSoftBungee, "soft_bungee"},
                                                {ObstacleType::kRope, "rope"},     {ObstacleType::kRigid, "rigid"},
                                                {ObstacleType::kWire, "wire"},     {ObstacleType::kNet, "net"},

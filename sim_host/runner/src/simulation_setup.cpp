@@ -94,7 +94,7 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   c.controller.level3_clearance_m = s.controller.level3_clearance_m;
   c.controller.level3_speed_factor = s.controller.level3_speed_factor;
   if (s.controller.strategy == Strategy::kHighStep) c.controller.gait.ground_clearance_m = kHighStepClearance_m;
-  // Knees point away from the travel direction (DESIGN.md s.2: walking
+  // Knees point away from the travel direction (docs/METHOD.md section 3: walking
   // backward uses the mirrored posture), except in the knee-forward baseline,
   // where they point toward it.
   const bool backward = s.gait.speed_mps < 0.0;

@@ -1,5 +1,5 @@
 // `sim_host dynamics`: the dynamics terms of one Spirit-40 leg at (q, qd), as
-// one JSON object (DESIGN.md section 5), for checking the model from outside.
+// one JSON object, for checking the model from outside.
 #pragma once
 
 #include <iosfwd>

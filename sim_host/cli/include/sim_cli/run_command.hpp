@@ -1,5 +1,5 @@
 // `sim_host run SCENARIO.yaml [--trials N] [--seed S] [--out DIR] [--record] [--log csv|none]`
-// (DESIGN.md section 5): runs the trials of one scenario, writes
+// (docs/SCENARIO.md): runs the trials of one scenario, writes
 // DIR/summary.json and (unless --log none) DIR/trial_<k>.csv, and prints a
 // summary table. A bad command line or scenario is one error line and exit
 // status 2, and then nothing is written: the scenario is read and checked

@@ -1,4 +1,4 @@
-// Force laws of the obstacles (DESIGN.md section 3): how hard a cord, bar or
+// Force laws of the obstacles (docs/METHOD.md section 7): how hard a cord, bar or
 // strand pushes back when its contact point is deflected sideways by a
 // distance d from its rest point.
 //
@@ -38,7 +38,7 @@ double law_energy_J(const ForceLaw& law, double deflection_m);
 /// strands get their laws in the field), from a spec with defaults filled.
 ForceLaw cord_force_law(const ObstacleSpec& filled);
 
-// ---- Constants of the laws (DESIGN.md section 3; "assumed" = not from the paper)
+// ---- Constants of the laws (docs/METHOD.md section 7; "assumed" = not from the paper)
 constexpr double kBungeeRestLength_m = 1.2;        ///< paper (informational: the sideways law is given directly)
 constexpr double kBungeeStiffness_Npm = 250.0;     ///< paper, below 8 cm
 constexpr double kBungeeKnee_m = 0.08;             ///< paper

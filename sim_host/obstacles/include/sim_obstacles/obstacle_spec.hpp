@@ -1,5 +1,5 @@
-// What a scenario file says about one obstacle (DESIGN.md section 5). Values
-// left unset take the defaults of DESIGN.md section 3 when the obstacle is
+// What a scenario file says about one obstacle (docs/SCENARIO.md, "obstacles:"). Values
+// left unset take the defaults of force_law.hpp when the obstacle is
 // built (obstacle_defaults()), so the scenario parser and the obstacle models
 // agree on one list of names and one set of defaults.
 #pragma once

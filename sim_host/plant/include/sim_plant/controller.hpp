@@ -8,7 +8,7 @@
 // commands over the link; the board's actuator law turns them into torque
 // (or its reaction overrides them), so there is no joint law here.
 //
-// NominalController (Quad-SDK "default", DESIGN.md section 2), every control tick:
+// NominalController (Quad-SDK "default", docs/METHOD.md section 5), every control tick:
 //   Body force law (what the stance feet must put on the robot, m = 13.3 kg):
 //     f_z = m (g + kp_z (h_ref - z) - kd_z vz),  f_x = m (a_ref + k_v (v_ref - vx)),
 //     v_ref ramps from 0 to the gait speed at 1 m/s^2 (a_ref its slope),

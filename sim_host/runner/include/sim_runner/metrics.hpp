@@ -1,4 +1,4 @@
-// The metrics of summary.json (DESIGN.md section 5), from the ticks of one
+// The metrics of summary.json (docs/SCENARIO.md), from the ticks of one
 // trial. Definitions (the README's wording):
 //
 //   travel sign d      +1 walking forward (gait.speed > 0), -1 backward. "Along

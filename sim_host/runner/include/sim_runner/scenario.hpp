@@ -1,6 +1,6 @@
-// A scenario file (DESIGN.md section 5) as a checked value.
+// A scenario file (docs/SCENARIO.md) as a checked value.
 //
-// Every key has a default (DESIGN.md sections 2, 3 and 5), so an empty file is
+// Every key has a default (docs/SCENARIO.md), so an empty file is
 // a valid scenario. Reading is strict: an unknown or misspelt key, a wrong
 // type, a duplicate key, a negative length or stiffness, an out-of-range value
 // or an infeasible gait is one ScenarioError whose message is a single line

@@ -19,7 +19,7 @@ namespace sim_runner {
 /// The control tick every scenario runs at (the plant's default substeps under it).
 constexpr double kControlPeriod_s = 1e-3;
 
-/// Trial k of a run uses base + k (DESIGN.md section 5); unsigned, so it wraps
+/// Trial k of a run uses base + k; unsigned, so it wraps
 /// instead of overflowing at the top of the range.
 uint64_t trial_seed(uint64_t base_seed, int trial);
 

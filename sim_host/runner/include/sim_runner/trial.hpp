@@ -17,7 +17,7 @@
 namespace sim_runner {
 
 /// Stall: the body has not moved kStallProgress_m further along travel than
-/// its best for kStallWindow_s ("no progress for 2 s", DESIGN.md section 5;
+/// its best for kStallWindow_s ("no progress for 2 s", README, "Metrics";
 /// 5 cm so that sway in place is not progress).
 constexpr double kStallWindow_s = 2.0;
 constexpr double kStallProgress_m = 0.05;
