@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(untangle VERSION 0.1.0 LANGUAGES C CXX)
+project(untangle VERSION 0.2.0 LANGUAGES C CXX)
 
 # Entanglement-aware swing legs: a motor-board core (leg_model, observer,
 # reaction, hal, firmware) and a host simulator (sim_host). See README.md.
@@ -35,7 +35,7 @@ add_subdirectory(firmware)
 
 if(CMAKE_CROSSCOMPILING)
   include(CheckNoHeap)
-  untangle_check_no_heap(leg_model observer reaction hal board_core)
+  untangle_check_no_heap(untangle_leg_model untangle_observer untangle_reaction untangle_hal untangle_firmware)
 endif()
 
 if(UNTANGLE_BUILD_HOST)
@@ -46,3 +46,7 @@ if(UNTANGLE_BUILD_HOST)
     add_subdirectory(bench)
   endif()
 endif()
+
+# cmake --install: headers, static libraries, find_package(untangle) and
+# untangle.pc (cmake/UntangleInstall.cmake, docs/INSTALL.md).
+include(UntangleInstall)

@@ -40,7 +40,7 @@ untangle_host_flags(kdl_reference)
 
 add_executable(observer_bench observer_bench.cpp)
 target_compile_definitions(observer_bench PRIVATE EIGEN_DONT_VECTORIZE)
-target_link_libraries(observer_bench PRIVATE kdl_reference observer leg_model benchmark::benchmark untangle_kdl)
+target_link_libraries(observer_bench PRIVATE kdl_reference untangle::observer untangle::leg_model benchmark::benchmark untangle_kdl)
 # KDL and Eigen are third-party: SYSTEM, so -Werror does not apply to them.
 get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 if(_eigen_inc)

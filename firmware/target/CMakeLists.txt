@@ -42,7 +42,7 @@ set(UNTANGLE_FW_STACK_RESERVE 8192 CACHE STRING "stack reserved by the linker sc
 
 # Stack-usage and call-graph files for every library the loop runs.
 set(_su_flags -fstack-usage -fcallgraph-info=su)
-foreach(lib board_core decision_compare hal observer leg_model reaction)
+foreach(lib untangle_firmware untangle_decision_compare untangle_hal untangle_observer untangle_leg_model untangle_reaction)
   if(TARGET ${lib})
     get_target_property(_type ${lib} TYPE)
     if(NOT _type STREQUAL "INTERFACE_LIBRARY")
@@ -126,7 +126,7 @@ function(untangle_firmware_image name main_source)
   add_executable(${name} startup.c syscalls.cpp ${main_source})
   set_target_properties(${name} PROPERTIES SUFFIX ".elf")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${I_LIBS} board_core hal_port)
+  target_link_libraries(${name} PRIVATE ${I_LIBS} untangle::firmware untangle::hal_port)
   untangle_core_flags(${name})
   # untangle_core_flags is for C++; startup.c gets the C subset.
   set_source_files_properties(startup.c PROPERTIES COMPILE_OPTIONS "-Wno-error")
@@ -138,13 +138,13 @@ function(untangle_firmware_image name main_source)
   set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${_linker_script})
   set(_ci_dirs
     ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${name}.dir
-    ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/board_core.dir
-    ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/decision_compare.dir
-    ${CMAKE_BINARY_DIR}/hal/CMakeFiles/hal.dir
-    ${CMAKE_BINARY_DIR}/hal/ports/CMakeFiles/hal_port_emulated.dir
-    ${CMAKE_BINARY_DIR}/observer/CMakeFiles/observer.dir
-    ${CMAKE_BINARY_DIR}/leg_model/CMakeFiles/leg_model.dir
-    ${CMAKE_BINARY_DIR}/reaction/CMakeFiles/reaction.dir)
+    ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/untangle_firmware.dir
+    ${CMAKE_BINARY_DIR}/firmware/CMakeFiles/untangle_decision_compare.dir
+    ${CMAKE_BINARY_DIR}/hal/CMakeFiles/untangle_hal.dir
+    ${CMAKE_BINARY_DIR}/hal/ports/CMakeFiles/untangle_hal_port_emulated.dir
+    ${CMAKE_BINARY_DIR}/observer/CMakeFiles/untangle_observer.dir
+    ${CMAKE_BINARY_DIR}/leg_model/CMakeFiles/untangle_leg_model.dir
+    ${CMAKE_BINARY_DIR}/reaction/CMakeFiles/untangle_reaction.dir)
   set(_checks
     COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${name}>
     COMMAND ${CMAKE_COMMAND} -D NM=${CMAKE_NM} -D LIBS=$<TARGET_FILE:${name}> -D NO_LIBM=ON -DLIBM_ARCHIVE=${_fw_libm_archive}
@@ -199,7 +199,7 @@ else()
   untangle_firmware_image(untangle_board_q20 main_board.cpp BUDGETED TEXT_BUDGET ${UNTANGLE_FW_Q20_TEXT_BUDGET}
                           FLOAT_FREE_WHOLE_IMAGE
                           STACK_ARGS --loop-root control_tick)
-  untangle_firmware_image(untangle_replay_q20 main_replay_fixed.cpp FLOAT_FREE_WHOLE_IMAGE LIBS decision_compare
+  untangle_firmware_image(untangle_replay_q20 main_replay_fixed.cpp FLOAT_FREE_WHOLE_IMAGE LIBS untangle::decision_compare
                           STACK_ARGS --loop-root control_tick)
   untangle_firmware_image(untangle_bench_q20 main_bench.cpp BENCH FLOAT_FREE_WHOLE_IMAGE)
   target_compile_definitions(untangle_board_q20 PRIVATE UNTANGLE_FIXED_POINT_IMAGE)

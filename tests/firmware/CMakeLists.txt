@@ -5,12 +5,12 @@ set(_fw_includes ${PROJECT_SOURCE_DIR}/firmware/target ${PROJECT_SOURCE_DIR}/fir
 untangle_add_suite(firmware_tests
   SOURCES test_replay_codec.cpp test_bad_input.cpp test_actuator.cpp test_hal_ports.cpp test_sensor_gap.cpp
           test_decision_compare.cpp test_fixed_replay.cpp test_link_settings.cpp
-  LIBS board_core replay_writer fixed_replay_check hal_port_host)
+  LIBS untangle::firmware untangle::replay_writer untangle::fixed_replay_check untangle::hal_port_host)
 target_include_directories(firmware_tests PRIVATE ${_fw_includes})
 
 # The fallback recorder (sim_host run --record writes the same format).
 add_executable(replay_gen replay_gen.cpp)
-target_link_libraries(replay_gen PRIVATE replay_writer board_core Eigen3::Eigen)
+target_link_libraries(replay_gen PRIVATE untangle::replay_writer untangle::firmware Eigen3::Eigen)
 target_include_directories(replay_gen PRIVATE ${_fw_includes})
 untangle_host_flags(replay_gen)
 
@@ -115,5 +115,5 @@ set_tests_properties(firmware.QemuReplayMatchesHost firmware.QemuReplayReportsMi
 
 # The null port builds against the same contract (compile-only check).
 add_library(hal_port_null_check OBJECT null_port_check.cpp)
-target_link_libraries(hal_port_null_check PRIVATE hal_port_null)
+target_link_libraries(hal_port_null_check PRIVATE untangle::hal_port_null)
 untangle_core_flags(hal_port_null_check)

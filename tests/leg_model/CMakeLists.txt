@@ -21,6 +21,6 @@ untangle_add_suite(leg_model_tests
     test_params.cpp
     test_fixed_point.cpp
   LIBS
-    leg_model
+    untangle::leg_model
     ${orocos_kdl_LIBRARIES})
 target_include_directories(leg_model_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

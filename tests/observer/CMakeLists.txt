@@ -1,3 +1,3 @@
 untangle_add_suite(observer_tests
   SOURCES test_momentum_observer.cpp test_entanglement_detector.cpp
-  LIBS observer leg_model)
+  LIBS untangle::observer untangle::leg_model)
