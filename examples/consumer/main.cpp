@@ -1,0 +1,88 @@
+// An untangle consumer: configures a BoardSupervisor for four planar Spirit-40
+// legs (the same figures as firmware/target/board_defaults.hpp, which is not
+// part of the installed package), runs it for a few hundred ticks with a still
+// pose and no planner, and prints what the board decided. With no planner
+// bytes the link times out after link_timeout_ticks and the board holds.
+#include <cstdint>
+#include <cstdio>
+
+#include <Eigen/Core>
+
+#include "firmware/board_supervisor.hpp"
+#include "leg_model/planar_leg.hpp"
+#include "leg_model/spirit40_params.hpp"
+
+// The package's usage requirements reached this translation unit: one Eigen
+// layout for the core and its consumers (20 B unvectorised, 32 B with SIMD).
+#ifndef EIGEN_DONT_VECTORIZE
+#error "EIGEN_DONT_VECTORIZE did not come with untangle::firmware"
+#endif
+#ifndef EIGEN_MPL2_ONLY
+#error "EIGEN_MPL2_ONLY did not come with untangle::firmware"
+#endif
+namespace {
+struct FloatAndMatrix {
+  float f;
+  Eigen::Matrix2f m;
+};
+static_assert(sizeof(FloatAndMatrix) == 20, "Eigen fixed-size layout differs from the core's (vectorised?)");
+
+using namespace untangle;
+using S = float;
+using Model = PlanarLeg<S>;
+constexpr int kLegs = 4;
+using Board = BoardSupervisor<Model, kLegs>;
+constexpr int kDof = Board::kDof;
+
+Board::Config make_config() {
+  Board::Config cfg;
+  for (int i = 0; i < kLegs; ++i) {
+    cfg.legs[i] = spirit40_planar_params<S>(static_cast<Corner>(i));
+    for (int j = 0; j < kDof; ++j) {
+      JointSensorConfig<S>& s = cfg.sensors[i][j];
+      s.counts_per_rev = 65536;
+      s.current_lsb_A = S(0.01);
+      s.torque_constant_NmpA = cfg.legs[i].joints[j].torque_constant_NmpA;
+      s.period_s = S(0.001);
+    }
+  }
+  cfg.observer.period_s = S(0.001);
+  cfg.detector.period_s = S(0.001);
+  cfg.travel = TravelDirection::kForward;
+  cfg.link_timeout_ticks = 100;
+  return cfg;
+}
+
+Board g_board;
+Board::Input g_in;
+Board::Output g_out;
+}  // namespace
+
+int main() {
+  if (g_board.configure(make_config()) != BoardConfigStatus::kOk) {
+    std::printf("untangle_consumer: configure failed\n");
+    return 1;
+  }
+  constexpr uint32_t kTicks = 200;
+  uint32_t timed_out_at = 0;
+  for (uint32_t k = 0; k < kTicks; ++k) {
+    g_in.tick = k;
+    g_in.planner_byte_count = 0;
+    for (int i = 0; i < kLegs; ++i) {
+      const bool back = i == 1 || i == 3;
+      for (int j = 0; j < kDof; ++j) {
+        g_in.joints[i][j].encoder_counts = j == 0 ? (back ? -6259 : 7301) : 14602;
+        g_in.joints[i][j].current_counts = 0;
+        g_in.joints[i][j].sample_tick = k;
+      }
+    }
+    g_board.tick(g_in, g_out);
+    if (g_out.core.link_timed_out && timed_out_at == 0) timed_out_at = k;
+  }
+  std::printf("untangle_consumer: %u ticks, link timed out at tick %u, FL hip q=%.4f rad tau=%.4f N m, "
+              "board faults 0x%08x\n",
+              static_cast<unsigned>(kTicks), static_cast<unsigned>(timed_out_at),
+              static_cast<double>(g_out.core.q_rad[0][0]), static_cast<double>(g_out.tau_command_Nm[0][0]),
+              static_cast<unsigned>(g_out.board_faults));
+  return timed_out_at != 0 ? 0 : 2;
+}

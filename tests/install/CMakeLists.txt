@@ -1,0 +1,26 @@
+# The installed package as a consumer sees it (cmake/UntangleInstall.cmake,
+# examples/consumer, docs/INSTALL.md):
+#   install.HostConsumer  cmake --install of this build into a temporary prefix;
+#                         examples/consumer configured (find_package(untangle 0.2)),
+#                         built and run against it; its compile command carries
+#                         -ffp-contract=off, -DEIGEN_DONT_VECTORIZE, -DEIGEN_MPL2_ONLY
+#                         (and main.cpp's static_assert holds); untangle.pc gives
+#                         the same flags and builds the consumer by hand too.
+#   install.CortexM4FConsumer  the same example cross-built (cmake/arm-none-eabi-
+#                         cortex-m4f.cmake) against a cross install of the
+#                         Cortex-M4F build (UNTANGLE_CROSS_BUILD_DIR): compiles and links.
+find_program(UNTANGLE_PKG_CONFIG pkg-config)
+add_test(NAME install.HostConsumer
+  COMMAND ${CMAKE_COMMAND} -D BUILD=${PROJECT_BINARY_DIR} -D SRC=${PROJECT_SOURCE_DIR}/examples/consumer
+          -D WORK=${CMAKE_CURRENT_BINARY_DIR}/host -D CXX=${CMAKE_CXX_COMPILER}
+          -D PKG_CONFIG=${UNTANGLE_PKG_CONFIG} -D GENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+
+set(UNTANGLE_CROSS_BUILD_DIR "${PROJECT_SOURCE_DIR}/build/cortex-m4f"
+    CACHE PATH "the Cortex-M4F build (make cross / make firmware) that install.CortexM4FConsumer installs")
+add_test(NAME install.CortexM4FConsumer
+  COMMAND ${CMAKE_COMMAND} -D BUILD=${UNTANGLE_CROSS_BUILD_DIR} -D SRC=${PROJECT_SOURCE_DIR}/examples/consumer
+          -D WORK=${CMAKE_CURRENT_BINARY_DIR}/cortex-m4f
+          -D TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi-cortex-m4f.cmake -D GENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(install.HostConsumer install.CortexM4FConsumer PROPERTIES TIMEOUT 300)
