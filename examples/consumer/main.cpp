@@ -64,6 +64,7 @@ int main() {
     return 1;
   }
   constexpr uint32_t kTicks = 200;
+  bool timed_out = false;
   uint32_t timed_out_at = 0;
   for (uint32_t k = 0; k < kTicks; ++k) {
     g_in.tick = k;
@@ -77,12 +78,15 @@ int main() {
       }
     }
     g_board.tick(g_in, g_out);
-    if (g_out.core.link_timed_out && timed_out_at == 0) timed_out_at = k;
+    if (g_out.core.link_timed_out && !timed_out) {
+      timed_out = true;  // no planner frame yet: the board holds (damped hold)
+      timed_out_at = k;
+    }
   }
   std::printf("untangle_consumer: %u ticks, link timed out at tick %u, FL hip q=%.4f rad tau=%.4f N m, "
               "board faults 0x%08x\n",
               static_cast<unsigned>(kTicks), static_cast<unsigned>(timed_out_at),
               static_cast<double>(g_out.core.q_rad[0][0]), static_cast<double>(g_out.tau_command_Nm[0][0]),
               static_cast<unsigned>(g_out.board_faults));
-  return timed_out_at != 0 ? 0 : 2;
+  return timed_out ? 0 : 2;
 }
