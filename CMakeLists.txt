@@ -21,7 +21,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# Determinism (DESIGN.md section 4): these hold for every translation unit,
+# Determinism (docs/METHOD.md section 8): these hold for every translation unit,
 # host or target, so that Eigen fixed-size types have one layout and one
 # evaluation order everywhere: no fused multiply-add, no SIMD reordering.
 add_compile_options(-ffp-contract=off)

@@ -1,5 +1,5 @@
 # A build step that fails if a core library references the heap, the
-# exception runtime or the unwinder (DESIGN.md section 6). It inspects the
+# exception runtime or the unwinder (docs/METHOD.md section 8). It inspects the
 # undefined symbols of each static library with the cross nm.
 function(untangle_check_no_heap)
   set(libs "")

@@ -13,7 +13,7 @@ function(untangle_core_flags target)
 endfunction()
 
 # What every translation unit that includes a core header must be compiled
-# with, the core's own and a consumer's alike (DESIGN.md section 4): no fused
+# with, the core's own and a consumer's alike (docs/METHOD.md section 8): no fused
 # multiply-add, no Eigen SIMD (a struct of a float and an Eigen::Matrix2f is
 # 20 B unvectorised, 32 B vectorised: two layouts would break the one-definition
 # rule and the bit-exact host/target promise), Eigen under the MPL2 only, C++17.

@@ -1,6 +1,6 @@
 # What the two bare-metal toolchain files share (arm-none-eabi-cortex-m4f.cmake,
 # arm-none-eabi-cortex-m3.cmake): each sets CMAKE_SYSTEM_PROCESSOR and
-# UNTANGLE_CPU_FLAGS, then includes this. Flags from DESIGN.md section 6.
+# UNTANGLE_CPU_FLAGS, then includes this. The flags are the ones the board images were measured with.
 set(CMAKE_SYSTEM_NAME Generic)
 
 set(CMAKE_C_COMPILER arm-none-eabi-gcc)
@@ -19,7 +19,7 @@ set(CMAKE_C_FLAGS_INIT "${UNTANGLE_CPU_FLAGS} -ffunction-sections -fdata-section
 # by value changed ABI in GCC 7.1; everything here is built by one compiler.
 set(CMAKE_CXX_FLAGS_INIT "${UNTANGLE_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-math-errno -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -Wno-psabi")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=nano.specs --specs=nosys.specs -Wl,--gc-sections")
-# -O2, not -Os: with Eigen, -Os ran ten times more instructions (DESIGN.md section 6).
+# -O2, not -Os: with Eigen, -Os ran ten times more instructions (measured).
 set(CMAKE_C_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O2 -DNDEBUG")
 

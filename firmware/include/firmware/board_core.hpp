@@ -241,8 +241,10 @@ template <typename Model, int NLegs> class BoardCore {
   /// A newly accepted frame's settings: the requested set with its updates
   /// applied, checked whole. True when the frame's settings were refused
   /// (none of them is taken: a half-applied set could be inconsistent).
-  // Out of line (one copy; it runs once per accepted frame, not per leg).
-  __attribute__((noinline)) bool take_new_frame_settings(const link::PlannerCommand& cmd) {
+  // Out of line and built for size (GCC's cold): it runs once per accepted
+  // frame, not per leg, and its few hundred instructions matter less than
+  // the 1.3 KB of text it costs at -O2 against the image's 28 KB budget.
+  __attribute__((cold, noinline)) bool take_new_frame_settings(const link::PlannerCommand& cmd) {
     const uint32_t accepted = receiver_.stats().frames_accepted;
     if (accepted == frames_seen_) return false;
     frames_seen_ = accepted;
