@@ -32,10 +32,11 @@ add_subdirectory(observer)
 add_subdirectory(reaction)
 add_subdirectory(hal)
 add_subdirectory(firmware)
+add_subdirectory(capi)
 
 if(CMAKE_CROSSCOMPILING)
   include(CheckNoHeap)
-  untangle_check_no_heap(untangle_leg_model untangle_observer untangle_reaction untangle_hal untangle_firmware)
+  untangle_check_no_heap(untangle_leg_model untangle_observer untangle_reaction untangle_hal untangle_firmware untangle_capi)
 endif()
 
 if(UNTANGLE_BUILD_HOST)
