@@ -1,11 +1,13 @@
 # Install and export (docs/INSTALL.md). `cmake --install <build> --prefix P`
 # puts under P:
 #   include/{hal,leg_model,observer,reaction,firmware}/...   the core headers
-#   lib/libuntangle_{hal,leg_model,observer,reaction,firmware}.a
+#   include/untangle/untangle.h    the C API (docs/C_API.md)
+#   lib/libuntangle_{hal,leg_model,observer,reaction,firmware,capi}.a
 #   lib/cmake/untangle/untangleConfig.cmake, untangleConfigVersion.cmake,
 #       untangleTargets*.cmake     find_package(untangle 0.2): untangle::hal,
 #                                  untangle::leg_model, untangle::observer,
-#                                  untangle::reaction, untangle::firmware
+#                                  untangle::reaction, untangle::firmware,
+#                                  untangle::capi
 #   lib/pkgconfig/untangle.pc      pkg-config --cflags --libs untangle
 #   bin/sim_host                   (host build only)
 # A host build installs the host libraries, a cross build (cortex-m4f,
@@ -25,7 +27,8 @@ set(_untangle_installed
   untangle_observer:observer:observer
   untangle_reaction:reaction:reaction
   untangle_hal:hal:hal
-  untangle_firmware:firmware:firmware)
+  untangle_firmware:firmware:firmware
+  untangle_capi:capi:capi)
 set(_untangle_targets "")
 foreach(entry IN LISTS _untangle_installed)
   string(REPLACE ":" ";" entry "${entry}")
@@ -73,7 +76,7 @@ endforeach()
 string(REPLACE ";" " " _opts "${UNTANGLE_BIT_EXACT_OPTIONS}")
 string(APPEND UNTANGLE_PC_CFLAGS " ${_opts}")
 set(UNTANGLE_PC_LIBS "")
-foreach(lib untangle_firmware untangle_reaction untangle_observer untangle_leg_model untangle_hal)
+foreach(lib untangle_capi untangle_firmware untangle_reaction untangle_observer untangle_leg_model untangle_hal)
   string(APPEND UNTANGLE_PC_LIBS " -l${lib}")
 endforeach()
 # prefix relative to the .pc file, so the installed tree can be moved.

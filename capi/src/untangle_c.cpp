@@ -44,6 +44,7 @@ struct Handle {
 };
 
 static_assert(sizeof(Handle) <= UNTANGLE_BOARD_STORAGE_SIZE, "UNTANGLE_BOARD_STORAGE_SIZE too small");
+static_assert(sizeof(Handle) + 64 > UNTANGLE_BOARD_STORAGE_SIZE, "UNTANGLE_BOARD_STORAGE_SIZE wastes RAM: lower it");
 static_assert(alignof(Handle) <= UNTANGLE_BOARD_STORAGE_ALIGN, "UNTANGLE_BOARD_STORAGE_ALIGN too small");
 
 Vec3<float> vec(const float (&v)[3]) { return Vec3<float>(v[0], v[1], v[2]); }

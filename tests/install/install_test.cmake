@@ -30,7 +30,7 @@ run("cmake --install" ${CMAKE_COMMAND} --install "${BUILD}" --prefix "${prefix}"
 foreach(f include/firmware/board_supervisor.hpp include/hal/link/link_codec.hpp include/leg_model/planar_leg.hpp
           include/observer/momentum_observer.hpp include/reaction/swing_reaction.hpp
           lib/libuntangle_firmware.a lib/libuntangle_reaction.a lib/libuntangle_observer.a
-          lib/libuntangle_leg_model.a lib/libuntangle_hal.a
+          lib/libuntangle_leg_model.a lib/libuntangle_hal.a include/untangle/untangle.h lib/libuntangle_capi.a
           lib/cmake/untangle/untangleConfig.cmake lib/cmake/untangle/untangleConfigVersion.cmake
           lib/cmake/untangle/untangleTargets.cmake lib/pkgconfig/untangle.pc)
   if(NOT EXISTS "${prefix}/${f}")
