@@ -15,15 +15,17 @@
 #                   board, replay check and bench, each also checked float-free)
 #   make firmware-bench  instruction counts per control tick under QEMU (M4F float, then M3 Q20)
 #   make fixed-check     Q20 against double on the paper's scenarios (out/fixed/fixed_check.txt)
+#   make fuzz       the libFuzzer targets (fuzz/, clang, ASan + UBSan) into build/fuzz: replays
+#                   fuzz/regressions/ first, then fuzzes each for FUZZ_SECONDS (60); fails on a crash
 
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libcpputest-dev \
   libyaml-cpp-dev libbenchmark-dev liborocos-kdl-dev python3-matplotlib \
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi \
-  qemu-system-arm
+  qemu-system-arm clang libclang-rt-14-dev
 
-.PHONY: all deps build test sanitize bench soak demo cross firmware firmware-bench fixed-check clean
+.PHONY: all deps build test sanitize bench soak demo cross firmware firmware-bench fixed-check fuzz clean
 
 all: build
 
@@ -78,6 +80,11 @@ firmware-bench: firmware
 
 fixed-check: build
 	scripts/fixed_check.sh out/fixed
+
+FUZZ_SECONDS ?= 60
+
+fuzz:
+	FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_JOBS=$(if $(filter 1,$(JOBS)),1,2) fuzz/run_fuzz.sh
 
 clean:
 	rm -rf build

@@ -39,10 +39,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   FUZZ_CHECK(r.status == CobsStatus::kOk);
   FUZZ_CHECK(r.length == size);
   FUZZ_CHECK(size == 0 || std::memcmp(back, data, size) == 0);
-  // The exact worst-case room is enough; one byte less is refused cleanly.
-  const CobsResult tight = cobs_encode(data, size, encoded, e.length);
+  // The encoder asks for the worst-case room up front (cobs.cpp): that much
+  // is enough, one byte less is refused cleanly and nothing is written.
+  const std::size_t worst = cobs_max_encoded_size(size);
+  const CobsResult tight = cobs_encode(data, size, encoded, worst);
   FUZZ_CHECK(tight.status == CobsStatus::kOk && tight.length == e.length);
-  const CobsResult short_out = cobs_encode(data, size, encoded, e.length - 1);
-  FUZZ_CHECK(short_out.status == CobsStatus::kOutputTooSmall);
+  const CobsResult short_out = cobs_encode(data, size, encoded, worst - 1);
+  FUZZ_CHECK(short_out.status == CobsStatus::kOutputTooSmall && short_out.length == 0);
   return 0;
 }
