@@ -14,6 +14,9 @@ add_test(NAME install.HostConsumer
   COMMAND ${CMAKE_COMMAND} -D BUILD=${PROJECT_BINARY_DIR} -D SRC=${PROJECT_SOURCE_DIR}/examples/consumer
           -D WORK=${CMAKE_CURRENT_BINARY_DIR}/host -D CXX=${CMAKE_CXX_COMPILER}
           -D PKG_CONFIG=${UNTANGLE_PKG_CONFIG} -D GENERATOR=${CMAKE_GENERATOR}
+          # This build's own compiler and linker flags (the sanitizer preset's
+          # -fsanitize): its installed libraries need them in the consumer too.
+          "-DHOST_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DHOST_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 
 set(UNTANGLE_CROSS_BUILD_DIR "${PROJECT_SOURCE_DIR}/build/cortex-m4f"
