@@ -47,7 +47,7 @@ build:
 test: build cross firmware
 	ctest --preset host-release -j $(JOBS)
 
-sanitize: firmware
+sanitize: cross firmware
 	cmake --preset host-asan
 	cmake --build --preset host-asan -j $(JOBS)
 	ctest --preset host-asan -j $(JOBS)
