@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "board_defaults.hpp"
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_supervisor.hpp"
 #include "fuzz_util.hpp"
 #include "hal/link/link_codec.hpp"

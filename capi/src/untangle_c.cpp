@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <new>
 
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_supervisor.hpp"
 #include "hal/link/link_codec.hpp"
 #include "leg_model/planar_leg.hpp"
@@ -188,22 +189,17 @@ const char* untangle_status_string(untangle_status status) {
 UNTANGLE_SETUP void untangle_spirit40_planar_defaults(untangle_board_config* cfg) {
   if (cfg == nullptr) return;
   *cfg = untangle_board_config{};
-  // The core's defaults for everything but legs and sensors.
-  struct {
-    ObserverConfig<float, kDof> observer;
-    DetectorConfig<float> detector;
-    ReactionParams<float> reaction;
-    int32_t damping_speed_window_ticks = 8;  // BoardConfig's default
-  } d;
+  // The board's Spirit-40 configuration, in the C structs.
+  const Board::Config d = default_planar_board_config<kLegs>();
   for (int i = 0; i < kLegs; ++i) {
-    leg_to_c(spirit40_planar_params<float>(static_cast<Corner>(i)), cfg->legs[i]);
+    leg_to_c(d.legs[i], cfg->legs[i]);
     for (int j = 0; j < kDof; ++j) {
       untangle_sensor_config& s = cfg->sensors[i][j];
-      const JointSensorConfig<float> base;
-      s.counts_per_rev = 65536;
+      const JointSensorConfig<float>& base = d.sensors[i][j];
+      s.counts_per_rev = base.counts_per_rev;
       s.zero_offset_rad = base.zero_offset_rad;
-      s.current_lsb_A = 0.01f;
-      s.torque_constant_NmpA = cfg->legs[i].joints[j].torque_constant_NmpA;
+      s.current_lsb_A = base.current_lsb_A;
+      s.torque_constant_NmpA = base.torque_constant_NmpA;
       s.max_speed_radps = base.max_speed_radps;
       s.current_rail_counts = base.current_rail_counts;
     }
@@ -229,8 +225,8 @@ UNTANGLE_SETUP void untangle_spirit40_planar_defaults(untangle_board_config* cfg
   r.over_foothold_m = d.reaction.over_foothold_m;
   r.reach_margin = d.reaction.reach_margin;
   r.entrapped_after = d.reaction.entrapped_after;
-  cfg->control_period_s = 0.001f;
-  cfg->link_timeout_ticks = 100;
+  cfg->control_period_s = d.observer.period_s;
+  cfg->link_timeout_ticks = d.link_timeout_ticks;
   cfg->damping_speed_window_ticks = d.damping_speed_window_ticks;
   cfg->hold_kd_Nmsprad = 0.5f;
   cfg->strategy = UNTANGLE_STRATEGY_OURS;

@@ -1,13 +1,13 @@
 // An untangle consumer: configures a BoardSupervisor for four planar Spirit-40
-// legs (the same figures as firmware/target/board_defaults.hpp, which is not
-// part of the installed package), runs it for a few hundred ticks with a still
-// pose and no planner, and prints what the board decided. With no planner
+// legs (firmware/board_defaults.hpp, installed with the package), runs it
+// for a few hundred ticks with a still pose and no planner, and prints what the board decided. With no planner
 // bytes the link times out after link_timeout_ticks and the board holds.
 #include <cstdint>
 #include <cstdio>
 
 #include <Eigen/Core>
 
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_supervisor.hpp"
 #include "leg_model/planar_leg.hpp"
 #include "leg_model/spirit40_params.hpp"
@@ -34,33 +34,21 @@ constexpr int kLegs = 4;
 using Board = BoardSupervisor<Model, kLegs>;
 constexpr int kDof = Board::kDof;
 
-Board::Config make_config() {
-  Board::Config cfg;
-  for (int i = 0; i < kLegs; ++i) {
-    cfg.legs[i] = spirit40_planar_params<S>(static_cast<Corner>(i));
-    for (int j = 0; j < kDof; ++j) {
-      JointSensorConfig<S>& s = cfg.sensors[i][j];
-      s.counts_per_rev = 65536;
-      s.current_lsb_A = S(0.01);
-      s.torque_constant_NmpA = cfg.legs[i].joints[j].torque_constant_NmpA;
-      s.period_s = S(0.001);
-    }
-  }
-  cfg.observer.period_s = S(0.001);
-  cfg.detector.period_s = S(0.001);
-  cfg.travel = TravelDirection::kForward;
-  cfg.link_timeout_ticks = 100;
-  return cfg;
-}
-
 Board g_board;
 Board::Input g_in;
 Board::Output g_out;
+// A bare-metal build has no console: it reports through its exit status
+// only, and links no stdio (newlib's printf would bring the heap with it).
+#if defined(__ARM_ARCH) && !defined(__linux__)
+constexpr bool kHasConsole = false;
+#else
+constexpr bool kHasConsole = true;
+#endif
 }  // namespace
 
 int main() {
-  if (g_board.configure(make_config()) != BoardConfigStatus::kOk) {
-    std::printf("untangle_consumer: configure failed\n");
+  if (g_board.configure(default_planar_board_config<kLegs>()) != BoardConfigStatus::kOk) {
+    if (kHasConsole) std::printf("untangle_consumer: configure failed\n");
     return 1;
   }
   constexpr uint32_t kTicks = 200;
@@ -83,7 +71,8 @@ int main() {
       timed_out_at = k;
     }
   }
-  std::printf("untangle_consumer: %u ticks, link timed out at tick %u, FL hip q=%.4f rad tau=%.4f N m, "
+  if (kHasConsole)
+    std::printf("untangle_consumer: %u ticks, link timed out at tick %u, FL hip q=%.4f rad tau=%.4f N m, "
               "board faults 0x%08x\n",
               static_cast<unsigned>(kTicks), static_cast<unsigned>(timed_out_at),
               static_cast<double>(g_out.core.q_rad[0][0]), static_cast<double>(g_out.tau_command_Nm[0][0]),

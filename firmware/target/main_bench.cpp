@@ -25,7 +25,7 @@
 #include <cstdint>
 #include <new>
 
-#include "board_defaults.hpp"
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_supervisor.hpp"
 #include "hal/link/link_codec.hpp"
 #include "hal/ports.hpp"

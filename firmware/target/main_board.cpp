@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <new>
 
-#include "board_defaults.hpp"
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_loop.hpp"
 #include "hal/link/link_codec.hpp"
 #include "hal/ports.hpp"

@@ -1,7 +1,7 @@
 # The C API (capi/, docs/C_API.md): its CppUTest suite (capi.Config,
 # capi.BitExact) and the C example run as capi.Example.
 untangle_add_suite(capi SOURCES test_capi.cpp LIBS untangle::capi)
-target_include_directories(capi PRIVATE ${PROJECT_SOURCE_DIR}/firmware/target)
+
 
 add_executable(untangle_c_api_example ${PROJECT_SOURCE_DIR}/examples/c_api/main.c)
 target_link_libraries(untangle_c_api_example PRIVATE untangle::capi)

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "board_defaults.hpp"
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_supervisor.hpp"
 #include "hal/link/link_codec.hpp"
 

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "board_defaults.hpp"
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_supervisor.hpp"
 #include "firmware/replay.hpp"
 #include "hal/link/link_codec.hpp"

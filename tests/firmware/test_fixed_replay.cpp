@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "board_defaults.hpp"
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_config_cast.hpp"
 #include "firmware/decision_compare.hpp"
 #include "fixed_replay_check.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "board_defaults.hpp"
+#include "firmware/board_defaults.hpp"
 #include "firmware/board_core.hpp"
 #include "leg_model/planar_leg.hpp"
 #include "leg_model/spirit40_params.hpp"

@@ -1,5 +1,6 @@
-// The configuration the image's benchmark uses and the host replay generator
-// records (tests/firmware): Spirit-40 planar legs per corner (FL, BL, FR, BR),
+// The Spirit-40 board configuration the image, its benchmark, the C API's
+// defaults, the examples and the host replay generator use
+// (tests/firmware): Spirit-40 planar legs per corner (FL, BL, FR, BR),
 // default observer and detector, 16-bit encoders, 10 mA current LSB, the
 // joints' own torque constants, 1 kHz. Core code (header-only, no heap).
 // In any scalar type: the fixed-point images form the defaults in fixed point
