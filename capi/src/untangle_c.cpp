@@ -30,7 +30,9 @@ static_assert(static_cast<int>(BoardConfigStatus::kBadLegParams) == UNTANGLE_BAD
                   static_cast<int>(BoardConfigStatus::kBadObserverConfig) == UNTANGLE_BAD_OBSERVER_CONFIG &&
                   static_cast<int>(BoardConfigStatus::kBadDetectorConfig) == UNTANGLE_BAD_DETECTOR_CONFIG &&
                   static_cast<int>(BoardConfigStatus::kBadSensorConfig) == UNTANGLE_BAD_SENSOR_CONFIG &&
-                  static_cast<int>(BoardConfigStatus::kBadReactionConfig) == UNTANGLE_BAD_REACTION_CONFIG,
+                  static_cast<int>(BoardConfigStatus::kBadReactionConfig) == UNTANGLE_BAD_REACTION_CONFIG &&
+                  static_cast<int>(BoardConfigStatus::kSoftStopOutsideJointRange) ==
+                      UNTANGLE_SOFT_STOP_OUTSIDE_JOINT_RANGE,
               "untangle_status maps BoardConfigStatus one to one");
 static_assert(kSwingStrategyCount == UNTANGLE_STRATEGY_ALWAYS_RETRACT + 1, "strategy codes");
 
@@ -179,6 +181,7 @@ const char* untangle_status_string(untangle_status status) {
     case UNTANGLE_BAD_DETECTOR_CONFIG: return "bad detector configuration";
     case UNTANGLE_BAD_SENSOR_CONFIG: return "bad sensor configuration";
     case UNTANGLE_BAD_REACTION_CONFIG: return "bad reaction configuration";
+    case UNTANGLE_SOFT_STOP_OUTSIDE_JOINT_RANGE: return "a reaction soft stop lies outside a leg's joint limits";
     case UNTANGLE_BAD_ARGUMENT: return "bad argument";
     case UNTANGLE_BAD_STORAGE: return "bad storage (null, too small or misaligned)";
     case UNTANGLE_NOT_CONFIGURED: return "board not configured";

@@ -16,6 +16,7 @@ const char* to_string(BoardConfigStatus s) {
     case BoardConfigStatus::kBadDetectorConfig: return "detector configuration refused";
     case BoardConfigStatus::kBadSensorConfig: return "joint sensor configuration refused";
     case BoardConfigStatus::kBadReactionConfig: return "reaction parameters refused";
+    case BoardConfigStatus::kSoftStopOutsideJointRange: return "a reaction soft stop lies outside a leg's joint limits";
   }
   return "unknown status";
 }

@@ -9,6 +9,7 @@ const char* to_string(ReactionConfigStatus s) {
     case ReactionConfigStatus::kOk: return "ok";
     case ReactionConfigStatus::kBadParam: return "a reaction parameter is out of range";
     case ReactionConfigStatus::kModelNotConfigured: return "the leg model has no parameters";
+    case ReactionConfigStatus::kSoftStopOutsideJointRange: return "a soft stop lies outside its joint's limits";
   }
   return "unknown";
 }

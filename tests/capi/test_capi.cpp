@@ -64,6 +64,13 @@ TEST(Config, BadReactionConfig) {
   LONGS_EQUAL(UNTANGLE_BAD_REACTION_CONFIG, init_status(g_cfg));
 }
 
+TEST(Config, SoftStopOutsideJointRange) {
+  // Spirit's knee turns in [0, pi]: a stop at -0.2 rad is never reached.
+  g_cfg.reaction.knee_soft_stop_rad = -0.2f;
+  LONGS_EQUAL(UNTANGLE_SOFT_STOP_OUTSIDE_JOINT_RANGE, init_status(g_cfg));
+  STRCMP_CONTAINS("soft stop", untangle_status_string(UNTANGLE_SOFT_STOP_OUTSIDE_JOINT_RANGE));
+}
+
 TEST(Config, BadArgumentAndStorage) {
   untangle_status s = UNTANGLE_OK;
   POINTERS_EQUAL(nullptr, untangle_board_init(g_storage, sizeof g_storage, nullptr, &s));

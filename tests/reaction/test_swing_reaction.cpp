@@ -9,6 +9,7 @@
 #include "leg_model/planar_ik.hpp"
 #include "leg_model/spirit40_params.hpp"
 #include "no_heap.hpp"
+#include "reaction/soft_stops.hpp"
 #include "reaction/swing_reaction.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -401,4 +402,122 @@ TEST(PlanarIk, RoundTripsForwardKinematics) {
   CHECK(f.status == PlanarIkStatus::kOk && d.status == PlanarIkStatus::kOk);
   DOUBLES_EQUAL(d.q(0), f.q(0), 1e-5);
   DOUBLES_EQUAL(d.q(1), f.q(1), 1e-5);
+}
+
+// ---- soft stops: inside the joint limits, and derived from the geometry
+
+TEST_GROUP(ReactionSoftStops){};
+
+namespace {
+
+/// A Go1-class leg, written out here (not from a robot file): zero pose
+/// straight down, both axes +y, thigh and shin 0.213 m, the SDK's limits.
+Leg straight_down_leg() {
+  LegParams<double, 2> p = spirit40_planar_params<double>(Corner::kFrontLeft);
+  p.joints[0].axis = Vec3<double>(0.0, 1.0, 0.0);
+  p.joints[1].axis = Vec3<double>(0.0, 1.0, 0.0);
+  p.joints[1].origin_m = Vec3<double>(0.0, 0.0, -0.213);
+  p.foot_m = Vec3<double>(0.0, 0.0, -0.213);
+  p.links[0].com_m = Vec3<double>(0.0, 0.0, -0.02);
+  p.links[1].com_m = Vec3<double>(0.0, 0.0, -0.1);
+  p.joints[0].q_min_rad = -0.663;
+  p.joints[0].q_max_rad = 2.966;
+  p.joints[1].q_min_rad = -2.721;
+  p.joints[1].q_max_rad = -0.837;
+  Leg leg;
+  CHECK(leg.set_params(p) == ParamStatus::kOk);
+  return leg;
+}
+
+/// The thigh's elevation above the horizontal and whether it points against
+/// travel, and the angle between thigh and shin, from the leg's own forward
+/// kinematics (positions, not the angle formulas under test).
+struct Pose {
+  double thigh_elevation_rad;
+  double thigh_x;
+  double interior_rad;
+};
+Pose pose_at(const Leg& leg, double hip_rad, double knee_rad) {
+  const Eigen::Vector2d q(hip_rad, knee_rad);
+  const Eigen::Vector2d hip(leg.params().joints[0].origin_m.x(), leg.params().joints[0].origin_m.z());
+  const Eigen::Vector2d thigh = leg.knee_position(q) - hip;
+  const Eigen::Vector2d shin = leg.foot_position(q) - leg.knee_position(q);
+  const double cos_interior = (-thigh).dot(shin) / (thigh.norm() * shin.norm());
+  return {std::asin(thigh.y() / thigh.norm()), thigh.x(), std::acos(cos_interior)};
+}
+
+}  // namespace
+
+// The published stops are Spirit's geometry: thigh 0.5 rad above the
+// horizontal behind the hip, 0.3 rad left between thigh and shin.
+TEST(ReactionSoftStops, SpiritForwardGivesThePublishedValues) {
+  for (Corner c : {Corner::kFrontLeft, Corner::kBackLeft, Corner::kFrontRight, Corner::kBackRight}) {
+    const SoftStops<double> s = derived_soft_stops(spirit_leg(c), TravelDirection::kForward);
+    DOUBLES_EQUAL(ReactionParams<double>{}.hip_soft_stop_rad, s.hip_rad, 1e-9);
+    DOUBLES_EQUAL(ReactionParams<double>{}.knee_soft_stop_rad, s.knee_rad, 1e-9);
+  }
+}
+
+// Walking backward the simulator mirrors the legs (knees away from travel):
+// the same joint angles are the mirrored pose, so the stops carry over.
+TEST(ReactionSoftStops, MirroredSpiritBackwardGivesTheSameAngles) {
+  Leg leg;
+  CHECK(leg.set_params(spirit40_knee_forward_params<double>(Corner::kFrontLeft)) == ParamStatus::kOk);
+  const SoftStops<double> s = derived_soft_stops(leg, TravelDirection::kBackward);
+  DOUBLES_EQUAL(-0.5, s.hip_rad, 1e-9);
+  DOUBLES_EQUAL(0.3, s.knee_rad, 1e-9);
+  const Pose p = pose_at(leg, s.hip_rad, s.knee_rad);
+  DOUBLES_EQUAL(0.5, p.thigh_elevation_rad, 1e-9);
+  CHECK_TRUE(p.thigh_x > 0.0);  // against travel (-x) is +x
+}
+
+// A leg hanging straight down at zero: the hip stop puts the thigh 0.5 rad
+// above the horizontal behind the hip (checked on the leg's positions), and
+// the knee's 0.3 rad fold lies beyond its limit, so the stop sits 0.05 rad
+// inside the limit, folded as far as the joint allows.
+TEST(ReactionSoftStops, StraightDownLegGetsGeometricStopsInsideItsLimits) {
+  const Leg leg = straight_down_leg();
+  const SoftStops<double> s = derived_soft_stops(leg, TravelDirection::kForward);
+  const Pose p = pose_at(leg, s.hip_rad, s.knee_rad);
+  DOUBLES_EQUAL(0.5, p.thigh_elevation_rad, 1e-6);
+  CHECK_TRUE(p.thigh_x < 0.0);
+  DOUBLES_EQUAL(-2.721 + 0.05, s.knee_rad, 1e-12);
+  // The published Spirit angles are refused on this leg; the derived ones taken.
+  Reaction r;
+  CHECK(r.configure(ReactionParams<double>{}, leg, SwingStrategy::kOurs, TravelDirection::kForward) ==
+        ReactionConfigStatus::kSoftStopOutsideJointRange);
+  ReactionParams<double> derived;
+  derived.hip_soft_stop_rad = s.hip_rad;
+  derived.knee_soft_stop_rad = s.knee_rad;
+  CHECK(r.configure(derived, leg, SwingStrategy::kOurs, TravelDirection::kForward) == ReactionConfigStatus::kOk);
+  // With a looser knee the 0.3 rad fold itself is reachable and is taken.
+  LegParams<double, 2> loose = leg.params();
+  loose.joints[1].q_min_rad = -3.0;
+  Leg loose_leg;
+  CHECK(loose_leg.set_params(loose) == ParamStatus::kOk);
+  const SoftStops<double> l = derived_soft_stops(loose_leg, TravelDirection::kForward);
+  DOUBLES_EQUAL(0.3, pose_at(loose_leg, l.hip_rad, l.knee_rad).interior_rad, 1e-6);
+  DOUBLES_EQUAL(-(M_PI - 0.3), l.knee_rad, 1e-6);  // folded backward (knee angles negative)
+}
+
+// Each stop must be reachable: outside its joint's range configure and a
+// run-time change both refuse it, and the reaction keeps what it had.
+TEST(ReactionSoftStops, ConfigureRefusesStopsOutsideTheJointLimits) {
+  const Leg leg = spirit_leg(Corner::kFrontLeft);  // hip [-1.57, 3.14], knee [0, pi]
+  Reaction r;
+  ReactionParams<double> p;
+  p.knee_soft_stop_rad = -0.01;
+  CHECK(r.configure(p, leg, SwingStrategy::kOurs, TravelDirection::kForward) ==
+        ReactionConfigStatus::kSoftStopOutsideJointRange);
+  p = ReactionParams<double>{};
+  p.hip_soft_stop_rad = -1.6;
+  CHECK(r.configure(p, leg, SwingStrategy::kOurs, TravelDirection::kForward) ==
+        ReactionConfigStatus::kSoftStopOutsideJointRange);
+  p.hip_soft_stop_rad = -1.57;  // on the limit: reachable
+  CHECK(r.configure(p, leg, SwingStrategy::kOurs, TravelDirection::kForward) == ReactionConfigStatus::kOk);
+  p.hip_soft_stop_rad = 3.2;
+  CHECK(r.change_settings(p, SwingStrategy::kOurs, TravelDirection::kForward) ==
+        ReactionConfigStatus::kSoftStopOutsideJointRange);
+  DOUBLES_EQUAL(-1.57, r.params().hip_soft_stop_rad, 0.0);
+  STRCMP_CONTAINS("soft stop", to_string(ReactionConfigStatus::kSoftStopOutsideJointRange));
 }

@@ -37,6 +37,7 @@ typedef enum untangle_status {
   UNTANGLE_BAD_DETECTOR_CONFIG = 3,
   UNTANGLE_BAD_SENSOR_CONFIG = 4,
   UNTANGLE_BAD_REACTION_CONFIG = 5,
+  UNTANGLE_SOFT_STOP_OUTSIDE_JOINT_RANGE = 6, /* a reaction soft stop a leg's joint cannot reach */
   /* the C API's own refusals */
   UNTANGLE_BAD_ARGUMENT = 16,  /* a null pointer, an enum out of range, too many planner bytes */
   UNTANGLE_BAD_STORAGE = 17,   /* null, smaller than UNTANGLE_BOARD_STORAGE_SIZE or misaligned */

@@ -83,6 +83,7 @@ enum class BoardConfigStatus : uint8_t {
   kBadDetectorConfig,
   kBadSensorConfig,
   kBadReactionConfig,
+  kSoftStopOutsideJointRange,  ///< the reaction's hip or knee soft stop lies outside a leg's joint limits
 };
 
 const char* to_string(BoardConfigStatus s);
@@ -162,8 +163,10 @@ template <typename Model, int NLegs> class BoardCore {
         if (leg.sagittal_copy.set_params(sagittal_leg_params(cfg.legs[i])) != ParamStatus::kOk)
           return BoardConfigStatus::kBadLegParams;
       }
-      if (leg.reaction.configure(s.reaction, sagittal(leg), s.strategy, s.travel) != ReactionConfigStatus::kOk)
-        return BoardConfigStatus::kBadReactionConfig;
+      const ReactionConfigStatus reaction = leg.reaction.configure(s.reaction, sagittal(leg), s.strategy, s.travel);
+      if (reaction == ReactionConfigStatus::kSoftStopOutsideJointRange)
+        return BoardConfigStatus::kSoftStopOutsideJointRange;
+      if (reaction != ReactionConfigStatus::kOk) return BoardConfigStatus::kBadReactionConfig;
       leg.was_swing = false;
       leg.ticks_since_liftoff = 0;
       leg.swing_ticks = 0;

@@ -59,7 +59,12 @@ template <typename T> struct ReactionParams {
   T period_s = T(0.001);
 };
 
-enum class ReactionConfigStatus : uint8_t { kOk = 0, kBadParam, kModelNotConfigured };
+enum class ReactionConfigStatus : uint8_t {
+  kOk = 0,
+  kBadParam,
+  kModelNotConfigured,
+  kSoftStopOutsideJointRange,  ///< a soft stop the joint cannot reach (reaction/soft_stops.hpp forms ones it can)
+};
 const char* to_string(ReactionConfigStatus s);
 
 enum ReactionFault : uint8_t {
@@ -109,7 +114,8 @@ template <typename T> class SwingReaction {
   UNTANGLE_SETUP ReactionConfigStatus configure(const ReactionParams<T>& p, const PlanarLeg<T>& leg,
                                                 SwingStrategy strategy, TravelDirection travel) {
     if (!leg.configured()) return ReactionConfigStatus::kModelNotConfigured;
-    if (check(p) != ReactionConfigStatus::kOk) return ReactionConfigStatus::kBadParam;
+    const ReactionConfigStatus status = check(p, leg);
+    if (status != ReactionConfigStatus::kOk) return status;
     leg_ = &leg;
     apply(p, strategy, travel);
     reset();
@@ -122,7 +128,9 @@ template <typename T> class SwingReaction {
   UNTANGLE_SETUP ReactionConfigStatus change_settings(const ReactionParams<T>& p, SwingStrategy strategy,
                                                       TravelDirection travel) {
     if (leg_ == nullptr) return ReactionConfigStatus::kModelNotConfigured;
-    if (in_swing_ || check(p) != ReactionConfigStatus::kOk) return ReactionConfigStatus::kBadParam;
+    if (in_swing_) return ReactionConfigStatus::kBadParam;
+    const ReactionConfigStatus status = check(p, *leg_);
+    if (status != ReactionConfigStatus::kOk) return status;
     apply(p, strategy, travel);
     return ReactionConfigStatus::kOk;
   }
@@ -137,6 +145,18 @@ template <typename T> class SwingReaction {
                     in_range(p.reach_margin, T(0.5), T(1)) && in_range(p.period_s, T(1e-5), T(0.1)) &&
                     reciprocal_representable(p.period_s);
     return ok ? ReactionConfigStatus::kOk : ReactionConfigStatus::kBadParam;
+  }
+
+  /// check(p), and the soft stops inside this leg's joint limits: a stop
+  /// beyond a limit is never reached, so the joint would be driven into its
+  /// end stop at the full retraction speed or push.
+  static UNTANGLE_SETUP ReactionConfigStatus check(const ReactionParams<T>& p, const PlanarLeg<T>& leg) {
+    const ReactionConfigStatus status = check(p);
+    if (status != ReactionConfigStatus::kOk) return status;
+    const auto& j = leg.params().joints;
+    const bool inside = in_range(p.hip_soft_stop_rad, j[0].q_min_rad, j[0].q_max_rad) &&
+                        in_range(p.knee_soft_stop_rad, j[1].q_min_rad, j[1].q_max_rad);
+    return inside ? ReactionConfigStatus::kOk : ReactionConfigStatus::kSoftStopOutsideJointRange;
   }
 
   /// The planner took up the escalation (its level-3 response): the count
