@@ -9,7 +9,8 @@
 #                                  untangle::reaction, untangle::firmware,
 #                                  untangle::capi, and from a host build
 #                                  untangle::planner_link (include/planner_link/)
-#   lib/pkgconfig/untangle.pc      pkg-config --cflags --libs untangle (the core only)
+#   lib/pkgconfig/untangle.pc      pkg-config --cflags --libs untangle (the board core)
+#   lib/pkgconfig/untangle-planner-link.pc   the planner's end of the link (host build only)
 #   bin/sim_host, bin/untangle_link_decode   (host build only)
 # A host build installs the host libraries, a cross build (cortex-m4f,
 # cortex-m3 presets) the cross-built ones. The HAL ports, the replay and
@@ -90,6 +91,12 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/untangle.pc.in ${PROJECT_BINARY_DIR}/
 install(FILES ${PROJECT_BINARY_DIR}/untangle.pc
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
   COMPONENT untangle_development)
+if(TARGET untangle_planner_link)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/untangle-planner-link.pc.in ${PROJECT_BINARY_DIR}/untangle-planner-link.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/untangle-planner-link.pc
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+    COMPONENT untangle_development)
+endif()
 
 if(TARGET sim_host)
   install(TARGETS sim_host RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT untangle_runtime)

@@ -1,9 +1,19 @@
 /* The C API in C: a board with the Spirit-40 defaults in static storage, 100
  * ticks of a still pose and no planner (as firmware/target/main_board.cpp's
  * stub drivers: the link times out and the board holds in damped hold), one
- * line printed. Exit status 0 when every call succeeded. */
+ * line printed. Exit status 0 when every call succeeded.
+ *
+ * Cross-built for the Cortex-M4F (examples/c_api/CMakeLists.txt against the
+ * installed package, test install.CortexM4FConsumer) it must link no heap:
+ * newlib's stdio allocates its buffers, so there the report is compiled out
+ * (UNTANGLE_EXAMPLE_NO_STDIO) and the exit status is the whole result. */
 #include <stdint.h>
+#ifndef UNTANGLE_EXAMPLE_NO_STDIO
 #include <stdio.h>
+#define REPORT(...) printf(__VA_ARGS__)
+#else
+#define REPORT(...) ((void)0)
+#endif
 
 #include "untangle/untangle.h"
 
@@ -15,7 +25,7 @@ int main(void) {
   untangle_status status = UNTANGLE_OK;
   untangle_board* board = untangle_board_init(board_storage, sizeof board_storage, &cfg, &status);
   if (board == NULL) {
-    printf("untangle_board_init: %s\n", untangle_status_string(status));
+    REPORT("untangle_board_init: %s\n", untangle_status_string(status));
     return 1;
   }
   untangle_tick_input in = {0};
@@ -33,7 +43,7 @@ int main(void) {
     }
     status = untangle_board_step(board, &in, &out);
     if (status != UNTANGLE_OK) {
-      printf("untangle_board_step: %s\n", untangle_status_string(status));
+      REPORT("untangle_board_step: %s\n", untangle_status_string(status));
       return 1;
     }
     for (int i = 0; i < UNTANGLE_NUM_LEGS; ++i)
@@ -44,7 +54,7 @@ int main(void) {
   }
   uint8_t frame[UNTANGLE_MAX_STATUS_FRAME];
   const size_t frame_length = untangle_board_status_frame(board, frame, sizeof frame);
-  printf("untangle C API: ticks=100 board_faults=0x%02lx stuck=%d%d%d%d max_abs_tau=%.3f status_frame=%lu bytes\n",
+  REPORT("untangle C API: ticks=100 board_faults=0x%02lx stuck=%d%d%d%d max_abs_tau=%.3f status_frame=%lu bytes\n",
          (unsigned long)out.board_faults, out.legs[0].stuck, out.legs[1].stuck, out.legs[2].stuck, out.legs[3].stuck,
          (double)max_abs_tau, (unsigned long)frame_length);
   return frame_length > 0 ? 0 : 1;

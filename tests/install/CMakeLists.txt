@@ -12,7 +12,8 @@
 #                         cortex-m4f.cmake) against a cross install of the
 #                         Cortex-M4F build (UNTANGLE_CROSS_BUILD_DIR): compiles and links;
 #                         then examples/port_stm32g4, the out-of-tree port and its
-#                         board image: links for 512 KB flash / 128 KB RAM, no heap.
+#                         board image: links for 512 KB flash / 128 KB RAM, no heap;
+#                         and examples/c_api, the C example, links with no heap.
 #   install.CortexM3Consumer   the example against a cross install of the Cortex-M3
 #                         build (UNTANGLE_CROSS_M3_BUILD_DIR), in Q20: links, no heap,
 #                         no soft-float helper.
@@ -34,6 +35,7 @@ add_test(NAME install.CortexM4FConsumer
           -D WORK=${CMAKE_CURRENT_BINARY_DIR}/cortex-m4f
           -D TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi-cortex-m4f.cmake -D GENERATOR=${CMAKE_GENERATOR}
           -D PORT_SRC=${PROJECT_SOURCE_DIR}/examples/port_stm32g4
+          -D CAPI_SRC=${PROJECT_SOURCE_DIR}/examples/c_api
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 
 set(UNTANGLE_CROSS_M3_BUILD_DIR "${PROJECT_SOURCE_DIR}/build/cortex-m3"
@@ -44,4 +46,13 @@ add_test(NAME install.CortexM3Consumer
           -D TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/arm-none-eabi-cortex-m3.cmake -D GENERATOR=${CMAKE_GENERATOR}
           -D FLOAT_FREE=ON
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(install.HostConsumer install.CortexM4FConsumer install.CortexM3Consumer PROPERTIES TIMEOUT 300)
+# install.SubdirectoryConsumer: untangle taken with add_subdirectory by a project
+# that has a `hal` target of its own (tests/install/subdirectory): configures,
+# builds and runs the consumer, whose compile command carries the flags.
+add_test(NAME install.SubdirectoryConsumer
+  COMMAND ${CMAKE_COMMAND} -D SRC=${PROJECT_SOURCE_DIR} -D WORK=${CMAKE_CURRENT_BINARY_DIR}/subdirectory
+          -D GENERATOR=${CMAKE_GENERATOR}
+          "-DHOST_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DHOST_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/subdirectory/subdirectory_test.cmake)
+set_tests_properties(install.HostConsumer install.CortexM4FConsumer install.CortexM3Consumer
+                     install.SubdirectoryConsumer PROPERTIES TIMEOUT 300)

@@ -1,5 +1,6 @@
 # cmake -D BUILD=<untangle build> -D SRC=examples/consumer -D WORK=<dir> -D GENERATOR=<g>
 #       [-D TOOLCHAIN=<file>]            cross: configure and build only
+#       [-D CAPI_SRC=examples/c_api]     cross: also build the C example against the install: no heap
 #       [-D PORT_SRC=examples/port_stm32g4]  cross: also build the out-of-tree port's board image
 #                                        against the install: links for 512 KB / 128 KB, no heap
 #       [-D FLOAT_FREE=ON]               cross, no FPU: the consumer (Q20) links no soft-float helper
@@ -87,6 +88,22 @@ if(TOOLCHAIN)
     message(STATUS "FPU-less consumer (Q20): no soft-float helper linked")
   endif()
 
+  if(CAPI_SRC)
+    # The C API's example, C calling the board through untangle.h, cross-built.
+    run("configure ${CAPI_SRC}" ${CMAKE_COMMAND} -S "${CAPI_SRC}" -B "${WORK}/c_api" -G "${GENERATOR}"
+        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release --toolchain "${TOOLCHAIN}")
+    run("build ${CAPI_SRC}" ${CMAKE_COMMAND} --build "${WORK}/c_api")
+    set(elf "${WORK}/c_api/untangle_c_api_example.elf")
+    if(NOT EXISTS "${elf}")
+      message(FATAL_ERROR "no ${elf}")
+    endif()
+    expect_no_heap("untangle_c_api_example.elf" "${elf}")
+    if(NOT run_out MATCHES "[ \n][Tt] untangle_board_step\n")
+      message(FATAL_ERROR "untangle_c_api_example.elf does not link untangle_board_step")
+    endif()
+    message(STATUS "C API example cross-built, no heap symbols: ${elf}")
+  endif()
+
   if(PORT_SRC)
     # The out-of-tree port (a HAL port and board image the consumer provides).
     run("configure ${PORT_SRC}" ${CMAKE_COMMAND} -S "${PORT_SRC}" -B "${WORK}/port" -G "${GENERATOR}"
@@ -161,3 +178,19 @@ separate_arguments(host_flags UNIX_COMMAND "${HOST_CXX_FLAGS} ${HOST_LINKER_FLAG
 run("c++ with pkg-config flags" ${CXX} -std=c++17 -O2 ${host_flags} ${cflags} "${SRC}/main.cpp" -o "${WORK}/consumer_pc" ${libs})
 run("consumer built from pkg-config" "${WORK}/consumer_pc")
 message(STATUS "pkg-config build: ${run_out}")
+
+# The planner's end of the link through its own .pc file: the example built by
+# hand from the flags it gives (a host install has it, with the planner library).
+if(PLANNER_SRC)
+  run("pkg-config --cflags --libs untangle-planner-link" ${PKG_CONFIG} --cflags --libs untangle-planner-link)
+  string(STRIP "${run_out}" planner_flags)
+  expect_flags("pkg-config untangle-planner-link" "${planner_flags}")
+  separate_arguments(planner_flags UNIX_COMMAND "${planner_flags}")
+  run("c++ planner_serial with pkg-config flags" ${CXX} -std=c++17 -O2 ${host_flags} "${PLANNER_SRC}/main.cpp"
+      -o "${WORK}/planner_serial_pc" ${planner_flags})
+  execute_process(COMMAND "${WORK}/planner_serial_pc" /nonexistent/tty RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "/nonexistent/tty")
+    message(FATAL_ERROR "planner_serial built from pkg-config: expected exit 2 naming the device, got ${rc}: ${err}")
+  endif()
+  message(STATUS "pkg-config planner_serial: refuses a missing device with exit 2")
+endif()
