@@ -45,6 +45,7 @@ endif()
 
 if(UNTANGLE_BUILD_HOST)
   enable_testing()
+  add_subdirectory(robots)
   add_subdirectory(sim_host)
   add_subdirectory(examples/planner_serial)
   add_subdirectory(tests)

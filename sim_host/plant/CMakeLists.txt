@@ -14,5 +14,5 @@ add_library(sim_plant STATIC
   src/fault_injection.cpp
   src/invariants.cpp)
 target_include_directories(sim_plant PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(sim_plant PUBLIC untangle::leg_model untangle::firmware Eigen3::Eigen)
+target_link_libraries(sim_plant PUBLIC untangle::leg_model untangle::robot_description untangle::firmware Eigen3::Eigen)
 untangle_host_flags(sim_plant)

@@ -13,10 +13,12 @@ untangle_add_suite(sim_runner_tests
     test_property.cpp
     test_regressions.cpp
     test_physical_limits.cpp
+    test_robot_file.cpp
   LIBS sim_runner sim_cli)
 target_compile_definitions(sim_runner_tests PRIVATE
   SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-  REGRESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/data/regressions")
+  REGRESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/data/regressions"
+  ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
 
 # The real executable on a bad scenario: exit status 2, one error line, and no
 # output directory.

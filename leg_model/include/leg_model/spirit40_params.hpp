@@ -117,18 +117,29 @@ template <typename T> LegParams<T, 2> mirrored_front_to_back(const LegParams<T, 
   return m;
 }
 
-/// Spirit-40 in the mirrored posture, knees pointing forward (the paper's
-/// "knee forward" baseline; for Spirit's symmetric legs it is the robot
-/// walking backward): at `corner` the mirror image of the leg at the other
-/// end, whose joint limits are the ones a turned-around robot has there.
-template <typename T> LegParams<T, 2> spirit40_knee_forward_params(Corner corner) {
-  const Corner other_end = corner == Corner::kFrontLeft    ? Corner::kBackLeft
-                           : corner == Corner::kBackLeft   ? Corner::kFrontLeft
-                           : corner == Corner::kFrontRight ? Corner::kBackRight
-                                                           : Corner::kFrontRight;
-  LegParams<T, 2> p = mirrored_front_to_back(spirit40_planar_params<T>(other_end));
-  p.joints[0].origin_m = spirit40_planar_params<T>(corner).joints[0].origin_m;
+/// The corner at the other end of the same side (FL <-> BL, FR <-> BR).
+constexpr Corner other_end(Corner corner) {
+  return corner == Corner::kFrontLeft    ? Corner::kBackLeft
+         : corner == Corner::kBackLeft   ? Corner::kFrontLeft
+         : corner == Corner::kFrontRight ? Corner::kBackRight
+                                         : Corner::kFrontRight;
+}
+
+/// A leg in the mirrored posture, knees pointing forward, at a corner whose
+/// leg is `here`: the mirror image of the leg at the other end
+/// (`at_other_end`), whose joint limits are the ones a turned-around robot has
+/// there, hung from this corner's hip.
+template <typename T>
+LegParams<T, 2> knee_forward_leg(const LegParams<T, 2>& at_other_end, const LegParams<T, 2>& here) {
+  LegParams<T, 2> p = mirrored_front_to_back(at_other_end);
+  p.joints[0].origin_m = here.joints[0].origin_m;
   return p;
+}
+
+/// Spirit-40 in the mirrored posture (the paper's "knee forward" baseline; for
+/// Spirit's symmetric legs it is the robot walking backward).
+template <typename T> LegParams<T, 2> spirit40_knee_forward_params(Corner corner) {
+  return knee_forward_leg(spirit40_planar_params<T>(other_end(corner)), spirit40_planar_params<T>(corner));
 }
 
 }  // namespace untangle

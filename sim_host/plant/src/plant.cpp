@@ -15,6 +15,21 @@ const char* leg_name(int leg) {
   return (leg >= 0 && leg < kLegCount) ? names[leg] : "?";
 }
 
+std::array<LegParams<double, 2>, kLegCount> spirit40_planar_legs() {
+  std::array<LegParams<double, 2>, kLegCount> legs{};
+  for (int i = 0; i < kLegCount; ++i) legs[static_cast<size_t>(i)] = spirit40_planar_params<double>(kCorners[i]);
+  return legs;
+}
+
+std::array<LegParams<double, 2>, kLegCount> knee_forward_legs(const std::array<LegParams<double, 2>, kLegCount>& legs) {
+  std::array<LegParams<double, 2>, kLegCount> out{};
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t other = static_cast<size_t>(other_end(kCorners[i]));
+    out[static_cast<size_t>(i)] = knee_forward_leg(legs[other], legs[static_cast<size_t>(i)]);
+  }
+  return out;
+}
+
 namespace {
 
 Vec2d xz(const Vec3<double>& v) { return Vec2d(v.x(), v.z()); }
@@ -138,10 +153,10 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
   gravity_ = Vec2d(0.0, -config.gravity_mps2);
   body_mass_kg_ = b.torso_mass_kg;
   body_pitch_inertia_kgm2_ = b.torso_pitch_inertia_kgm2;
+  const std::array<LegParams<double, 2>, kLegCount> legs =
+      config.posture == LegPosture::kKneeForward ? knee_forward_legs(config.legs) : config.legs;
   for (int i = 0; i < kLegCount; ++i) {
-    LegParams<double, 2> p = config.posture == LegPosture::kKneeForward
-                                 ? spirit40_knee_forward_params<double>(kCorners[i])
-                                 : spirit40_planar_params<double>(kCorners[i]);
+    LegParams<double, 2> p = legs[static_cast<size_t>(i)];
     p.gravity_mps2 = Vec3<double>(0.0, 0.0, -config.gravity_mps2);
     const ParamStatus s = legs_[static_cast<size_t>(i)].set_params(p);
     if (s != ParamStatus::kOk) throw std::invalid_argument(std::string("leg params refused: ") + to_string(s));

@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "leg_model/spirit40_params.hpp"
@@ -188,18 +189,34 @@ long strand_count(const untangle::sim::ObstacleSpec& o) {
   return 1;
 }
 
-double lightest_contact_mass_kg() {
-  // Any corner: the four lower legs are the same. The planar leg is (hip, knee);
-  // the knee is joint 1, the lower link (with the toe folded in) link 1, and
-  // the leg turns about y, so the inertia about the knee is I_yy + m (x^2 + z^2).
-  const untangle::LegParams<double, 2> p = untangle::spirit40_planar_params<double>(untangle::Corner::kFrontLeft);
-  const untangle::LinkParams<double>& lower = p.links[1];
-  const double com_sq = lower.com_m.x() * lower.com_m.x() + lower.com_m.z() * lower.com_m.z();
-  const double inertia_about_knee = lower.inertia_diag_kgm2.y() + lower.mass_kg * com_sq;
-  const double rotor = p.joints[1].rotor_inertia_kgm2;  // already N^2 J
-  const double lever = std::sqrt(p.foot_m.x() * p.foot_m.x() + p.foot_m.z() * p.foot_m.z()) + p.foot_radius_m;
-  return (rotor + inertia_about_knee) / (lever * lever);
+std::array<untangle::LegParams<double, 2>, 4> planar_legs(const Scenario& s) {
+  if (s.robot_description == nullptr) return untangle::sim::spirit40_planar_legs();
+  std::array<untangle::LegParams<double, 2>, 4> legs{};
+  for (std::size_t i = 0; i < legs.size(); ++i) legs[i] = untangle::sagittal_leg_params(s.robot_description->legs[i]);
+  return legs;
 }
+
+untangle::robots::RobotBody robot_body(const Scenario& s) {
+  return s.robot_description == nullptr ? untangle::robots::RobotBody{} : s.robot_description->body;
+}
+
+double lightest_contact_mass_kg(const std::array<untangle::LegParams<double, 2>, 4>& legs) {
+  // The planar leg is (hip, knee); the knee is joint 1, the lower link (with
+  // the toe folded in) link 1, and the leg turns about y, so the inertia about
+  // the knee is I_yy + m (x^2 + z^2).
+  double lightest = std::numeric_limits<double>::infinity();
+  for (const untangle::LegParams<double, 2>& p : legs) {
+    const untangle::LinkParams<double>& lower = p.links[1];
+    const double com_sq = lower.com_m.x() * lower.com_m.x() + lower.com_m.z() * lower.com_m.z();
+    const double inertia_about_knee = lower.inertia_diag_kgm2.y() + lower.mass_kg * com_sq;
+    const double rotor = p.joints[1].rotor_inertia_kgm2;  // already N^2 J
+    const double lever = std::sqrt(p.foot_m.x() * p.foot_m.x() + p.foot_m.z() * p.foot_m.z()) + p.foot_radius_m;
+    lightest = std::min(lightest, (rotor + inertia_about_knee) / (lever * lever));
+  }
+  return lightest;
+}
+
+double lightest_contact_mass_kg() { return lightest_contact_mass_kg(untangle::sim::spirit40_planar_legs()); }
 
 double max_contact_stiffness_Npm(double plant_step_s, double mass_kg, double omega_dt) {
   return mass_kg * omega_dt * omega_dt / (plant_step_s * plant_step_s);
@@ -207,9 +224,11 @@ double max_contact_stiffness_Npm(double plant_step_s, double mass_kg, double ome
 
 double plant_step_s() { return untangle::sim::PlantConfig{}.step_s; }
 
-double max_contact_stiffness_Npm() {
-  return max_contact_stiffness_Npm(plant_step_s(), lightest_contact_mass_kg(), kContactOmegaDt);
+double max_contact_stiffness_Npm(const std::array<untangle::LegParams<double, 2>, 4>& legs) {
+  return max_contact_stiffness_Npm(plant_step_s(), lightest_contact_mass_kg(legs), kContactOmegaDt);
 }
+
+double max_contact_stiffness_Npm() { return max_contact_stiffness_Npm(untangle::sim::spirit40_planar_legs()); }
 
 std::string shown_value(const std::string& text, std::size_t max_chars) {
   const std::size_t kShown = max_chars;
@@ -230,6 +249,27 @@ std::string shown_value(const std::string& text, std::size_t max_chars) {
   return out;
 }
 
+namespace {
+
+/// The stance needs the hips within 0.9 of the stretched leg above the toe
+/// centres (the rule kMaxBodyHeight_m states for Spirit-40), on the robot's
+/// own legs: a smaller robot cannot stand as high.
+void check_height_within_reach(const Scenario& s) {
+  for (const untangle::LegParams<double, 2>& p : planar_legs(s)) {
+    const double thigh_m = std::hypot(p.joints[1].origin_m.x(), p.joints[1].origin_m.z());
+    const double shin_m = std::hypot(p.foot_m.x(), p.foot_m.z());
+    const double hip_above_toe_m = s.gait.body_height_m + p.joints[0].origin_m.z() - p.foot_radius_m;
+    const double limit_m = 0.9 * (thigh_m + shin_m);
+    if (hip_above_toe_m > limit_m)
+      throw ScenarioError(s.message(
+          "gait.body_height", num(s.gait.body_height_m) + " m puts the hips " + num(hip_above_toe_m) +
+                                  " m above the toe centres, beyond 0.9 of the " + s.robot + " leg's reach (" +
+                                  num(limit_m) + " m)"));
+  }
+}
+
+}  // namespace
+
 void check_scenario(const Scenario& s) {
   const double dt = kControlPeriod_s;
   for (std::size_t k = 0; k < s.faults.size(); ++k) {
@@ -240,6 +280,7 @@ void check_scenario(const Scenario& s) {
   }
   const untangle::sim::GaitStatus gs = untangle::sim::validate_gait(s.gait, dt);
   if (gs != untangle::sim::GaitStatus::kOk) throw ScenarioError(gait_refusal_message(s, gs, dt));
+  check_height_within_reach(s);
   // high_step swings at its own clearance whatever ground_clearance says: the
   // same height rule (validate_gait's), with that clearance, names the strategy.
   if (s.controller.strategy == Strategy::kHighStep) {

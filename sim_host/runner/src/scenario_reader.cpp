@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
 
+#include "robots/robot_file.hpp"
 #include "sim_runner/board_limits.hpp"
 #include "sim_runner/scenario.hpp"
 
@@ -183,14 +185,14 @@ class Reader {
 
   /// A strand's stiffness: at least 1 N/m, at most what the plant step integrates.
   double stiffness(const YAML::Node& n, const std::string& path) const {
-    const double k_max = max_contact_stiffness_Npm();
+    const double k_max = max_contact_stiffness_Npm(planar_legs(s_));
     const double v = number(n, path);
     if (v <= 0.0) fail(n, path, num(v) + " N/m " + (v < 0.0 ? "is negative" : "is zero") + ": a stiffness must be in [1, " + num(k_max) + "] N/m");
     if (v < 1.0) fail(n, path, num(v) + " N/m is too small: a stiffness must be at least 1 N/m (softer pushes under 0.5 N over the whole leg)");
     if (v > k_max)
       fail(n, path, num(v) + " N/m is above " + num(k_max) + " N/m, the stiffest contact the " + num(plant_step_s() * 1e3) +
                         " ms plant step integrates (omega dt <= " + num(kContactOmegaDt) + " on the " +
-                        num(lightest_contact_mass_kg()) +
+                        num(lightest_contact_mass_kg(planar_legs(s_))) +
                         " kg lightest contact mass, the lower leg at the toe: k <= m (omega dt)^2 / dt^2)");
     return v;
   }
@@ -337,6 +339,36 @@ void read_sensors(Reader& r, Scenario& s, const YAML::Node& n, const std::string
               {"current_noise", [&](const YAML::Node& v, const std::string& p) {
                  c.current_noise_A = r.number_in(v, p, {0.0, 10.0, "A", "must be in [0, 10] A"});
                }}});
+}
+
+/// A robot file named in a scenario is found beside the scenario (a relative
+/// path is relative to the scenario's directory), as an include would be.
+std::string resolved_beside(const std::string& scenario_file, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(scenario_file).parent_path() / p).lexically_normal().string();
+}
+
+/// `robot: spirit40` (the built-in) or `robot: {file: ROBOT.yaml}`.
+void read_robot(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) {
+    s.robot = r.name(n, path);
+    if (s.robot != "spirit40")
+      r.fail(n, path,
+             "unknown robot '" + shown_value(s.robot) + "': spirit40 is built in, any other robot is {file: ROBOT.yaml}");
+    return;
+  }
+  std::string file;
+  r.read_map(n, path, {{"file", [&](const YAML::Node& v, const std::string& p) { file = r.name(v, p); }}});
+  if (file.empty()) r.fail(n, path, "a robot given as a mapping needs its file: {file: ROBOT.yaml}");
+  s.robot_file = resolved_beside(s.file, file);
+  try {
+    s.robot_description =
+        std::make_shared<const untangle::robots::RobotDescription>(untangle::robots::load_robot_file(s.robot_file));
+  } catch (const untangle::robots::RobotFileError& e) {
+    r.fail(n["file"], path + ".file", std::string("the robot file is refused: ") + e.what());
+  }
+  s.robot = s.robot_description->name;
 }
 
 void read_sim(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
@@ -648,12 +680,12 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     return s;  // an empty file: every default
   }
   try {
+    // The robot first, wherever the file puts it: other keys' limits (the
+    // stiffest strand the plant integrates) depend on its legs.
+    const YAML::Node& top = root;
+    if (top.IsMap() && top["robot"]) read_robot(r, s, top["robot"], "robot");
     r.read_map(root, "",
-               {{"robot",
-                 [&](const YAML::Node& v, const std::string& p) {
-                   s.robot = r.name(v, p);
-                   if (s.robot != "spirit40") r.fail(v, p, "unknown robot '" + shown_value(s.robot) + "' (only spirit40)");
-                 }},
+               {{"robot", [](const YAML::Node&, const std::string&) {}},  // read above
                 {"controller", [&](const YAML::Node& v, const std::string& p) { read_controller(r, s, v, p); }},
                 {"gait", [&](const YAML::Node& v, const std::string& p) { read_gait(r, s, v, p); }},
                 {"sensors", [&](const YAML::Node& v, const std::string& p) { read_sensors(r, s, v, p); }},

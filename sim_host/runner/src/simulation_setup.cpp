@@ -1,9 +1,11 @@
 #include "sim_runner/simulation_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "reaction/soft_stops.hpp"
 #include "sim_runner/board_limits.hpp"
 
 // Defined by CMake when sim_host/obstacles is built.
@@ -37,6 +39,56 @@ uint64_t seeded_value(uint64_t seed, uint64_t stream) {
 namespace {
 
 constexpr uint64_t kPhaseStream = 1;  ///< seeded_value stream of the initial gait phase
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+/// The retraction's soft stops for the board: the robot file's, or formed from
+/// its legs' geometry and limits (reaction/soft_stops.hpp) as the plant has
+/// them (posture applied) for the scenario's travel; the built-in Spirit-40
+/// keeps the published ones (ReactionParams' defaults). The board has one set
+/// for every leg, so a derived set must lie inside every leg's range.
+void set_soft_stops(const Scenario& s, const untangle::sim::PlantConfig& plant, untangle::ReactionParams<float>& r) {
+  if (s.robot_description == nullptr) return;
+  const untangle::robots::RobotSoftStops& given = s.robot_description->soft_stops;
+  const std::array<untangle::LegParams<double, 2>, untangle::sim::kLegCount> legs =
+      plant.posture == untangle::sim::LegPosture::kKneeForward ? untangle::sim::knee_forward_legs(plant.legs)
+                                                               : plant.legs;
+  untangle::PlanarLeg<double> front_left;
+  if (front_left.set_params(legs[0]) != untangle::ParamStatus::kOk)
+    throw ScenarioError(s.message("robot", "the front-left leg is refused by the planar model"));
+  const untangle::TravelDirection travel =
+      s.gait.speed_mps < 0.0 ? untangle::TravelDirection::kBackward : untangle::TravelDirection::kForward;
+  const untangle::SoftStops<double> derived = untangle::derived_soft_stops(front_left, travel);
+  const double hip = given.hip_rad.value_or(derived.hip_rad);
+  const double knee = given.knee_rad.value_or(derived.knee_rad);
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    const auto& j = legs[i].joints;
+    if (!(hip >= j[0].q_min_rad && hip <= j[0].q_max_rad && knee >= j[1].q_min_rad && knee <= j[1].q_max_rad))
+      throw ScenarioError(s.message(
+          "robot", std::string("the soft stops (hip ") + num(hip) + ", knee " + num(knee) + " rad) lie outside the " +
+                       untangle::sim::leg_name(static_cast<int>(i)) +
+                       " leg's joint limits in this posture: give soft_stops in the robot file"));
+  }
+  r.hip_soft_stop_rad = static_cast<float>(hip);
+  r.knee_soft_stop_rad = static_cast<float>(knee);
+}
+
+/// The phase-current ADC's resolution for the robot's motors: 2 mA (Spirit-40's
+/// joints saturate at 38.5 A, inside the int16 ADC's +-65.5 A), coarser where
+/// a motor's saturation current needs it, so the ADC spans 1.25 x the largest
+/// (a range below it would read every saturated command as a rail fault).
+double current_lsb_for(const std::array<untangle::LegParams<double, 2>, untangle::sim::kLegCount>& legs) {
+  double largest_A = 0.0;
+  for (const untangle::LegParams<double, 2>& p : legs)
+    for (const untangle::JointParams<double>& j : p.joints) largest_A = std::max(largest_A, j.tau_max_Nm / j.torque_constant_NmpA);
+  const double needed_A = 1.25 * largest_A / 32766.0;
+  const double step_A = 0.0005;  // whole half-milliamps: a value a reader can write back
+  return std::max(0.002, std::ceil(needed_A / step_A) * step_A);
+}
 
 }  // namespace
 
@@ -101,6 +153,10 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   const bool knees_toward_travel = s.controller.strategy == Strategy::kKneeForward;
   c.plant.posture = backward != knees_toward_travel ? untangle::sim::LegPosture::kKneeForward
                                                     : untangle::sim::LegPosture::kKneeBackward;
+  c.plant.legs = planar_legs(s);
+  c.plant.body = robot_body(s);
+  b.sensors.current_lsb_A = current_lsb_for(c.plant.legs);
+  set_soft_stops(s, c.plant, b.reaction);
   return c;
 }
 
@@ -140,11 +196,6 @@ void attach_obstacle_field(const Scenario& s, uint64_t seed, TrialSimulation& t)
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 /// Millimetres, rounded away from the robot: a value the user can write back.
 std::string mm_up(double v) { return num(std::ceil(v * 1e3 - 1e-9) / 1e3); }
 std::string mm_down(double v) { return num(std::floor(v * 1e3 + 1e-9) / 1e3); }

@@ -78,6 +78,7 @@
 
 #include "leg_model/planar_leg.hpp"
 #include "leg_model/spirit40_params.hpp"
+#include "robots/robot_description.hpp"
 
 namespace untangle {
 namespace sim {
@@ -93,6 +94,11 @@ using Leg = PlanarLeg<double>;
 constexpr Corner kCorners[kLegCount] = {Corner::kFrontLeft, Corner::kBackLeft, Corner::kFrontRight,
                                         Corner::kBackRight};
 const char* leg_name(int leg);
+
+/// The legs in the mirrored posture, knees forward: at each corner the mirror
+/// image (front to back, about its own hip) of the leg at the other end, whose
+/// joint limits are the ones a turned-around robot has there.
+std::array<LegParams<double, 2>, kLegCount> knee_forward_legs(const std::array<LegParams<double, 2>, kLegCount>& legs);
 
 struct ContactParams {
   double normal_stiffness_Npm = 2.0e4;      ///< 3 mm sag per foot standing on four feet
@@ -119,22 +125,20 @@ struct EndStopParams {
 /// Knees pointing backward (Spirit's normal stance) or forward (mirrored).
 enum class LegPosture : uint8_t { kKneeBackward = 0, kKneeForward = 1 };
 
-/// The torso's side view and inertia (Spirit-40 URDF `body`: box 0.335 x
-/// 0.24 x 0.104 m, 7.388 kg, Iyy 0.1285 kg m^2) and the hip pods rigid with it
-/// (URDF ab/ad links: 0.575 kg, Iyy 6.7e-4 kg m^2, a cylinder r 0.055 m on the hip).
-struct BodyParams {
-  double torso_mass_kg = 7.388;
-  double torso_pitch_inertia_kgm2 = 0.1285;
-  double torso_length_m = 0.335;       ///< along x
-  double torso_height_m = 0.104;       ///< along z
-  double hip_pod_mass_kg = 0.575;
-  double hip_pod_pitch_inertia_kgm2 = 6.7e-4;
-  double hip_pod_radius_m = 0.055;
-};
+/// The torso's side view and inertia and the hip pods rigid with it (the
+/// robot's, robots/robot_description.hpp; Spirit-40's by default).
+using BodyParams = robots::RobotBody;
+
+/// The built-in legs: Spirit-40's four planar legs, knees backward, Corner order.
+std::array<LegParams<double, 2>, kLegCount> spirit40_planar_legs();
 
 struct PlantConfig {
   double step_s = 1.0e-3 / 3.0;   ///< fixed integration step
   LegPosture posture = LegPosture::kKneeBackward;
+  /// The robot's legs, knees backward (its normal stance), Corner order; the
+  /// knee-forward posture mirrors them (knee_forward_legs). Gravity is set by
+  /// the plant from gravity_mps2.
+  std::array<LegParams<double, 2>, kLegCount> legs = spirit40_planar_legs();
   double gravity_mps2 = 9.81;     ///< magnitude, along -z
   BodyParams body{};
   bool body_fixed = false;        ///< torso held in place (legs-in-the-air rigs)

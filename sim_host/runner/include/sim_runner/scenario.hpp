@@ -12,13 +12,16 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <array>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 
+#include "robots/robot_description.hpp"
 #include "sim_obstacles/obstacle_spec.hpp"
 #include "reaction/swing_reaction.hpp"
 #include "sim_plant/fault_injection.hpp"
@@ -90,7 +93,10 @@ constexpr std::size_t kMaxFaults = 64;
 struct Scenario {
   std::string file;                ///< as given, for messages
   std::string name;                ///< the file name without directory and extension
-  std::string robot = "spirit40";
+  std::string robot = "spirit40";  ///< the robot's name: built in, or its robot file's `name`
+  std::string robot_file;          ///< `robot: {file: ...}` resolved against the scenario's directory; empty: built in
+  /// The robot file's robot, null for the built-in Spirit-40 (planar_legs() gives the legs either way).
+  std::shared_ptr<const untangle::robots::RobotDescription> robot_description;
   ControllerSettings controller{};
   untangle::sim::GaitParams gait{};  ///< period, duty, speed, body_height, ground_clearance from the file
   SensorSettings sensors{};
@@ -163,9 +169,17 @@ long strand_count(const untangle::sim::ObstacleSpec& o);
 ///   m_eff = (N^2 J_knee + I_lower_about_knee) / (L_lower + r_toe)^2,
 /// from the Spirit-40 leg parameters (~0.39 kg). k_max = m_eff (omega dt)^2 / dt^2.
 constexpr double kContactOmegaDt = 1.0;
+/// The four planar legs (knees backward) of the scenario's robot.
+std::array<untangle::LegParams<double, 2>, 4> planar_legs(const Scenario& s);
+/// The robot's body (torso, hip pods) of the scenario's robot.
+untangle::robots::RobotBody robot_body(const Scenario& s);
+/// On the lightest of `legs`; the no-argument form on Spirit-40's.
+double lightest_contact_mass_kg(const std::array<untangle::LegParams<double, 2>, 4>& legs);
 double lightest_contact_mass_kg();
 double max_contact_stiffness_Npm(double plant_step_s, double mass_kg, double omega_dt);
-/// At the plant's default step, on lightest_contact_mass_kg(), omega dt = kContactOmegaDt.
+/// At the plant's default step, on lightest_contact_mass_kg(legs), omega dt = kContactOmegaDt.
+double max_contact_stiffness_Npm(const std::array<untangle::LegParams<double, 2>, 4>& legs);
+/// The same on Spirit-40's legs.
 double max_contact_stiffness_Npm();
 /// The plant's fixed integration step (s).
 double plant_step_s();
