@@ -45,6 +45,8 @@ endif()
 
 if(UNTANGLE_BUILD_HOST)
   enable_testing()
+  # Robots as data (robot files: YAML, URDF + sidecar); host only, not installed.
+  add_subdirectory(robots)
   add_subdirectory(sim_host)
   add_subdirectory(examples/planner_serial)
   add_subdirectory(tests)

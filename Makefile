@@ -31,7 +31,7 @@
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libcpputest-dev \
-  libyaml-cpp-dev libbenchmark-dev liborocos-kdl-dev python3-matplotlib \
+  libyaml-cpp-dev libbenchmark-dev liborocos-kdl-dev liburdfdom-dev python3-matplotlib \
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi \
   qemu-system-arm clang libclang-rt-14-dev parallel chromium doxygen
 

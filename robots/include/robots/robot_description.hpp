@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -41,6 +42,10 @@ struct RobotDescription {
   std::array<LegParams<double, 3>, 4> legs{};
   RobotBody body{};
   RobotSoftStops soft_stops{};
+  /// The 1-based line of each key read from `file` ("soft_stops.knee_rad" ->
+  /// 12), so the checks across fields (check_robot) can point at the line.
+  /// Empty when built in.
+  std::map<std::string, int> key_lines;
 };
 
 }  // namespace robots

@@ -1,0 +1,178 @@
+#include "strict_yaml.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "robots/robot_file.hpp"
+
+namespace untangle {
+namespace robots {
+namespace detail {
+
+namespace {
+
+std::string describe(const YAML::Node& n) {
+  if (n.IsNull()) return "nothing";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  std::string s = n.Scalar();
+  if (s.size() > 40) s = s.substr(0, 40) + "...";
+  return "\"" + s + "\"";
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string unknown_key_rule(const std::string& name, const std::vector<StrictYaml::Field>& fields) {
+  std::string known;
+  const char* closest = nullptr;
+  std::size_t best = 3;  // suggest only a near miss
+  for (const StrictYaml::Field& f : fields) {
+    known += (known.empty() ? "" : ", ") + std::string(f.name);
+    const std::size_t d = edit_distance(name, f.name);
+    if (d < best) {
+      best = d;
+      closest = f.name;
+    }
+  }
+  std::string rule = "unknown key";
+  if (closest != nullptr) rule += " (did you mean " + std::string(closest) + "?)";
+  return rule + "; the keys here are: " + known;
+}
+
+}  // namespace
+
+bool is_plain_decimal(std::string_view s) {
+  std::size_t i = 0;
+  auto digits = [&]() {
+    const std::size_t start = i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+    return i - start;
+  };
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t n = digits();
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    n += digits();
+  }
+  if (n == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == s.size();
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+int line_of(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.is_null() ? 0 : m.line + 1;
+}
+
+YAML::Node StrictYaml::load() const {
+  std::ifstream in(file_, std::ios::binary);
+  if (!in) throw RobotFileError(file_ + ":0: (file): cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    throw RobotFileError(file_ + ":" + std::to_string(e.mark.is_null() ? 0 : e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+}
+
+void StrictYaml::fail(const YAML::Node& at, const std::string& path, const std::string& rule) const {
+  fail_at_line(line_of(at), path, rule);
+}
+
+void StrictYaml::fail_at_line(int line, const std::string& path, const std::string& rule) const {
+  throw RobotFileError(file_ + ":" + std::to_string(line) + ": " + (path.empty() ? "(top level)" : path) + ": " + rule);
+}
+
+void StrictYaml::read_map(const YAML::Node& node, const std::string& path, const std::vector<Field>& fields) const {
+  if (!node.IsMap()) fail(node, path, "expected a mapping of keys (key: value), got " + describe(node));
+  std::set<std::string> seen;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const YAML::Node key = it->first;  // copies: it-> is a temporary proxy
+    const YAML::Node value = it->second;
+    if (!key.IsScalar()) fail(key, path, "a key must be a plain name");
+    const std::string name = key.Scalar();
+    const std::string key_path = path.empty() ? name : path + "." + name;
+    if (!seen.insert(name).second) fail(key, key_path, "duplicate key");
+    const Field* field = nullptr;
+    for (const Field& f : fields)
+      if (name == f.name) field = &f;
+    if (field == nullptr) fail(key, key_path, unknown_key_rule(name, fields));
+    key_lines_[key_path] = line_of(key);
+    field->read(value, key_path);
+  }
+  for (const Field& f : fields) {
+    if (f.required && seen.count(f.name) == 0)
+      fail(node, path.empty() ? std::string(f.name) : path + "." + f.name, "required key missing");
+  }
+}
+
+double StrictYaml::number(const YAML::Node& n, const std::string& path) const {
+  if (!n.IsScalar() || n.Tag() == "!" || !is_plain_decimal(n.Scalar()))
+    fail(n, path, "expected a number (a plain decimal such as 0.25 or 1.2e-4), got " + describe(n));
+  const double v = std::strtod(n.Scalar().c_str(), nullptr);
+  if (!std::isfinite(v)) fail(n, path, "\"" + n.Scalar() + "\" is out of the range of a double");
+  return v;
+}
+
+double StrictYaml::number_in(const YAML::Node& n, const std::string& path, const Range& r) const {
+  const double v = number(n, path);
+  const bool low = r.lo_open ? !(v > r.lo) : !(v >= r.lo);
+  if (!low && v <= r.hi) return v;
+  const std::string unit = r.unit[0] != '\0' ? std::string(" ") + r.unit : std::string();
+  const char* what = (v <= 0.0 && r.lo >= 0.0) ? (v == 0.0 ? "is zero" : "is negative") : low ? "is too small" : "is too large";
+  fail(n, path, num(v) + unit + " " + what + ": " + r.rule);
+}
+
+Eigen::Vector3d StrictYaml::vec3(const YAML::Node& n, const std::string& path, const Range& r) const {
+  if (!n.IsSequence() || n.size() != 3) fail(n, path, "expected a list of three numbers [x, y, z], got " + describe(n));
+  Eigen::Vector3d v;
+  for (std::size_t k = 0; k < 3; ++k)
+    v(static_cast<Eigen::Index>(k)) = number_in(n[k], path + "[" + std::to_string(k) + "]", r);
+  return v;
+}
+
+std::string StrictYaml::name(const YAML::Node& n, const std::string& path) const {
+  if (!n.IsScalar() || n.Scalar().empty()) fail(n, path, "expected a name, got " + describe(n));
+  return n.Scalar();
+}
+
+std::vector<std::string> StrictYaml::names(const YAML::Node& n, const std::string& path, std::size_t count) const {
+  if (!n.IsSequence() || n.size() != count)
+    fail(n, path, "expected a list of " + std::to_string(count) + " names, got " + describe(n));
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < count; ++k) out.push_back(name(n[k], path + "[" + std::to_string(k) + "]"));
+  return out;
+}
+
+}  // namespace detail
+}  // namespace robots
+}  // namespace untangle
