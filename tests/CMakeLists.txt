@@ -30,7 +30,7 @@ function(untangle_add_suite name)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${ctest_file})
 endfunction()
 
-foreach(layer leg_model observer reaction hal sim_host sim_host_plant sim_host_runner sim_host_obstacles sim_host_offline firmware capi install planner_link)
+foreach(layer leg_model observer reaction hal robots sim_host sim_host_plant sim_host_runner sim_host_obstacles sim_host_offline firmware capi install planner_link)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -302,9 +302,15 @@ class Assembler {
  public:
   Assembler(const FileSpec& s, const StrictYaml& y) : s_(s), y_(y) {}
 
-  int line(const std::string& key) const {
-    const auto it = y_.key_lines().find(key);
-    return it == y_.key_lines().end() ? 0 : it->second;
+  /// The line of `key`, or of its nearest enclosing key that was read.
+  int line(std::string key) const {
+    while (true) {
+      const auto it = y_.key_lines().find(key);
+      if (it != y_.key_lines().end()) return it->second;
+      const std::size_t cut = key.find_last_of(".[");
+      if (cut == std::string::npos) return 0;
+      key = key.substr(0, cut);
+    }
   }
 
   [[noreturn]] void fail(const std::string& key, const std::string& rule) const { y_.fail_at_line(line(key), key, rule); }

@@ -169,7 +169,11 @@ std::vector<std::string> StrictYaml::names(const YAML::Node& n, const std::strin
   if (!n.IsSequence() || n.size() != count)
     fail(n, path, "expected a list of " + std::to_string(count) + " names, got " + describe(n));
   std::vector<std::string> out;
-  for (std::size_t k = 0; k < count; ++k) out.push_back(name(n[k], path + "[" + std::to_string(k) + "]"));
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::string item = path + "[" + std::to_string(k) + "]";
+    key_lines_[item] = line_of(n[k]);  // a list item is a key of its own in messages
+    out.push_back(name(n[k], item));
+  }
   return out;
 }
 

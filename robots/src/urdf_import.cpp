@@ -56,7 +56,7 @@ bool is_identity(const urdf::Rotation& r) {
 std::string rpy_text(const urdf::Rotation& r) {
   double roll = 0, pitch = 0, yaw = 0;
   r.getRPY(roll, pitch, yaw);
-  return num(roll) + " " + num(pitch) + " " + num(yaw);
+  return num(roll + 0.0) + " " + num(pitch + 0.0) + " " + num(yaw + 0.0);  // + 0.0: no "-0"
 }
 
 /// A rigid body as mass, COM and the full inertia tensor about the COM, in one frame.
