@@ -26,7 +26,7 @@ add_library(sim_cli STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp
   src/paper_command.cpp)
 target_include_directories(sim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sim_cli PUBLIC untangle::leg_model sim_runner sim_offline)
+target_link_libraries(sim_cli PUBLIC untangle::leg_model untangle::robot_files sim_runner sim_offline)
 untangle_host_flags(sim_cli)
 # `sim_host paper` draws its figures with scripts/plot_paper.py from the source tree.
 target_compile_definitions(sim_cli PRIVATE UNTANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,6 +7,8 @@ untangle_add_suite(sim_host_tests
     test_dynamics_command.cpp
     test_sweep.cpp
   LIBS sim_cli)
+# The robot files (robots/) --robot is tested with.
+target_compile_definitions(sim_host_tests PRIVATE UNTANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The real executable, as other tools see it. /usr/bin/python3 on purpose: a
 # bare `python3` may be a pyenv shim; the system one has the json module.

@@ -2,6 +2,7 @@
 // the last bit, M prints symmetric, and the key sets and shapes are as the
 // README describes `sim_host dynamics` (plus the documented extra keys).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -249,4 +250,45 @@ TEST(DynamicsCommand, UncheckedRequestIsAnInternalError) {
     threw = true;
   }
   CHECK(threw);
+}
+
+// --robot: Go1's planar leg standing (hip 0.9, knee -1.8 rad) against the
+// gravity torque worked out by hand from the URDF's masses, each its own
+// point (thigh, the knee rotor fixed to the thigh, calf, foot): with every
+// axis +y, a point's height z has dz/dq = -(x - x_joint), so
+// G_hip = -g sum m (x - x_hip) over everything below the hip and
+// G_knee = -g sum m (x - x_knee) over the calf and foot.
+TEST(DynamicsCommand, RobotFileGravityMatchesHandComputation) {
+  const double q1 = 0.9, q2 = -1.8, g = 9.81;
+  // x of a point p of the thigh frame (the hip at the origin), and of the calf frame.
+  auto thigh_x = [&](double px, double pz) { return px * std::cos(q1) + pz * std::sin(q1); };
+  const double knee_x = thigh_x(0.0, -0.213);
+  auto calf_x = [&](double px, double pz) { return knee_x + px * std::cos(q1 + q2) + pz * std::sin(q1 + q2); };
+  const double calf_moment = 0.135862 * (calf_x(0.006197, -0.116695) - knee_x) + 0.06 * (calf_x(0.0, -0.213) - knee_x);
+  const double hip_moment = 0.92 * thigh_x(-0.003342, -0.033451) + 0.089 * thigh_x(0.0, 0.0) +
+                            0.135862 * calf_x(0.006197, -0.116695) + 0.06 * calf_x(0.0, -0.213);
+  const double expected_hip = -g * hip_moment;
+  const double expected_knee = -g * calf_moment;
+
+  std::ostringstream out, err;
+  const int status = sim_cli::run_dynamics({"--leg", "planar", "--robot", std::string(UNTANGLE_SOURCE_DIR) + "/robots/go1/go1.yaml",
+                                            "--q", "0.9,-1.8", "--qd", "0,0"},
+                                           out, err);
+  LONGS_EQUAL(0, status);
+  const JsonValue json = sim_cli_test::parse_json(out.str());
+  STRCMP_EQUAL("go1", json.at("robot").text.c_str());
+  DOUBLES_EQUAL(expected_hip, json.at("G")[0].number, 1e-12 * std::fabs(expected_hip));
+  DOUBLES_EQUAL(expected_knee, json.at("G")[1].number, 1e-12 * std::fabs(expected_knee));
+  // A sanity figure: the standing leg's hip holds a few tenths of a N m, not zero.
+  CHECK(std::fabs(expected_hip) > 0.05);
+}
+
+TEST(DynamicsCommand, BadRobotFileIsOneLine) {
+  const std::string path = std::string(UNTANGLE_SOURCE_DIR) + "/robots/go1/no_such_robot.yaml";
+  std::ostringstream out, err;
+  const int status =
+      sim_cli::run_cli({"dynamics", "--leg", "planar", "--robot", path, "--q", "0.9,-1.8", "--qd", "0,0"}, out, err);
+  LONGS_EQUAL(2, status);
+  STRCMP_EQUAL("", out.str().c_str());
+  STRCMP_EQUAL(("sim_host dynamics: --robot: " + path + ":0: (file): cannot be read\n").c_str(), err.str().c_str());
 }

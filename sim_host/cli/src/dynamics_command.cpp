@@ -29,15 +29,17 @@ const char* const kUnitsNote =
     "Planar foot_position is [x, z].";
 
 const char* const kUsage =
-    "usage: sim_host dynamics --leg planar|spirit3 [--corner FL|BL|FR|BR] --q a,b[,c] --qd a,b[,c]\n"
+    "usage: sim_host dynamics --leg planar|spirit3 [--corner FL|BL|FR|BR] [--robot FILE] --q a,b[,c] --qd a,b[,c]\n"
     "\n"
-    "Prints the dynamics terms of one Spirit-40 leg at (q, qd) as one JSON object:\n"
+    "Prints the dynamics terms of one leg (Spirit-40's, or --robot's) at (q, qd) as one JSON object:\n"
     "M (rows), G, Cqd = C(q,qd) qd, CTqd = C(q,qd)^T qd, beta = G - C^T qd, the foot\n"
     "position, and the model parameters used. Numbers have 17 significant digits.\n"
     "\n"
     "options:\n"
     "  --leg planar|spirit3   planar: hip, knee (2 values); spirit3: abad, hip, knee (3 values)\n"
     "  --corner FL|BL|FR|BR   the leg's corner (default FL)\n"
+    "  --robot FILE           a robot file (docs/ROBOT_FILE.md, e.g. robots/go1/go1.yaml);\n"
+    "                         default the built-in Spirit-40\n"
     "  --q a,b[,c]            joint angles in rad, within the joint limits\n"
     "  --qd a,b[,c]           joint velocities in rad/s, within the speed limits\n"
     "  -h, --help             print this help and exit\n"
@@ -100,11 +102,24 @@ template <int N> void check_ranges(const untangle::LegParams<double, N>& p, cons
   }
 }
 
+const untangle::LegParams<double, 3>& leg_of(const DynamicsRequest& r) {
+  return r.robot.legs[static_cast<std::size_t>(r.corner)];
+}
+
 void check_ranges(const DynamicsRequest& r) {
   if (r.leg == LegKind::kPlanar) {
-    check_ranges(untangle::spirit40_planar_params<double>(r.corner), r);
+    check_ranges(untangle::sagittal_leg_params(leg_of(r)), r);
   } else {
-    check_ranges(untangle::spirit40_leg_params<double>(r.corner), r);
+    check_ranges(leg_of(r), r);
+  }
+}
+
+/// --robot's file, read and checked; a bad file is one line naming file, line and key.
+untangle::robots::RobotDescription read_robot(const std::string& path) {
+  try {
+    return untangle::robots::load_robot_file(path);
+  } catch (const untangle::robots::RobotFileError& e) {
+    throw UsageError(std::string("--robot: ") + e.what());
   }
 }
 
@@ -185,7 +200,7 @@ std::string leg_json(const DynamicsRequest& r, const typename Model::Params& par
   Model model;
   const untangle::ParamStatus status = model.set_params(params);
   if (status != untangle::ParamStatus::kOk)
-    throw std::logic_error(std::string("the model refused the Spirit-40 parameter set: ") + untangle::to_string(status));
+    throw std::logic_error("the model refused the " + r.robot.name + " parameter set: " + untangle::to_string(status));
   const Vector q = Eigen::Map<const Vector>(r.q.data());
   const Vector qd = Eigen::Map<const Vector>(r.qd.data());
   typename Model::Dynamics d;
@@ -193,7 +208,7 @@ std::string leg_json(const DynamicsRequest& r, const typename Model::Params& par
 
   JsonWriter w;
   w.begin_object();
-  w.key("robot").value("spirit40");
+  w.key("robot").value(r.robot.name);
   w.key("leg").value(to_string(r.leg));
   w.key("corner").value(corner_name(r.corner));
   w.key("units").value(kUnitsNote);
@@ -235,7 +250,7 @@ const char* corner_name(Corner corner) {
 const char* dynamics_usage() { return kUsage; }
 
 DynamicsArgs parse_dynamics_args(const std::vector<std::string>& args) {
-  const ScannedOptions opts = scan_options(args, {"--leg", "--corner", "--q", "--qd"});
+  const ScannedOptions opts = scan_options(args, {"--leg", "--corner", "--robot", "--q", "--qd"});
   DynamicsArgs out;
   if (opts.help) {
     out.help = true;
@@ -246,6 +261,8 @@ DynamicsArgs parse_dynamics_args(const std::vector<std::string>& args) {
   r.leg = parse_leg(required(opts, "--leg"));
   const auto corner = opts.values.find("--corner");
   if (corner != opts.values.end()) r.corner = parse_corner(corner->second);
+  const auto robot = opts.values.find("--robot");
+  if (robot != opts.values.end()) r.robot = read_robot(robot->second);
   r.q = parse_joint_values(opts, "--q", r.leg);
   r.qd = parse_joint_values(opts, "--qd", r.leg);
   check_ranges(r);
@@ -254,11 +271,9 @@ DynamicsArgs parse_dynamics_args(const std::vector<std::string>& args) {
 
 std::string dynamics_json(const DynamicsRequest& r) {
   if (r.leg == LegKind::kPlanar) {
-    return leg_json<untangle::PlanarLeg<double>>(r, untangle::spirit40_planar_params<double>(r.corner), kPlanarJoints,
-                                                 kPlanarLinks);
+    return leg_json<untangle::PlanarLeg<double>>(r, untangle::sagittal_leg_params(leg_of(r)), kPlanarJoints, kPlanarLinks);
   }
-  return leg_json<untangle::Spirit3Leg<double>>(r, untangle::spirit40_leg_params<double>(r.corner), kSpirit3Joints,
-                                                kSpirit3Links);
+  return leg_json<untangle::Spirit3Leg<double>>(r, leg_of(r), kSpirit3Joints, kSpirit3Links);
 }
 
 int run_dynamics(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {

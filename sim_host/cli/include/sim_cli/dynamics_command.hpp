@@ -1,5 +1,6 @@
-// `sim_host dynamics`: the dynamics terms of one Spirit-40 leg at (q, qd), as
-// one JSON object, for checking the model from outside.
+// `sim_host dynamics`: the dynamics terms of one leg at (q, qd), as one JSON
+// object, for checking the model from outside. The leg is Spirit-40's unless
+// --robot names a robot file (docs/ROBOT_FILE.md).
 #pragma once
 
 #include <iosfwd>
@@ -7,6 +8,8 @@
 #include <vector>
 
 #include "leg_model/leg_params.hpp"
+#include "robots/robot_description.hpp"
+#include "robots/robot_file.hpp"
 
 namespace sim_cli {
 
@@ -19,6 +22,8 @@ struct DynamicsRequest {
   untangle::Corner corner = untangle::Corner::kFrontLeft;
   std::vector<double> q;
   std::vector<double> qd;
+  /// The robot whose legs are used: the built-in Spirit-40, or --robot's file.
+  untangle::robots::RobotDescription robot = untangle::robots::spirit40_robot();
 };
 
 struct DynamicsArgs {
