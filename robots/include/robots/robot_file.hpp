@@ -27,10 +27,12 @@ RobotDescription spirit40_robot();
 /// the YAML file's directory). Throws RobotFileError.
 RobotDescription load_robot_file(const std::string& path);
 
-/// The checks across fields (every leg passes set_params for the planar and
-/// the spirit3 models, soft stops inside the joint limits, the knee below the
-/// hip and the foot below the knee at the standing pose, ...). Throws
-/// RobotFileError naming `d.file`.
+/// The checks across fields (docs/ROBOT_FILE.md, "Checks across fields"):
+/// ab/ad axis +-x, hip and knee axes +-y; every leg passes set_params for the
+/// spirit3 model and its sagittal part for the planar model; reach (thigh +
+/// shin) > 0.1 m; masses positive; soft stops inside every corner's hip / knee
+/// limits. Throws RobotFileError naming `d.file` and the line of the key
+/// concerned (from `d.key_lines`; 0 when built in).
 void check_robot(const RobotDescription& d);
 
 }  // namespace robots
