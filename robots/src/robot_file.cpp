@@ -101,7 +101,9 @@ class RobotReader {
   FileSpec read() {
     const YAML::Node root = y_.load();
     if (!root.IsMap()) y_.fail(root, "", "a robot file is a mapping of keys (name, leg, body, ...)");
-    spec_.urdf_mode = static_cast<bool>(root["urdf"]);
+    // Through a const node: a non-const operator[] may add the key it looks for.
+    const YAML::Node& const_root = root;
+    spec_.urdf_mode = static_cast<bool>(const_root["urdf"]);
     std::vector<Field> fields = {
         {"name", [&](const YAML::Node& v, const std::string& p) { spec_.name = y_.name(v, p); }, true},
         {"leg", [&](const YAML::Node& v, const std::string& p) { read_leg(v, p); }, true},
