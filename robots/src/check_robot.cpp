@@ -36,8 +36,8 @@ class Checker {
       if (dot == std::string::npos) break;
       k = k.substr(0, dot);
     }
-    throw RobotFileError((d_.file.empty() ? std::string("(built-in ") + d_.name + ")" : d_.file) + ":" + std::to_string(line) +
-                         ": " + key + ": " + rule);
+    throw RobotFileError((d_.file.empty() ? std::string("(built-in ") + d_.name + ")" : d_.file) + ":" +
+                         std::to_string(line) + ": " + key + ": " + rule);
   }
 
   void run() const {
@@ -56,30 +56,40 @@ class Checker {
     // The reaction forms its push and retract directions from these axes
     // (the sagittal plane is x-z): ab/ad about +-x, hip and knee about +-y.
     if (!is_unit(p.joints[0].axis, 0))
-      fail("leg.abad.axis", "the " + corner + " ab/ad axis must be +x or -x (the reaction's directions are formed in the x-z plane about it)");
+      fail("leg.abad.axis",
+           "the " + corner +
+               " ab/ad axis must be +x or -x (the reaction's directions are formed in the x-z plane about it)");
     if (!is_unit(p.joints[1].axis, 1))
-      fail("leg.hip.axis", "the " + corner + " hip axis must be +y or -y (the reaction's directions are formed from the sagittal joints)");
+      fail("leg.hip.axis",
+           "the " + corner +
+               " hip axis must be +y or -y (the reaction's directions are formed from the sagittal joints)");
     if (!is_unit(p.joints[2].axis, 1))
-      fail("leg.knee.axis", "the " + corner + " knee axis must be +y or -y (the reaction's directions are formed from the sagittal joints)");
+      fail("leg.knee.axis",
+           "the " + corner +
+               " knee axis must be +y or -y (the reaction's directions are formed from the sagittal joints)");
     const char* const joint_keys[] = {"leg.abad", "leg.hip", "leg.knee"};
     for (int i = 0; i < 3; ++i) {
       if (!(p.links[i].mass_kg > 0.0))
-        fail(std::string(joint_keys[i]) + ".link.mass_kg", "the " + corner + " link has mass " + num(p.links[i].mass_kg) + " kg: it must be positive");
+        fail(std::string(joint_keys[i]) + ".link.mass_kg",
+             "the " + corner + " link has mass " + num(p.links[i].mass_kg) + " kg: it must be positive");
       if (!(p.joints[i].q_min_rad < p.joints[i].q_max_rad))
-        fail(std::string(joint_keys[i]) + ".limits", "the " + corner + " joint's q_min_rad " + num(p.joints[i].q_min_rad) +
-                                                         " must be below its q_max_rad " + num(p.joints[i].q_max_rad));
+        fail(std::string(joint_keys[i]) + ".limits", "the " + corner + " joint's q_min_rad " +
+                                                         num(p.joints[i].q_min_rad) + " must be below its q_max_rad " +
+                                                         num(p.joints[i].q_max_rad));
     }
     const double thigh_m = p.joints[2].origin_m.norm();
     const double shin_m = p.foot_m.norm();
     if (!(thigh_m + shin_m > 0.1))
-      fail("leg", "the " + corner + " leg reaches " + num(thigh_m + shin_m) + " m (thigh " + num(thigh_m) + " + shin " + num(shin_m) +
-                      "): it must reach more than 0.1 m");
+      fail("leg", "the " + corner + " leg reaches " + num(thigh_m + shin_m) + " m (thigh " + num(thigh_m) + " + shin " +
+                      num(shin_m) + "): it must reach more than 0.1 m");
     Spirit3Leg<double> spirit;
     const ParamStatus s3 = spirit.set_params(p);
-    if (s3 != ParamStatus::kOk) fail("leg", std::string("the spirit3 model refuses the ") + corner + " leg: " + to_string(s3));
+    if (s3 != ParamStatus::kOk)
+      fail("leg", std::string("the spirit3 model refuses the ") + corner + " leg: " + to_string(s3));
     PlanarLeg<double> planar;
     const ParamStatus s2 = planar.set_params(sagittal_leg_params(p));
-    if (s2 != ParamStatus::kOk) fail("leg", std::string("the planar model refuses the ") + corner + " leg's sagittal part: " + to_string(s2));
+    if (s2 != ParamStatus::kOk)
+      fail("leg", std::string("the planar model refuses the ") + corner + " leg's sagittal part: " + to_string(s2));
   }
 
   void check_soft_stop(const std::optional<double>& stop, int joint, const std::string& key, const char* name) const {
@@ -87,17 +97,20 @@ class Checker {
     for (std::size_t c = 0; c < 4; ++c) {
       const JointParams<double>& j = d_.legs[c].joints[joint];
       if (!(*stop >= j.q_min_rad && *stop <= j.q_max_rad))
-        fail(key, num(*stop) + " rad is outside the " + kCornerNames[c] + " " + name + "'s range [" + num(j.q_min_rad) + ", " +
-                      num(j.q_max_rad) + "] rad: a soft stop must lie inside every corner's joint limits");
+        fail(key, num(*stop) + " rad is outside the " + kCornerNames[c] + " " + name + "'s range [" + num(j.q_min_rad) +
+                      ", " + num(j.q_max_rad) + "] rad: a soft stop must lie inside every corner's joint limits");
     }
   }
 
   void check_body(const RobotBody& b) const {
-    if (!(b.torso_mass_kg > 0.0)) fail("body.torso_mass_kg", num(b.torso_mass_kg) + " kg: the torso's mass must be positive");
+    if (!(b.torso_mass_kg > 0.0))
+      fail("body.torso_mass_kg", num(b.torso_mass_kg) + " kg: the torso's mass must be positive");
     if (!(b.torso_pitch_inertia_kgm2 > 0.0))
-      fail("body.torso_pitch_inertia_kgm2", num(b.torso_pitch_inertia_kgm2) + " kg m^2: the torso's pitch inertia must be positive");
+      fail("body.torso_pitch_inertia_kgm2",
+           num(b.torso_pitch_inertia_kgm2) + " kg m^2: the torso's pitch inertia must be positive");
     if (!(b.hip_pod_mass_kg >= 0.0)) fail("body.hip_pod_mass_kg", num(b.hip_pod_mass_kg) + " kg: must not be negative");
-    if (!(b.torso_length_m > 0.0) || !(b.torso_height_m > 0.0)) fail("body", "the torso's length and height must be positive");
+    if (!(b.torso_length_m > 0.0) || !(b.torso_height_m > 0.0))
+      fail("body", "the torso's length and height must be positive");
   }
 
   const RobotDescription& d_;

@@ -110,9 +110,12 @@ class RobotReader {
         {"overrides", [&](const YAML::Node& v, const std::string& p) { read_overrides(v, p); }},
         {"body", [&](const YAML::Node& v, const std::string& p) { read_body(v, p); }, !spec_.urdf_mode},
         {"soft_stops", [&](const YAML::Node& v, const std::string& p) { read_soft_stops(v, p); }},
-        {"gravity_mps2", [&](const YAML::Node& v, const std::string& p) { spec_.gravity_mps2 = y_.vec3(v, p, kGravity); }},
+        {"gravity_mps2",
+         [&](const YAML::Node& v, const std::string& p) { spec_.gravity_mps2 = y_.vec3(v, p, kGravity); }},
         {"friction_smoothing_radps",
-         [&](const YAML::Node& v, const std::string& p) { spec_.friction_smoothing_radps = y_.number_in(v, p, kSmoothing); }},
+         [&](const YAML::Node& v, const std::string& p) {
+           spec_.friction_smoothing_radps = y_.number_in(v, p, kSmoothing);
+         }},
     };
     if (spec_.urdf_mode)
       fields.push_back({"urdf", [&](const YAML::Node& v, const std::string& p) { read_urdf(v, p); }, true});
@@ -137,7 +140,8 @@ class RobotReader {
     std::array<std::string, 4> pre;
     std::vector<Field> fields;
     for (std::size_t c = 0; c < 4; ++c)
-      fields.push_back({kCornerNames[c], [&pre, c, this](const YAML::Node& v, const std::string& p) { pre[c] = y_.name(v, p); }, true});
+      fields.push_back({kCornerNames[c],
+                        [&pre, c, this](const YAML::Node& v, const std::string& p) { pre[c] = y_.name(v, p); }, true});
     y_.read_map(n, path, fields);
     spec_.urdf.prefixes = pre;
   }
@@ -145,20 +149,32 @@ class RobotReader {
   void read_leg(const YAML::Node& n, const std::string& path) {
     std::vector<Field> fields;
     for (int i = 0; i < 3; ++i)
-      fields.push_back({kJointKeys[i], [this, i](const YAML::Node& v, const std::string& p) { read_joint(v, p, spec_.joints[i]); }, true});
-    fields.push_back({"shin_radius_m", [&](const YAML::Node& v, const std::string& p) { spec_.shin_radius_m = y_.number_in(v, p, kRadius); }, true});
+      fields.push_back({kJointKeys[i],
+                        [this, i](const YAML::Node& v, const std::string& p) { read_joint(v, p, spec_.joints[i]); },
+                        true});
+    fields.push_back(
+        {"shin_radius_m",
+         [&](const YAML::Node& v, const std::string& p) { spec_.shin_radius_m = y_.number_in(v, p, kRadius); }, true});
     if (spec_.urdf_mode) {
       for (const char* k : {"foot_m", "foot_radius_m", "toe"})
         fields.push_back({k, [this](const YAML::Node& v, const std::string& p) {
                             y_.fail(v, p, "given by the URDF (the foot link's fixed joint and its sphere collision)");
                           }});
     } else {
-      fields.push_back({"foot_m", [&](const YAML::Node& v, const std::string& p) { spec_.foot_m = y_.vec3(v, p, kPosition); }, true});
-      fields.push_back({"foot_radius_m", [&](const YAML::Node& v, const std::string& p) { spec_.foot_radius_m = y_.number_in(v, p, kRadius); }, true});
+      fields.push_back({"foot_m",
+                        [&](const YAML::Node& v, const std::string& p) { spec_.foot_m = y_.vec3(v, p, kPosition); },
+                        true});
+      fields.push_back(
+          {"foot_radius_m",
+           [&](const YAML::Node& v, const std::string& p) { spec_.foot_radius_m = y_.number_in(v, p, kRadius); },
+           true});
       fields.push_back({"toe", [&](const YAML::Node& v, const std::string& p) {
-                          y_.read_map(v, p, {{"mass_kg", [&](const YAML::Node& m, const std::string& q) {
-                                                spec_.toe_mass_kg = y_.number_in(m, q, kMass);
-                                              }, true}});
+                          y_.read_map(v, p,
+                                      {{"mass_kg",
+                                        [&](const YAML::Node& m, const std::string& q) {
+                                          spec_.toe_mass_kg = y_.number_in(m, q, kMass);
+                                        },
+                                        true}});
                         }});
     }
     y_.read_map(n, path, fields);
@@ -176,8 +192,11 @@ class RobotReader {
                             y_.fail(v, p, "given by the URDF (the joint's axis and origin, the child link's inertial)");
                           }});
     } else {
-      fields.push_back({"axis", [&](const YAML::Node& v, const std::string& p) { j.axis = y_.vec3(v, p, kAxis); }, true});
-      fields.push_back({"origin_m", [&](const YAML::Node& v, const std::string& p) { j.origin_m = y_.vec3(v, p, kPosition); }, true});
+      fields.push_back(
+          {"axis", [&](const YAML::Node& v, const std::string& p) { j.axis = y_.vec3(v, p, kAxis); }, true});
+      fields.push_back({"origin_m",
+                        [&](const YAML::Node& v, const std::string& p) { j.origin_m = y_.vec3(v, p, kPosition); },
+                        true});
       fields.push_back({"link", [&](const YAML::Node& v, const std::string& p) { read_link(v, p, j.link); }, true});
     }
     j.limits.path = path + ".limits";
@@ -186,28 +205,48 @@ class RobotReader {
 
   void read_limits(const YAML::Node& n, const std::string& path, LimitSpec& l, bool all_required) {
     l.path = path;
-    y_.read_map(n, path,
-                {{"q_min_rad", [&](const YAML::Node& v, const std::string& p) { l.q_min_rad = y_.number_in(v, p, kAngle); }, all_required},
-                 {"q_max_rad", [&](const YAML::Node& v, const std::string& p) { l.q_max_rad = y_.number_in(v, p, kAngle); }, all_required},
-                 {"qd_max_radps", [&](const YAML::Node& v, const std::string& p) { l.qd_max_radps = y_.number_in(v, p, kSpeed); }, all_required},
-                 {"tau_max_Nm", [&](const YAML::Node& v, const std::string& p) { l.tau_max_Nm = y_.number_in(v, p, kTorque); }, all_required}});
+    y_.read_map(
+        n, path,
+        {{"q_min_rad", [&](const YAML::Node& v, const std::string& p) { l.q_min_rad = y_.number_in(v, p, kAngle); },
+          all_required},
+         {"q_max_rad", [&](const YAML::Node& v, const std::string& p) { l.q_max_rad = y_.number_in(v, p, kAngle); },
+          all_required},
+         {"qd_max_radps",
+          [&](const YAML::Node& v, const std::string& p) { l.qd_max_radps = y_.number_in(v, p, kSpeed); },
+          all_required},
+         {"tau_max_Nm", [&](const YAML::Node& v, const std::string& p) { l.tau_max_Nm = y_.number_in(v, p, kTorque); },
+          all_required}});
   }
 
   void read_motor(const YAML::Node& n, const std::string& path, MotorSpec& m) {
-    y_.read_map(n, path,
-                {{"rotor_inertia_kgm2", [&](const YAML::Node& v, const std::string& p) { m.rotor_inertia_motor_kgm2 = y_.number_in(v, p, kRotor); }, true},
-                 {"gear_ratio", [&](const YAML::Node& v, const std::string& p) { m.gear_ratio = y_.number_in(v, p, kGear); }, true},
-                 {"torque_constant_NmpA", [&](const YAML::Node& v, const std::string& p) { m.torque_constant_NmpA = y_.number_in(v, p, kTorqueConstant); }, true},
-                 {"coulomb_friction_Nm", [&](const YAML::Node& v, const std::string& p) { m.coulomb_Nm = y_.number_in(v, p, kCoulomb); }, true},
-                 {"viscous_friction_Nms", [&](const YAML::Node& v, const std::string& p) { m.viscous_Nms = y_.number_in(v, p, kViscous); }, true},
-                 {"winding_resistance_ohm", [&](const YAML::Node& v, const std::string& p) { m.resistance_ohm = y_.number_in(v, p, kResistance); }, true}});
+    y_.read_map(
+        n, path,
+        {{"rotor_inertia_kgm2",
+          [&](const YAML::Node& v, const std::string& p) { m.rotor_inertia_motor_kgm2 = y_.number_in(v, p, kRotor); },
+          true},
+         {"gear_ratio", [&](const YAML::Node& v, const std::string& p) { m.gear_ratio = y_.number_in(v, p, kGear); },
+          true},
+         {"torque_constant_NmpA",
+          [&](const YAML::Node& v, const std::string& p) {
+            m.torque_constant_NmpA = y_.number_in(v, p, kTorqueConstant);
+          },
+          true},
+         {"coulomb_friction_Nm",
+          [&](const YAML::Node& v, const std::string& p) { m.coulomb_Nm = y_.number_in(v, p, kCoulomb); }, true},
+         {"viscous_friction_Nms",
+          [&](const YAML::Node& v, const std::string& p) { m.viscous_Nms = y_.number_in(v, p, kViscous); }, true},
+         {"winding_resistance_ohm",
+          [&](const YAML::Node& v, const std::string& p) { m.resistance_ohm = y_.number_in(v, p, kResistance); },
+          true}});
   }
 
   void read_link(const YAML::Node& n, const std::string& path, LinkParams<double>& l) {
-    y_.read_map(n, path,
-                {{"mass_kg", [&](const YAML::Node& v, const std::string& p) { l.mass_kg = y_.number_in(v, p, kMass); }, true},
-                 {"com_m", [&](const YAML::Node& v, const std::string& p) { l.com_m = y_.vec3(v, p, kPosition); }, true},
-                 {"inertia_diag_kgm2", [&](const YAML::Node& v, const std::string& p) { l.inertia_diag_kgm2 = y_.vec3(v, p, kInertia); }, true}});
+    y_.read_map(
+        n, path,
+        {{"mass_kg", [&](const YAML::Node& v, const std::string& p) { l.mass_kg = y_.number_in(v, p, kMass); }, true},
+         {"com_m", [&](const YAML::Node& v, const std::string& p) { l.com_m = y_.vec3(v, p, kPosition); }, true},
+         {"inertia_diag_kgm2",
+          [&](const YAML::Node& v, const std::string& p) { l.inertia_diag_kgm2 = y_.vec3(v, p, kInertia); }, true}});
   }
 
   void read_overrides(const YAML::Node& n, const std::string& path) {
@@ -229,7 +268,9 @@ class RobotReader {
     RobotBody& b = spec_.body;
     const bool urdf = spec_.urdf_mode;
     auto from_urdf = [this](const char* what) {
-      return [this, what](const YAML::Node& v, const std::string& p) { y_.fail(v, p, std::string("given by the URDF (") + what + ")"); };
+      return [this, what](const YAML::Node& v, const std::string& p) {
+        y_.fail(v, p, std::string("given by the URDF (") + what + ")");
+      };
     };
     auto shape = [this](std::optional<double>& slot, const Range& r) {
       return [this, &slot, &r](const YAML::Node& v, const std::string& p) { slot = y_.number_in(v, p, r); };
@@ -260,8 +301,11 @@ class RobotReader {
 
   void read_soft_stops(const YAML::Node& n, const std::string& path) {
     y_.read_map(n, path,
-                {{"hip_rad", [&](const YAML::Node& v, const std::string& p) { spec_.soft_stops.hip_rad = y_.number_in(v, p, kSoftStop); }},
-                 {"knee_rad", [&](const YAML::Node& v, const std::string& p) { spec_.soft_stops.knee_rad = y_.number_in(v, p, kSoftStop); }}});
+                {{"hip_rad", [&](const YAML::Node& v,
+                                 const std::string& p) { spec_.soft_stops.hip_rad = y_.number_in(v, p, kSoftStop); }},
+                 {"knee_rad", [&](const YAML::Node& v, const std::string& p) {
+                    spec_.soft_stops.knee_rad = y_.number_in(v, p, kSoftStop);
+                  }}});
   }
 
   StrictYaml y_;
@@ -283,8 +327,10 @@ LegParams<double, 3> mirrored_leg(const LegParams<double, 3>& fl, Corner c) {
   LegParams<double, 3> p = fl;
   for (int i = 0; i < 3; ++i) {
     const double x_sign = i == 0 ? end : 1.0;
-    p.joints[i].origin_m = Eigen::Vector3d(x_sign * fl.joints[i].origin_m.x(), side * fl.joints[i].origin_m.y(), fl.joints[i].origin_m.z());
-    p.links[i].com_m = Eigen::Vector3d(x_sign * fl.links[i].com_m.x(), side * fl.links[i].com_m.y(), fl.links[i].com_m.z());
+    p.joints[i].origin_m = Eigen::Vector3d(x_sign * fl.joints[i].origin_m.x(), side * fl.joints[i].origin_m.y(),
+                                           fl.joints[i].origin_m.z());
+    p.links[i].com_m =
+        Eigen::Vector3d(x_sign * fl.links[i].com_m.x(), side * fl.links[i].com_m.y(), fl.links[i].com_m.z());
   }
   p.foot_m.y() = side * fl.foot_m.y();
   return p;
@@ -315,7 +361,9 @@ class Assembler {
     }
   }
 
-  [[noreturn]] void fail(const std::string& key, const std::string& rule) const { y_.fail_at_line(line(key), key, rule); }
+  [[noreturn]] void fail(const std::string& key, const std::string& rule) const {
+    y_.fail_at_line(line(key), key, rule);
+  }
 
   /// Overrides the limits by `l`; with `urdf` given, each value must lie inside the URDF's range.
   void apply_limits(JointParams<double>& j, const LimitSpec& l, const detail::UrdfJointLimits* urdf) const {
@@ -324,22 +372,27 @@ class Assembler {
         fail(l.path + "." + key, num(v) + " is outside the URDF's " + range + ": a hardware limit can only tighten it");
     };
     if (l.q_min_rad) {
-      if (urdf) check("q_min_rad", *l.q_min_rad, *l.q_min_rad >= urdf->lower_rad && *l.q_min_rad <= urdf->upper_rad,
-                      "range [" + num(urdf->lower_rad) + ", " + num(urdf->upper_rad) + "] rad");
+      if (urdf)
+        check("q_min_rad", *l.q_min_rad, *l.q_min_rad >= urdf->lower_rad && *l.q_min_rad <= urdf->upper_rad,
+              "range [" + num(urdf->lower_rad) + ", " + num(urdf->upper_rad) + "] rad");
       j.q_min_rad = *l.q_min_rad;
     }
     if (l.q_max_rad) {
-      if (urdf) check("q_max_rad", *l.q_max_rad, *l.q_max_rad >= urdf->lower_rad && *l.q_max_rad <= urdf->upper_rad,
-                      "range [" + num(urdf->lower_rad) + ", " + num(urdf->upper_rad) + "] rad");
+      if (urdf)
+        check("q_max_rad", *l.q_max_rad, *l.q_max_rad >= urdf->lower_rad && *l.q_max_rad <= urdf->upper_rad,
+              "range [" + num(urdf->lower_rad) + ", " + num(urdf->upper_rad) + "] rad");
       j.q_max_rad = *l.q_max_rad;
     }
     if (l.qd_max_radps) {
-      if (urdf) check("qd_max_radps", *l.qd_max_radps, *l.qd_max_radps <= urdf->velocity_radps,
-                      "velocity limit " + num(urdf->velocity_radps) + " rad/s");
+      if (urdf)
+        check("qd_max_radps", *l.qd_max_radps, *l.qd_max_radps <= urdf->velocity_radps,
+              "velocity limit " + num(urdf->velocity_radps) + " rad/s");
       j.qd_max_radps = *l.qd_max_radps;
     }
     if (l.tau_max_Nm) {
-      if (urdf) check("tau_max_Nm", *l.tau_max_Nm, *l.tau_max_Nm <= urdf->effort_Nm, "effort limit " + num(urdf->effort_Nm) + " N m");
+      if (urdf)
+        check("tau_max_Nm", *l.tau_max_Nm, *l.tau_max_Nm <= urdf->effort_Nm,
+              "effort limit " + num(urdf->effort_Nm) + " N m");
       j.tau_max_Nm = *l.tau_max_Nm;
     }
   }
@@ -404,11 +457,13 @@ class Assembler {
     const std::array<std::string, 4>& pre = *s_.urdf.prefixes;
     auto renamed = [&](const std::string& fl_name, std::size_t c, const std::string& key) {
       if (fl_name.compare(0, pre[0].size(), pre[0]) != 0)
-        fail(key, "\"" + fl_name + "\" does not begin with the front-left prefix \"" + pre[0] + "\" (urdf.corner_prefixes.FL)");
+        fail(key, "\"" + fl_name + "\" does not begin with the front-left prefix \"" + pre[0] +
+                      "\" (urdf.corner_prefixes.FL)");
       return pre[c] + fl_name.substr(pre[0].size());
     };
     for (std::size_t c = 0; c < 4; ++c) {
-      for (std::size_t i = 0; i < 3; ++i) names[c].joints[i] = renamed(s_.urdf.joints[i], c, "urdf.joints[" + std::to_string(i) + "]");
+      for (std::size_t i = 0; i < 3; ++i)
+        names[c].joints[i] = renamed(s_.urdf.joints[i], c, "urdf.joints[" + std::to_string(i) + "]");
       names[c].foot = renamed(s_.urdf.foot, c, "urdf.foot");
     }
     return names;
@@ -454,17 +509,20 @@ class Assembler {
     b.hip_pod_mass_kg = d.legs[0].links[0].mass_kg;
     b.hip_pod_pitch_inertia_kgm2 = d.legs[0].links[0].inertia_diag_kgm2.y();
     // The shapes: the URDF's where it has one, the sidecar's otherwise, never both.
-    shape(b.torso_length_m, s_.torso_length_m, r.body.box_size_m ? std::optional<double>(r.body.box_size_m->x()) : std::nullopt,
-          "body.torso_length_m", "the base link's box collision");
-    shape(b.torso_height_m, s_.torso_height_m, r.body.box_size_m ? std::optional<double>(r.body.box_size_m->z()) : std::nullopt,
-          "body.torso_height_m", "the base link's box collision");
+    shape(b.torso_length_m, s_.torso_length_m,
+          r.body.box_size_m ? std::optional<double>(r.body.box_size_m->x()) : std::nullopt, "body.torso_length_m",
+          "the base link's box collision");
+    shape(b.torso_height_m, s_.torso_height_m,
+          r.body.box_size_m ? std::optional<double>(r.body.box_size_m->z()) : std::nullopt, "body.torso_height_m",
+          "the base link's box collision");
     shape(b.hip_pod_radius_m, s_.hip_pod_radius_m, r.legs[0].abad_cylinder_radius_m, "body.hip_pod_radius_m",
           "the ab/ad link's cylinder collision");
   }
 
-  void shape(double& slot, const std::optional<double>& sidecar, const std::optional<double>& urdf, const std::string& key,
-             const char* source) const {
-    if (sidecar && urdf) fail(key, std::string("given by the URDF (") + source + ", " + num(*urdf) + " m): remove it here");
+  void shape(double& slot, const std::optional<double>& sidecar, const std::optional<double>& urdf,
+             const std::string& key, const char* source) const {
+    if (sidecar && urdf)
+      fail(key, std::string("given by the URDF (") + source + ", " + num(*urdf) + " m): remove it here");
     if (!sidecar && !urdf) y_.fail_at_line(line("urdf"), key, std::string("required: the URDF has no ") + source);
     slot = sidecar ? *sidecar : *urdf;
   }

@@ -100,7 +100,8 @@ YAML::Node StrictYaml::load() const {
   try {
     return YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
-    throw RobotFileError(file_ + ":" + std::to_string(e.mark.is_null() ? 0 : e.mark.line + 1) + ": YAML syntax: " + e.msg);
+    throw RobotFileError(file_ + ":" + std::to_string(e.mark.is_null() ? 0 : e.mark.line + 1) +
+                         ": YAML syntax: " + e.msg);
   }
 }
 
@@ -148,7 +149,9 @@ double StrictYaml::number_in(const YAML::Node& n, const std::string& path, const
   const bool low = r.lo_open ? !(v > r.lo) : !(v >= r.lo);
   if (!low && v <= r.hi) return v;
   const std::string unit = r.unit[0] != '\0' ? std::string(" ") + r.unit : std::string();
-  const char* what = (v <= 0.0 && r.lo >= 0.0) ? (v == 0.0 ? "is zero" : "is negative") : low ? "is too small" : "is too large";
+  const char* what = (v <= 0.0 && r.lo >= 0.0) ? (v == 0.0 ? "is zero" : "is negative")
+                     : low                     ? "is too small"
+                                               : "is too large";
   fail(n, path, num(v) + unit + " " + what + ": " + r.rule);
 }
 

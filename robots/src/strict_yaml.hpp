@@ -28,8 +28,8 @@ std::string num(double v);
 struct Range {
   double lo;
   double hi;
-  const char* unit;  ///< "" for a pure number
-  std::string rule;  ///< "a mass must be in (0, 1000] kg"
+  const char* unit;      ///< "" for a pure number
+  std::string rule;      ///< "a mass must be in (0, 1000] kg"
   bool lo_open = false;  ///< lo itself is refused (a mass of 0)
 };
 
@@ -66,7 +66,7 @@ class StrictYaml {
   /// A sequence of `count` names.
   std::vector<std::string> names(const YAML::Node& n, const std::string& path, std::size_t count) const;
 
- /// Every key read so far, by path, with its 1-based line.
+  /// Every key read so far, by path, with its 1-based line.
   const std::map<std::string, int>& key_lines() const { return key_lines_; }
 
  private:

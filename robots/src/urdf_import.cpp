@@ -89,13 +89,15 @@ Body own_body(const urdf::Link& link, const std::string& key) {
   if (!link.inertial) return b;
   const urdf::Inertial& in = *link.inertial;
   if (!is_identity(in.origin.rotation))
-    throw UrdfImportError{key, "link \"" + link.name + "\" has an inertial origin with rpy " + rpy_text(in.origin.rotation) +
+    throw UrdfImportError{key, "link \"" + link.name + "\" has an inertial origin with rpy " +
+                                   rpy_text(in.origin.rotation) +
                                    ": the leg model needs the principal axes parallel to the joint frame (rpy 0 0 0)"};
   const double largest = std::fmax(std::fabs(in.ixx), std::fmax(std::fabs(in.iyy), std::fabs(in.izz)));
   const double product = std::fmax(std::fabs(in.ixy), std::fmax(std::fabs(in.ixz), std::fabs(in.iyz)));
   if (product > kProductTolerance * largest)
-    throw UrdfImportError{key, "link \"" + link.name + "\" has products of inertia (ixy " + num(in.ixy) + ", ixz " + num(in.ixz) +
-                                   ", iyz " + num(in.iyz) + " kg m^2) beyond 1e-9 of its largest moment " + num(largest) +
+    throw UrdfImportError{key, "link \"" + link.name + "\" has products of inertia (ixy " + num(in.ixy) + ", ixz " +
+                                   num(in.ixz) + ", iyz " + num(in.iyz) +
+                                   " kg m^2) beyond 1e-9 of its largest moment " + num(largest) +
                                    " kg m^2: the leg model needs a diagonal inertia in the joint frame"};
   if (!(in.mass > 0.0))
     throw UrdfImportError{key, "link \"" + link.name + "\" has mass " + num(in.mass) + " kg: a mass must be positive"};
@@ -113,10 +115,12 @@ Body folded_body(const urdf::Link& link, const std::string& skip, const std::str
   for (const urdf::JointSharedPtr& j : link.child_joints) {
     if (j->name == skip) continue;
     if (j->type != urdf::Joint::FIXED)
-      throw UrdfImportError{key, "joint \"" + j->name + "\" moves link \"" + j->child_link_name + "\" off the leg's chain at link \"" +
-                                     link.name + "\": only fixed links (feet, rotors) can be folded into a link"};
+      throw UrdfImportError{key, "joint \"" + j->name + "\" moves link \"" + j->child_link_name +
+                                     "\" off the leg's chain at link \"" + link.name +
+                                     "\": only fixed links (feet, rotors) can be folded into a link"};
     if (!is_identity(j->parent_to_joint_origin_transform.rotation))
-      throw UrdfImportError{key, "fixed joint \"" + j->name + "\" has origin rpy " + rpy_text(j->parent_to_joint_origin_transform.rotation) +
+      throw UrdfImportError{key, "fixed joint \"" + j->name + "\" has origin rpy " +
+                                     rpy_text(j->parent_to_joint_origin_transform.rotation) +
                                      ": folding it in needs parallel frames (rpy 0 0 0)"};
     Body child;
     for (const urdf::LinkSharedPtr& l : link.child_links)
@@ -135,31 +139,39 @@ const urdf::Joint& chain_joint(const urdf::ModelInterface& model, const UrdfLegN
   const urdf::JointConstSharedPtr j = model.getJoint(name);
   if (!j) throw UrdfImportError{key, "the URDF has no joint named \"" + name + "\" (the " + names.corner + " leg)"};
   if (j->type != urdf::Joint::REVOLUTE)
-    throw UrdfImportError{key, "joint \"" + name + "\" is not revolute: the leg's chain is three revolute joints with limits"};
+    throw UrdfImportError{
+        key, "joint \"" + name + "\" is not revolute: the leg's chain is three revolute joints with limits"};
   if (j->parent_link_name != parent)
-    throw UrdfImportError{key, "joint \"" + name + "\" hangs off link \"" + j->parent_link_name + "\", expected \"" + parent +
-                                   "\" (the chain runs base, ab/ad, hip, knee)"};
+    throw UrdfImportError{key, "joint \"" + name + "\" hangs off link \"" + j->parent_link_name + "\", expected \"" +
+                                   parent + "\" (the chain runs base, ab/ad, hip, knee)"};
   if (!is_identity(j->parent_to_joint_origin_transform.rotation))
-    throw UrdfImportError{key, "joint \"" + name + "\" has origin rpy " + rpy_text(j->parent_to_joint_origin_transform.rotation) +
+    throw UrdfImportError{key, "joint \"" + name + "\" has origin rpy " +
+                                   rpy_text(j->parent_to_joint_origin_transform.rotation) +
                                    ": the leg model needs every joint frame parallel to the base (rpy 0 0 0)"};
   if (!j->limits) throw UrdfImportError{key, "joint \"" + name + "\" has no <limit>"};
   return *j;
 }
 
 /// Where the foot link sits in `knee_link`'s frame (through fixed joints only), and its sphere radius.
-void find_foot(const urdf::ModelInterface& model, const UrdfLegNames& names, const std::string& knee_link, UrdfLeg& leg) {
+void find_foot(const urdf::ModelInterface& model, const UrdfLegNames& names, const std::string& knee_link,
+               UrdfLeg& leg) {
   const urdf::LinkConstSharedPtr foot = model.getLink(names.foot);
-  if (!foot) throw UrdfImportError{"urdf.foot", "the URDF has no link named \"" + names.foot + "\" (the " + names.corner + " leg)"};
+  if (!foot)
+    throw UrdfImportError{"urdf.foot",
+                          "the URDF has no link named \"" + names.foot + "\" (the " + names.corner + " leg)"};
   Eigen::Vector3d at = Eigen::Vector3d::Zero();
   urdf::LinkConstSharedPtr l = foot;
   while (l && l->name != knee_link) {
     const urdf::JointSharedPtr& j = l->parent_joint;
     if (!j || j->type != urdf::Joint::FIXED)
-      throw UrdfImportError{"urdf.foot", "link \"" + names.foot + "\" is not fixed to \"" + knee_link + "\", the knee's link"};
+      throw UrdfImportError{"urdf.foot",
+                            "link \"" + names.foot + "\" is not fixed to \"" + knee_link + "\", the knee's link"};
     at += vec(j->parent_to_joint_origin_transform.position);
     l = l->getParent();
   }
-  if (!l) throw UrdfImportError{"urdf.foot", "link \"" + names.foot + "\" is not below \"" + knee_link + "\", the knee's link"};
+  if (!l)
+    throw UrdfImportError{"urdf.foot",
+                          "link \"" + names.foot + "\" is not below \"" + knee_link + "\", the knee's link"};
   leg.foot_m = at;
   for (const urdf::CollisionSharedPtr& c : foot->collision_array) {
     if (c->geometry && c->geometry->type == urdf::Geometry::SPHERE) {
@@ -167,7 +179,8 @@ void find_foot(const urdf::ModelInterface& model, const UrdfLegNames& names, con
       return;
     }
   }
-  throw UrdfImportError{"urdf.foot", "link \"" + names.foot + "\" has no sphere collision: the toe's radius comes from it"};
+  throw UrdfImportError{"urdf.foot",
+                        "link \"" + names.foot + "\" has no sphere collision: the toe's radius comes from it"};
 }
 
 std::optional<double> cylinder_radius(const urdf::Link& link) {
@@ -203,7 +216,8 @@ UrdfLeg import_leg(const urdf::ModelInterface& model, const std::string& base, c
     const urdf::LinkConstSharedPtr link = model.getLink(j.child_link_name);
     const std::string next = i < 2 ? joints[i + 1]->name : std::string();
     const Body b = folded_body(*link, next, key);
-    if (!(b.mass_kg > 0.0)) throw UrdfImportError{key, "link \"" + link->name + "\" and its fixed children have no mass"};
+    if (!(b.mass_kg > 0.0))
+      throw UrdfImportError{key, "link \"" + link->name + "\" and its fixed children have no mass"};
     leg.links[k] = link_params(b);
     if (i == 0) leg.abad_cylinder_radius_m = cylinder_radius(*link);
   }
@@ -211,7 +225,8 @@ UrdfLeg import_leg(const urdf::ModelInterface& model, const std::string& base, c
   return leg;
 }
 
-UrdfBody import_body(const urdf::ModelInterface& model, const std::string& base, const std::array<UrdfLegNames, 4>& legs) {
+UrdfBody import_body(const urdf::ModelInterface& model, const std::string& base,
+                     const std::array<UrdfLegNames, 4>& legs) {
   const urdf::LinkConstSharedPtr link = model.getLink(base);
   if (!link) throw UrdfImportError{"urdf.base", "the URDF has no link named \"" + base + "\""};
   // The base with what is fixed to it; the legs' first joints are where the
@@ -222,7 +237,8 @@ UrdfBody import_body(const urdf::ModelInterface& model, const std::string& base,
     for (const UrdfLegNames& n : legs) is_leg = is_leg || j->name == n.joints[0];
     if (is_leg) continue;
     if (j->type != urdf::Joint::FIXED)
-      throw UrdfImportError{"urdf.base", "joint \"" + j->name + "\" moves a link on the base that is not one of the four legs"};
+      throw UrdfImportError{"urdf.base",
+                            "joint \"" + j->name + "\" moves a link on the base that is not one of the four legs"};
     if (!is_identity(j->parent_to_joint_origin_transform.rotation))
       throw UrdfImportError{"urdf.base", "fixed joint \"" + j->name + "\" has origin rpy " +
                                              rpy_text(j->parent_to_joint_origin_transform.rotation) +
@@ -233,7 +249,8 @@ UrdfBody import_body(const urdf::ModelInterface& model, const std::string& base,
     child.com_m += vec(j->parent_to_joint_origin_transform.position);
     b = combined(b, child);
   }
-  if (!(b.mass_kg > 0.0)) throw UrdfImportError{"urdf.base", "link \"" + base + "\" and its fixed children have no mass"};
+  if (!(b.mass_kg > 0.0))
+    throw UrdfImportError{"urdf.base", "link \"" + base + "\" and its fixed children have no mass"};
   UrdfBody out{b.mass_kg, b.inertia_kgm2(1, 1), std::nullopt};
   for (const urdf::CollisionSharedPtr& c : link->collision_array)
     if (c->geometry && c->geometry->type == urdf::Geometry::BOX)

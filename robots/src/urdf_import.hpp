@@ -50,8 +50,8 @@ struct UrdfLeg {
 /// The base link with everything fixed to it.
 struct UrdfBody {
   double mass_kg;
-  double pitch_inertia_kgm2;                     ///< about the combined COM, about y
-  std::optional<Eigen::Vector3d> box_size_m;     ///< the base link's box collision, if any
+  double pitch_inertia_kgm2;                  ///< about the combined COM, about y
+  std::optional<Eigen::Vector3d> box_size_m;  ///< the base link's box collision, if any
 };
 
 struct UrdfRobot {

@@ -69,7 +69,8 @@ void add_fixed_children(KDL::Chain& ch, const urdf::Link& link, urdf::Vector3 at
     child_at.z += j->parent_to_joint_origin_transform.position.z;
     for (const urdf::LinkSharedPtr& l : link.child_links) {
       if (l->name != j->child_link_name) continue;
-      ch.addSegment(KDL::Segment(l->name, KDL::Joint(KDL::Joint::Fixed), KDL::Frame::Identity(), inertia_of(*l, child_at)));
+      ch.addSegment(
+          KDL::Segment(l->name, KDL::Joint(KDL::Joint::Fixed), KDL::Frame::Identity(), inertia_of(*l, child_at)));
       add_fixed_children(ch, *l, child_at);
     }
   }
@@ -84,8 +85,8 @@ KDL::Chain chain_from_urdf(const urdf::ModelInterface& model, const std::string&
     CHECK_TRUE(j != nullptr);
     const KDL::Vector origin = kv(j->parent_to_joint_origin_transform.position);
     const bool fixed = !abad_moves && std::string(name) == "hip_joint";
-    const KDL::Joint joint = fixed ? KDL::Joint(j->name, KDL::Joint::Fixed)
-                                   : KDL::Joint(j->name, origin, kv(j->axis), KDL::Joint::RotAxis);
+    const KDL::Joint joint =
+        fixed ? KDL::Joint(j->name, KDL::Joint::Fixed) : KDL::Joint(j->name, origin, kv(j->axis), KDL::Joint::RotAxis);
     // A Fixed KDL joint sits at the segment's root: the origin goes in the tip frame either way.
     const urdf::LinkConstSharedPtr link = model.getLink(j->child_link_name);
     ch.addSegment(KDL::Segment(link->name, joint, KDL::Frame(origin), inertia_of(*link, urdf::Vector3())));
@@ -145,8 +146,7 @@ struct Worst {
 };
 
 /// The model against KDL at `samples` random states within the joint limits.
-template <typename Model>
-Worst compare(const Model& m, const KDL::Chain& chain, std::uint32_t seed, int samples) {
+template <typename Model> Worst compare(const Model& m, const KDL::Chain& chain, std::uint32_t seed, int samples) {
   std::mt19937 rng(seed);
   Worst w;
   for (int s = 0; s < samples; ++s) {
@@ -181,7 +181,8 @@ std::string urdf_without_offaxis_children(std::string text) {
     }
   }
   std::size_t at = 0;
-  while ((at = text.find("<mass value=\"0.06\"/>", at)) != std::string::npos) text.replace(at, 20, "<mass value=\"1e-12\"/>");
+  while ((at = text.find("<mass value=\"0.06\"/>", at)) != std::string::npos)
+    text.replace(at, 20, "<mass value=\"1e-12\"/>");
   return text;
 }
 
@@ -196,9 +197,10 @@ TEST(Go1Kdl, SagittalLegEveryCorner) {
   CHECK_TRUE(model != nullptr);
   for (std::size_t c = 0; c < 4; ++c) {
     const auto m = without_rotors<untangle::PlanarLeg<double>>(untangle::sagittal_leg_params(d.legs[c]));
-    const Worst w = compare(m, chain_from_urdf(*model, kUrdfPrefixes[c], false), kSeed + static_cast<std::uint32_t>(c), 24);
-    std::printf("\n  Go1 %s sagittal vs KDL, max relative |dM| %.2g |dG| %.2g |dCqd| %.2g", kUrdfPrefixes[c], w.mass, w.gravity,
-                w.coriolis);
+    const Worst w =
+        compare(m, chain_from_urdf(*model, kUrdfPrefixes[c], false), kSeed + static_cast<std::uint32_t>(c), 24);
+    std::printf("\n  Go1 %s sagittal vs KDL, max relative |dM| %.2g |dG| %.2g |dCqd| %.2g", kUrdfPrefixes[c], w.mass,
+                w.gravity, w.coriolis);
     CHECK_TRUE(w.mass <= 1e-9);
     CHECK_TRUE(w.gravity <= 1e-9);
     CHECK_TRUE(w.coriolis <= 1e-9);
@@ -219,9 +221,10 @@ TEST(Go1Kdl, Spirit3LegWithoutOffAxisChildren) {
   CHECK_TRUE(model != nullptr);
   for (std::size_t c = 0; c < 4; ++c) {
     const auto m = without_rotors<untangle::Spirit3Leg<double>>(d.legs[c]);
-    const Worst w = compare(m, chain_from_urdf(*model, kUrdfPrefixes[c], true), kSeed + 10 + static_cast<std::uint32_t>(c), 24);
-    std::printf("\n  Go1 (bare) %s spirit3 vs KDL, max relative |dM| %.2g |dG| %.2g |dCqd| %.2g", kUrdfPrefixes[c], w.mass,
-                w.gravity, w.coriolis);
+    const Worst w =
+        compare(m, chain_from_urdf(*model, kUrdfPrefixes[c], true), kSeed + 10 + static_cast<std::uint32_t>(c), 24);
+    std::printf("\n  Go1 (bare) %s spirit3 vs KDL, max relative |dM| %.2g |dG| %.2g |dCqd| %.2g", kUrdfPrefixes[c],
+                w.mass, w.gravity, w.coriolis);
     CHECK_TRUE(w.mass <= 1e-9);
     CHECK_TRUE(w.gravity <= 1e-9);
     CHECK_TRUE(w.coriolis <= 1e-9);
@@ -237,9 +240,10 @@ TEST(Go1Kdl, Spirit3LegFull) {
   CHECK_TRUE(model != nullptr);
   for (std::size_t c = 0; c < 4; ++c) {
     const auto m = without_rotors<untangle::Spirit3Leg<double>>(d.legs[c]);
-    const Worst w = compare(m, chain_from_urdf(*model, kUrdfPrefixes[c], true), kSeed + 20 + static_cast<std::uint32_t>(c), 24);
-    std::printf("\n  Go1 %s spirit3 vs KDL, max relative |dM| %.2g |dG| %.2g |dCqd| %.2g", kUrdfPrefixes[c], w.mass, w.gravity,
-                w.coriolis);
+    const Worst w =
+        compare(m, chain_from_urdf(*model, kUrdfPrefixes[c], true), kSeed + 20 + static_cast<std::uint32_t>(c), 24);
+    std::printf("\n  Go1 %s spirit3 vs KDL, max relative |dM| %.2g |dG| %.2g |dCqd| %.2g", kUrdfPrefixes[c], w.mass,
+                w.gravity, w.coriolis);
     CHECK_TRUE(w.gravity <= 1e-9);
     CHECK_TRUE(w.mass <= 0.05);
     CHECK_TRUE(w.coriolis <= 0.05);

@@ -204,7 +204,8 @@ TEST(RobotFile, Go1FromUrdf) {
 TEST_GROUP(RobotFileRefusals){};
 
 TEST(RobotFileRefusals, UnknownKey) {
-  const std::string text = replaced(read_text(spirit_path()), "  torso_height_m: 0.104\n", "  torso_height_m: 0.104\n  colour: red\n");
+  const std::string text =
+      replaced(read_text(spirit_path()), "  torso_height_m: 0.104\n", "  torso_height_m: 0.104\n  colour: red\n");
   check_refused(write_case("unknown_key.yaml", text), line_in(text, "colour"), "body.colour", "unknown key");
 }
 
@@ -216,7 +217,8 @@ TEST(RobotFileRefusals, SoftStopOutsideTheKneeRange) {
 
 TEST(RobotFileRefusals, NonPositiveMass) {
   const std::string text = replaced(read_text(spirit_path()), "mass_kg: 0.096", "mass_kg: 0");
-  check_refused(write_case("mass.yaml", text), line_in(text, "mass_kg: 0\n"), "leg.knee.link.mass_kg", "is zero: a mass must be in (0, 1000] kg");
+  check_refused(write_case("mass.yaml", text), line_in(text, "mass_kg: 0\n"), "leg.knee.link.mass_kg",
+                "is zero: a mass must be in (0, 1000] kg");
 }
 
 TEST(RobotFileRefusals, HardwareLimitOutsideTheUrdfRange) {
@@ -239,19 +241,19 @@ TEST(RobotFileRefusals, UrdfJointWithRpy) {
 
 TEST(RobotFileRefusals, UrdfThatDoesNotParse) {
   const std::string sidecar = read_text(go1_path());
-  check_refused(go1_case("garbage", sidecar, "<robot name=\"go1\"><link name=\"trunk\"></robot>\n"), line_in(sidecar, "file:"),
-                "urdf.file", "does not parse as a URDF");
+  check_refused(go1_case("garbage", sidecar, "<robot name=\"go1\"><link name=\"trunk\"></robot>\n"),
+                line_in(sidecar, "file:"), "urdf.file", "does not parse as a URDF");
 }
 
 TEST(RobotFileRefusals, MissingJointName) {
   const std::string sidecar = replaced(read_text(go1_path()), "FL_calf_joint]", "FL_knee_joint]");
-  check_refused(go1_case("missing_joint", sidecar, read_text(kSource + "/robots/go1/go1.urdf")), line_in(sidecar, "joints:"),
-                "urdf.joints[2]", "the URDF has no joint named \"FL_knee_joint\"");
+  check_refused(go1_case("missing_joint", sidecar, read_text(kSource + "/robots/go1/go1.urdf")),
+                line_in(sidecar, "joints:"), "urdf.joints[2]", "the URDF has no joint named \"FL_knee_joint\"");
 }
 
 TEST(RobotFileRefusals, UrdfLinkWithProducts) {
-  const std::string bad = replaced(read_text(kSource + "/robots/go1/go1.urdf"),
-                                   "ixx=\"0.004431760472\" ixy=\"0\"", "ixx=\"0.004431760472\" ixy=\"5.7e-05\"");
+  const std::string bad = replaced(read_text(kSource + "/robots/go1/go1.urdf"), "ixx=\"0.004431760472\" ixy=\"0\"",
+                                   "ixx=\"0.004431760472\" ixy=\"5.7e-05\"");
   const std::string sidecar = read_text(go1_path());
   check_refused(go1_case("products", sidecar, bad), line_in(sidecar, "joints:"), "urdf.joints[1]",
                 "link \"FL_thigh\" has products of inertia");
@@ -259,10 +261,12 @@ TEST(RobotFileRefusals, UrdfLinkWithProducts) {
 
 TEST(RobotFileRefusals, NotPlainDecimal) {
   const std::string text = replaced(read_text(spirit_path()), "gear_ratio: 12", "gear_ratio: 0x0c");
-  check_refused(write_case("hex.yaml", text), line_in(text, "gear_ratio: 0x0c"), "leg.knee.motor.gear_ratio", "expected a number");
+  check_refused(write_case("hex.yaml", text), line_in(text, "gear_ratio: 0x0c"), "leg.knee.motor.gear_ratio",
+                "expected a number");
 }
 
 TEST(RobotFileRefusals, MissingKey) {
   const std::string text = replaced(read_text(spirit_path()), "  shin_radius_m: 0.013\n", "");
-  check_refused(write_case("missing_key.yaml", text), line_in(text, "  abad:"), "leg.shin_radius_m", "required key missing");
+  check_refused(write_case("missing_key.yaml", text), line_in(text, "  abad:"), "leg.shin_radius_m",
+                "required key missing");
 }

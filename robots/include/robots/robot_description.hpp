@@ -17,13 +17,13 @@ namespace robots {
 /// The torso's side view and inertia and the hip pods rigid with it (the
 /// links the planar plant has no joint for: ab/ad held at zero).
 struct RobotBody {
-  double torso_mass_kg = 7.388;            ///< Spirit-40 URDF `body`
+  double torso_mass_kg = 7.388;  ///< Spirit-40 URDF `body`
   double torso_pitch_inertia_kgm2 = 0.1285;
-  double torso_length_m = 0.335;           ///< along x
-  double torso_height_m = 0.104;           ///< along z
-  double hip_pod_mass_kg = 0.575;          ///< each of four, COM on the hip
+  double torso_length_m = 0.335;   ///< along x
+  double torso_height_m = 0.104;   ///< along z
+  double hip_pod_mass_kg = 0.575;  ///< each of four, COM on the hip
   double hip_pod_pitch_inertia_kgm2 = 6.7e-4;
-  double hip_pod_radius_m = 0.055;         ///< the pod's cylinder about the hip, for contact
+  double hip_pod_radius_m = 0.055;  ///< the pod's cylinder about the hip, for contact
 };
 
 /// Where the retraction holds the hip and the knee (ReactionParams'
