@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -16,13 +17,13 @@ namespace robots {
 /// The torso's side view and inertia and the hip pods rigid with it (the
 /// links the planar plant has no joint for: ab/ad held at zero).
 struct RobotBody {
-  double torso_mass_kg = 7.388;            ///< Spirit-40 URDF `body`
+  double torso_mass_kg = 7.388;  ///< Spirit-40 URDF `body`
   double torso_pitch_inertia_kgm2 = 0.1285;
-  double torso_length_m = 0.335;           ///< along x
-  double torso_height_m = 0.104;           ///< along z
-  double hip_pod_mass_kg = 0.575;          ///< each of four, COM on the hip
+  double torso_length_m = 0.335;   ///< along x
+  double torso_height_m = 0.104;   ///< along z
+  double hip_pod_mass_kg = 0.575;  ///< each of four, COM on the hip
   double hip_pod_pitch_inertia_kgm2 = 6.7e-4;
-  double hip_pod_radius_m = 0.055;         ///< the pod's cylinder about the hip, for contact
+  double hip_pod_radius_m = 0.055;  ///< the pod's cylinder about the hip, for contact
 };
 
 /// Where the retraction holds the hip and the knee (ReactionParams'
@@ -41,6 +42,10 @@ struct RobotDescription {
   std::array<LegParams<double, 3>, 4> legs{};
   RobotBody body{};
   RobotSoftStops soft_stops{};
+  /// The 1-based line of each key read from `file` ("soft_stops.knee_rad" ->
+  /// 12), so the checks across fields (check_robot) can point at the line.
+  /// Empty when built in.
+  std::map<std::string, int> key_lines;
 };
 
 }  // namespace robots
