@@ -57,6 +57,7 @@ leg:
   foot_m: [0.206, 0, 0]
   foot_radius_m: 0.02
   shin_radius_m: 0.013
+  thigh_radius_m: 0.0275             # half the URDF upper link box's 0.055 m (side view)
   toe: {mass_kg: 0.015}             # the URDF's toe link, folded into the lower leg at the foot
 
 overrides:

@@ -13,6 +13,7 @@
 #include "hal/link/link_codec.hpp"
 #include "leg_model/planar_leg.hpp"
 #include "leg_model/spirit40_params.hpp"
+#include "reaction/soft_stops.hpp"
 
 namespace {
 
@@ -187,6 +188,18 @@ const char* untangle_status_string(untangle_status status) {
     case UNTANGLE_NOT_CONFIGURED: return "board not configured";
   }
   return "unknown status";
+}
+
+UNTANGLE_SETUP untangle_status untangle_derive_soft_stops(const untangle_planar_leg_params* leg, uint8_t walk_backward,
+                                                          untangle_reaction_params* reaction) {
+  if (leg == nullptr || reaction == nullptr) return UNTANGLE_BAD_ARGUMENT;
+  Model model;
+  if (model.set_params(leg_from_c(*leg)) != ParamStatus::kOk) return UNTANGLE_BAD_LEG_PARAMS;
+  const SoftStops<float> stops =
+      derived_soft_stops(model, walk_backward != 0 ? TravelDirection::kBackward : TravelDirection::kForward);
+  reaction->hip_soft_stop_rad = stops.hip_rad;
+  reaction->knee_soft_stop_rad = stops.knee_rad;
+  return UNTANGLE_OK;
 }
 
 UNTANGLE_SETUP void untangle_spirit40_planar_defaults(untangle_board_config* cfg) {

@@ -49,3 +49,4 @@ leg:
     # -0.888, so only the lower end tightens the URDF's -2.818 ... -0.888.
     limits: {q_min_rad: -2.721}
   shin_radius_m: 0.008               # half the URDF calf's 0.016 m collision box
+  thigh_radius_m: 0.017              # half the thigh collision box's 0.034 m side-view thickness (unitree_ros go1.urdf)

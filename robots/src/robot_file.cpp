@@ -79,7 +79,7 @@ struct FileSpec {
   UrdfSpec urdf;
   JointSpec joints[3];
   Eigen::Vector3d foot_m = Eigen::Vector3d::Zero();
-  double foot_radius_m = 0, shin_radius_m = 0;
+  double foot_radius_m = 0, shin_radius_m = 0, thigh_radius_m = 0;
   std::optional<double> toe_mass_kg;
   LimitSpec end_limits[2][3];  ///< overrides.front / overrides.back, per joint
   RobotBody body{};
@@ -155,6 +155,9 @@ class RobotReader {
     fields.push_back(
         {"shin_radius_m",
          [&](const YAML::Node& v, const std::string& p) { spec_.shin_radius_m = y_.number_in(v, p, kRadius); }, true});
+    fields.push_back(
+        {"thigh_radius_m",
+         [&](const YAML::Node& v, const std::string& p) { spec_.thigh_radius_m = y_.number_in(v, p, kRadius); }, true});
     if (spec_.urdf_mode) {
       for (const char* k : {"foot_m", "foot_radius_m", "toe"})
         fields.push_back({k, [this](const YAML::Node& v, const std::string& p) {
@@ -415,6 +418,7 @@ class Assembler {
       p.shin_radius_m = s_.shin_radius_m;
       for (int i = 0; i < 3; ++i) apply_motor(p.joints[i], s_.joints[i].motor);
     }
+    d.thigh_radius_m = s_.thigh_radius_m;
     d.key_lines = y_.key_lines();
     return d;
   }

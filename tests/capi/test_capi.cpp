@@ -64,6 +64,39 @@ TEST(Config, BadReactionConfig) {
   LONGS_EQUAL(UNTANGLE_BAD_REACTION_CONFIG, init_status(g_cfg));
 }
 
+// Spirit's own stops come back for Spirit; a leg hanging straight down with a
+// Go1-like knee ([-2.721, -0.837] rad) gets stops its joints can reach, and the
+// board then takes the configuration it refused with Spirit's.
+TEST(Config, DerivedSoftStops) {
+  untangle_reaction_params r = g_cfg.reaction;
+  LONGS_EQUAL(UNTANGLE_OK, untangle_derive_soft_stops(&g_cfg.legs[0], 0, &r));
+  DOUBLES_EQUAL(-0.5, r.hip_soft_stop_rad, 1e-5);
+  DOUBLES_EQUAL(0.3, r.knee_soft_stop_rad, 1e-5);
+  for (int i = 0; i < UNTANGLE_NUM_LEGS; ++i) {
+    untangle_planar_leg_params& leg = g_cfg.legs[i];
+    for (int j = 0; j < UNTANGLE_LEG_DOF; ++j) leg.joints[j].axis[1] = 1.0f;
+    leg.joints[1].origin_m[0] = 0.0f;
+    leg.joints[1].origin_m[2] = -0.206f;
+    leg.foot_m[0] = 0.0f;
+    leg.foot_m[2] = -0.206f;
+    leg.links[1].com_m[0] = 0.0f;
+    leg.links[1].com_m[2] = -0.09f;
+    leg.joints[0].q_min_rad = -0.663f;
+    leg.joints[0].q_max_rad = 2.966f;
+    leg.joints[1].q_min_rad = -2.721f;
+    leg.joints[1].q_max_rad = -0.837f;
+  }
+  LONGS_EQUAL(UNTANGLE_SOFT_STOP_OUTSIDE_JOINT_RANGE, init_status(g_cfg));
+  LONGS_EQUAL(UNTANGLE_OK, untangle_derive_soft_stops(&g_cfg.legs[0], 0, &g_cfg.reaction));
+  DOUBLES_EQUAL(1.5707963 + 0.5, g_cfg.reaction.hip_soft_stop_rad, 1e-5);  // thigh 0.5 rad above the back horizontal
+  DOUBLES_EQUAL(-2.721 + 0.05, g_cfg.reaction.knee_soft_stop_rad, 1e-5);   // 0.05 rad inside the fold limit
+  LONGS_EQUAL(UNTANGLE_OK, init_status(g_cfg));
+  LONGS_EQUAL(UNTANGLE_BAD_ARGUMENT, untangle_derive_soft_stops(nullptr, 0, &r));
+  LONGS_EQUAL(UNTANGLE_BAD_ARGUMENT, untangle_derive_soft_stops(&g_cfg.legs[0], 0, nullptr));
+  g_cfg.legs[0].links[0].mass_kg = -1.0f;
+  LONGS_EQUAL(UNTANGLE_BAD_LEG_PARAMS, untangle_derive_soft_stops(&g_cfg.legs[0], 0, &r));
+}
+
 TEST(Config, SoftStopOutsideJointRange) {
   // Spirit's knee turns in [0, pi]: a stop at -0.2 rad is never reached.
   g_cfg.reaction.knee_soft_stop_rad = -0.2f;

@@ -79,6 +79,7 @@ void same(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::string&
 }
 
 void check_equal(const RobotDescription& f, const RobotDescription& b) {
+  same(f.thigh_radius_m, b.thigh_radius_m, "thigh radius");
   for (std::size_t c = 0; c < 4; ++c) {
     const auto& pf = f.legs[c];
     const auto& pb = b.legs[c];

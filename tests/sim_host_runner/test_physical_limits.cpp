@@ -118,7 +118,8 @@ TEST(StartInsideRobot, BackwardAheadIsNegativeX) {
 
 // The course files all start clear.
 TEST(StartInsideRobot, ThePaperCoursesStartClear) {
-  for (const char* f : {"four_bungee.yaml", "rigid_bar.yaml", "wire.yaml", "replay_bungee.yaml", "free_walk.yaml"}) {
+  for (const char* f : {"four_bungee.yaml", "rigid_bar.yaml", "wire.yaml", "replay_bungee.yaml", "free_walk.yaml",
+                        "go1_bungee.yaml"}) {
     try {
       sim_runner::check_runnable(sim_runner::load_scenario(std::string(SCENARIOS_DIR) + "/" + f));
     } catch (const ScenarioError& e) {

@@ -143,6 +143,16 @@ typedef struct untangle_board_config {
  * encoders, 10 mA current LSB, 1 kHz, 100-tick link timeout. */
 void untangle_spirit40_planar_defaults(untangle_board_config* cfg);
 
+/* The retraction's soft stops for a leg other than Spirit-40's
+ * (reaction/soft_stops.hpp): the published stops' geometric meaning (thigh
+ * 0.5 rad above the horizontal against travel, 0.3 rad between thigh and
+ * shin) on this leg, inside its joint limits. Writes reaction->hip_soft_stop_rad
+ * and knee_soft_stop_rad; UNTANGLE_BAD_ARGUMENT for a null pointer,
+ * UNTANGLE_BAD_LEG_PARAMS for a leg the model refuses (nothing written). The
+ * Spirit-40 defaults' stops (-0.5, 0.3 rad) are what it gives for Spirit-40. */
+untangle_status untangle_derive_soft_stops(const untangle_planar_leg_params* leg, uint8_t walk_backward,
+                                           untangle_reaction_params* reaction);
+
 typedef struct untangle_board untangle_board;
 
 /* Constructs and configures a board in `storage` (placement). Returns NULL

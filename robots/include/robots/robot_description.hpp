@@ -41,6 +41,10 @@ struct RobotDescription {
   /// models take the sagittal part (sagittal_leg_params).
   std::array<LegParams<double, 3>, 4> legs{};
   RobotBody body{};
+  /// The upper link's half thickness in the side view, for contact (a capsule
+  /// from hip to knee, the knee a sphere of the same radius): Spirit-40's URDF
+  /// box is 0.055 m thick. The lower link's is LegParams::shin_radius_m.
+  double thigh_radius_m = 0.0275;
   RobotSoftStops soft_stops{};
   /// The 1-based line of each key read from `file` ("soft_stops.knee_rad" ->
   /// 12), so the checks across fields (check_robot) can point at the line.

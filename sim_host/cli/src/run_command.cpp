@@ -463,7 +463,7 @@ std::string summary_table(const Scenario& s, uint64_t base_seed, const std::stri
                   std::to_string(trials.size()) + " trial(s) from seed " + std::to_string(base_seed) + " -> " + out_dir +
                   "\n";
   if (!s.obstacles.empty()) {
-    t += "contact geometry (Spirit-40 URDF):";
+    t += "contact geometry (" + s.robot + "):";
     for (const std::string& line : sim_runner::contact_geometry_lines(s)) t += " " + line + ";";
     t += "\n";
   }

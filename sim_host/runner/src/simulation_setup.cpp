@@ -162,10 +162,29 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
 
 bool obstacle_models_available() { return SIM_RUNNER_HAVE_OBSTACLE_FIELD != 0; }
 
+#if SIM_RUNNER_HAVE_OBSTACLE_FIELD
+namespace {
+
+/// The obstacle field a trial of `s` builds: the aisle at world x = 0 (the
+/// Simulation stands the body centre there), the travel's sign, the robot's
+/// upper-link thickness (the torso, pods, shin and toe come from the plant).
+untangle::sim::ObstacleFieldConfig field_config(const Scenario& s, uint64_t seed, int64_t plant_steps_per_tick) {
+  untangle::sim::ObstacleFieldConfig config;
+  config.aisle_origin_x_m = 0.0;
+  config.travel_sign = s.gait.speed_mps < 0.0 ? -1.0 : 1.0;
+  config.plant_steps_per_tick = plant_steps_per_tick;
+  config.seed = seed;  // vines: a seeded tangle, different per trial like the noise
+  if (s.robot_description != nullptr) config.geometry.upper_link_radius_m = s.robot_description->thigh_radius_m;
+  return config;
+}
+
+}  // namespace
+#endif
+
 std::vector<std::string> contact_geometry_lines(const Scenario& s) {
 #if SIM_RUNNER_HAVE_OBSTACLE_FIELD
   const untangle::sim::Plant plant(simulation_config(s, s.sim.seed).plant);
-  return untangle::sim::describe_contact_geometry(plant, untangle::sim::ObstacleFieldConfig{}.geometry);
+  return untangle::sim::describe_contact_geometry(plant, field_config(s, s.sim.seed, 1).geometry);
 #else
   (void)s;
   return {};
@@ -175,12 +194,8 @@ std::vector<std::string> contact_geometry_lines(const Scenario& s) {
 void attach_obstacle_field(const Scenario& s, uint64_t seed, TrialSimulation& t) {
   if (s.obstacles.empty()) return;
 #if SIM_RUNNER_HAVE_OBSTACLE_FIELD
-  untangle::sim::ObstacleFieldConfig config;
-  config.aisle_origin_x_m = 0.0;  // the Simulation stands the body centre at world x = 0
-  config.travel_sign = s.gait.speed_mps < 0.0 ? -1.0 : 1.0;
-  config.plant_steps_per_tick = t.sim->plant_steps_per_tick();
-  config.seed = seed;  // vines: a seeded tangle, different per trial like the noise
-  auto field = std::make_unique<untangle::sim::ObstacleField>(s.obstacles, config);
+  auto field = std::make_unique<untangle::sim::ObstacleField>(s.obstacles,
+                                                              field_config(s, seed, t.sim->plant_steps_per_tick()));
   const untangle::sim::ObstacleField* view = field.get();
   t.obstacles_cleared = [view]() { return view->cleared_count(); };
   t.contacts = [view]() -> const std::vector<untangle::sim::ContactRecord>& { return view->tick_truth().contacts; };
@@ -243,11 +258,7 @@ std::vector<ObstacleStartConflict> obstacles_inside_standing_robot(const Scenari
   // and the field a trial builds (world x = aisle x: the body starts at 0).
   const Simulation sim(simulation_config(s, s.sim.seed));
   const Plant& plant = sim.plant();
-  ObstacleFieldConfig config;
-  config.aisle_origin_x_m = 0.0;
-  config.travel_sign = s.gait.speed_mps < 0.0 ? -1.0 : 1.0;
-  config.plant_steps_per_tick = sim.plant_steps_per_tick();
-  config.seed = s.sim.seed;
+  const ObstacleFieldConfig config = field_config(s, s.sim.seed, sim.plant_steps_per_tick());
   const ObstacleField field(s.obstacles, config);
   const std::vector<RobotSurface> surfaces = robot_surfaces(plant, field.geometry());
   const double margin = kStartClearance_m;

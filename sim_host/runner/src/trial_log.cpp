@@ -200,6 +200,7 @@ TrialGeometry trial_geometry(const Scenario& s, const TrialSimulation& trial) {
   g.torso_height_m = body.torso_height_m;
   g.hip_pod_radius_m = body.hip_pod_radius_m;
   untangle::sim::ContactGeometry contact{};
+  if (s.robot_description != nullptr) contact.upper_link_radius_m = s.robot_description->thigh_radius_m;
 #if SIM_RUNNER_HAVE_OBSTACLE_FIELD
   if (trial.field != nullptr) contact = trial.field->geometry();
 #endif
