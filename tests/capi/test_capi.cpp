@@ -30,9 +30,10 @@ untangle_status init_status(const untangle_board_config& cfg) {
 
 }  // namespace
 
-TEST_GROUP(Config) {
-  void setup() override { untangle_spirit40_planar_defaults(&g_cfg); }
-};
+TEST_GROUP(Config){void setup() override{untangle_spirit40_planar_defaults(&g_cfg);
+}
+}
+;
 
 TEST(Config, DefaultsConfigure) { LONGS_EQUAL(UNTANGLE_OK, init_status(g_cfg)); }
 
@@ -233,7 +234,7 @@ TEST(BitExact, StepMatchesBoardSupervisor) {
       MEMCMP_EQUAL(e, a, la);
     }
   }
-  CHECK(nonzero > 100);                     // the comparison saw real torques
+  CHECK(nonzero > 100);                               // the comparison saw real torques
   CHECK(out.board_faults & link::kFaultLinkTimeout);  // and the planner's silence at the end
 }
 
