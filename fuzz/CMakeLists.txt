@@ -54,8 +54,19 @@ add_library(untangle_fuzz_replay STATIC
 target_link_libraries(untangle_fuzz_replay PUBLIC untangle_fuzz_core)
 
 # The scenario reader and what its checks call (sim_host's runner, plant and
-# obstacles), with Debian's yaml-cpp (not instrumented: it is not ours).
+# obstacles, and the robot-file reader a scenario's `robot: {file: ...}`
+# uses), with Debian's yaml-cpp and urdfdom (not instrumented: not ours).
 find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)
+add_library(untangle_fuzz_robots STATIC
+  ${UNTANGLE_ROOT}/robots/src/robot_file.cpp
+  ${UNTANGLE_ROOT}/robots/src/strict_yaml.cpp
+  ${UNTANGLE_ROOT}/robots/src/urdf_import.cpp
+  ${UNTANGLE_ROOT}/robots/src/check_robot.cpp)
+target_include_directories(untangle_fuzz_robots PUBLIC ${UNTANGLE_ROOT}/robots/include PRIVATE ${UNTANGLE_ROOT}/robots/src)
+target_include_directories(untangle_fuzz_robots SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(untangle_fuzz_robots PUBLIC untangle_fuzz_core yaml-cpp urdfdom::urdfdom_model ${console_bridge_LIBRARIES})
 file(GLOB _fuzz_sim_sources
   ${UNTANGLE_ROOT}/sim_host/plant/src/*.cpp
   ${UNTANGLE_ROOT}/sim_host/obstacles/src/*.cpp
@@ -67,7 +78,7 @@ target_include_directories(untangle_fuzz_sim PUBLIC
   ${UNTANGLE_ROOT}/sim_host/plant/include
   ${UNTANGLE_ROOT}/sim_host/obstacles/include
   ${UNTANGLE_ROOT}/sim_host/runner/include)
-target_link_libraries(untangle_fuzz_sim PUBLIC untangle_fuzz_replay yaml-cpp)
+target_link_libraries(untangle_fuzz_sim PUBLIC untangle_fuzz_replay untangle_fuzz_robots yaml-cpp)
 
 # The planner's capture decoder (planner_link/, host only), over the core's codec.
 add_library(untangle_fuzz_planner_link STATIC
@@ -77,7 +88,7 @@ target_include_directories(untangle_fuzz_planner_link PUBLIC ${UNTANGLE_ROOT}/pl
 target_link_libraries(untangle_fuzz_planner_link PUBLIC untangle_fuzz_core)
 
 set(UNTANGLE_FUZZ_TARGETS fuzz_cobs fuzz_link_receiver fuzz_frame_roundtrip fuzz_board_tick fuzz_replay_reader
-    fuzz_scenario_reader fuzz_capture_decoder)
+    fuzz_scenario_reader fuzz_capture_decoder fuzz_robot_file)
 foreach(t ${UNTANGLE_FUZZ_TARGETS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE untangle_fuzz_core)
@@ -87,6 +98,8 @@ endforeach()
 target_link_libraries(fuzz_replay_reader PRIVATE untangle_fuzz_replay)
 target_link_libraries(fuzz_scenario_reader PRIVATE untangle_fuzz_sim)
 target_link_libraries(fuzz_capture_decoder PRIVATE untangle_fuzz_planner_link)
+target_link_libraries(fuzz_robot_file PRIVATE untangle_fuzz_robots)
+target_compile_definitions(fuzz_robot_file PRIVATE FUZZ_ROBOTS_DIR="${UNTANGLE_ROOT}/robots")
 
 # Writes the seed corpora (fuzz/corpus/<target>/): valid frames of both
 # messages and board tick sequences. Not a fuzz target; run by hand.

@@ -10,7 +10,7 @@ build="$root/build/fuzz"
 seconds=${FUZZ_SECONDS:-60}
 jobs=${FUZZ_JOBS:-2}
 cxx=${FUZZ_CXX:-clang++}
-targets=${FUZZ_TARGETS:-"fuzz_cobs fuzz_link_receiver fuzz_frame_roundtrip fuzz_board_tick fuzz_replay_reader fuzz_scenario_reader fuzz_capture_decoder"}
+targets=${FUZZ_TARGETS:-"fuzz_cobs fuzz_link_receiver fuzz_frame_roundtrip fuzz_board_tick fuzz_replay_reader fuzz_scenario_reader fuzz_capture_decoder fuzz_robot_file"}
 
 cmake -S "$root/fuzz" -B "$build" -DCMAKE_CXX_COMPILER="$cxx" >/dev/null || exit 1
 # shellcheck disable=SC2086

@@ -24,5 +24,5 @@ add_library(untangle::robot_files ALIAS untangle_robot_files)
 target_include_directories(untangle_robot_files PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(untangle_robot_files SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(untangle_robot_files PUBLIC untangle::robot_description
-                      PRIVATE yaml-cpp urdfdom::urdfdom_model ${console_bridge_LIBRARIES})
+                      PRIVATE untangle::reaction yaml-cpp urdfdom::urdfdom_model ${console_bridge_LIBRARIES})
 untangle_host_flags(untangle_robot_files)

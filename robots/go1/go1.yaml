@@ -3,8 +3,10 @@
 # sidecar gives what a URDF lacks.
 # Sources: unitreerobotics/unitree_ros, robots/go1_description/urdf/go1.urdf and
 # xacro/const.xacro (BSD-3-Clause) for the URDF's numbers; the Unitree legged SDK's
-# go1_const.h for the hardware joint ranges; rotor inertia and gear ratios as
-# published by Unitree for the Go1 motor. Assumed (not published) and marked below:
+# go1_const.h for the hardware joint ranges; the rotor inertia from the URDF's
+# rotor links. The gear ratios are approximate: 6.33 is the figure commonly
+# reported for the Go1 motor and 1.5 the knee linkage's extra reduction, neither
+# in the URDF nor the SDK headers. Assumed (not published) and marked below:
 # torque constant, friction, winding resistance.
 name: go1
 

@@ -13,9 +13,12 @@ namespace robots {
 
 namespace {
 
+/// The shortest thigh or shin (side view) a leg may have: 2 cm, far below any
+/// walking robot's, and enough for the reaction's angles to be defined.
+constexpr double kMinSagittalLink_m = 0.02;
+
 using detail::num;
 
-const char* const kCornerNames[] = {"FL", "BL", "FR", "BR"};
 
 class Checker {
  public:
@@ -41,7 +44,7 @@ class Checker {
   }
 
   void run() const {
-    for (std::size_t c = 0; c < 4; ++c) check_leg(d_.legs[c], kCornerNames[c]);
+    for (std::size_t c = 0; c < 4; ++c) check_leg(d_.legs[c], corner_name(static_cast<Corner>(c)));
     check_soft_stop(d_.soft_stops.hip_rad, 1, "soft_stops.hip_rad", "hip");
     check_soft_stop(d_.soft_stops.knee_rad, 2, "soft_stops.knee_rad", "knee");
     check_body(d_.body);
@@ -77,11 +80,23 @@ class Checker {
                                                          num(p.joints[i].q_min_rad) + " must be below its q_max_rad " +
                                                          num(p.joints[i].q_max_rad));
     }
-    const double thigh_m = p.joints[2].origin_m.norm();
-    const double shin_m = p.foot_m.norm();
-    if (!(thigh_m + shin_m > 0.1))
-      fail("leg", "the " + corner + " leg reaches " + num(thigh_m + shin_m) + " m (thigh " + num(thigh_m) + " + shin " +
-                      num(shin_m) + "): it must reach more than 0.1 m");
+    for (int i = 0; i < 3; ++i) {
+      // A rigid body's principal moments obey the triangle inequality
+      // (I_a + I_b >= I_c: each is a sum of two of the three second moments).
+      const Eigen::Vector3d& I = p.links[i].inertia_diag_kgm2;
+      const double slack = 1e-9 * I.sum();
+      if (I.x() + I.y() < I.z() - slack || I.y() + I.z() < I.x() - slack || I.z() + I.x() < I.y() - slack)
+        fail(std::string(joint_keys[i]) + ".link.inertia_diag_kgm2",
+             "the " + corner + " link's principal inertia [" + num(I.x()) + ", " + num(I.y()) + ", " + num(I.z()) +
+                 "] kg m^2 breaks the triangle inequality (I_a + I_b >= I_c): no rigid body has it");
+    }
+    // The planar models and the reaction work in the x-z plane: the thigh and
+    // shin lengths that count are their side-view ones.
+    const double thigh_m = std::hypot(p.joints[2].origin_m.x(), p.joints[2].origin_m.z());
+    const double shin_m = std::hypot(p.foot_m.x(), p.foot_m.z());
+    if (!(thigh_m >= kMinSagittalLink_m) || !(shin_m >= kMinSagittalLink_m))
+      fail("leg", "the " + corner + " leg's thigh and shin are " + num(thigh_m) + " and " + num(shin_m) +
+                      " m long in the side view (x-z): each must be at least " + num(kMinSagittalLink_m) + " m");
     Spirit3Leg<double> spirit;
     const ParamStatus s3 = spirit.set_params(p);
     if (s3 != ParamStatus::kOk)
@@ -97,7 +112,7 @@ class Checker {
     for (std::size_t c = 0; c < 4; ++c) {
       const JointParams<double>& j = d_.legs[c].joints[joint];
       if (!(*stop >= j.q_min_rad && *stop <= j.q_max_rad))
-        fail(key, num(*stop) + " rad is outside the " + kCornerNames[c] + " " + name + "'s range [" + num(j.q_min_rad) +
+        fail(key, num(*stop) + " rad is outside the " + corner_name(static_cast<Corner>(c)) + " " + name + "'s range [" + num(j.q_min_rad) +
                       ", " + num(j.q_max_rad) + "] rad: a soft stop must lie inside every corner's joint limits");
     }
   }

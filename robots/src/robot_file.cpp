@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "leg_model/spirit40_params.hpp"
+#include "reaction/swing_reaction.hpp"
 #include "strict_yaml.hpp"
 #include "urdf_import.hpp"
 
@@ -20,7 +21,6 @@ using detail::StrictYaml;
 using Field = StrictYaml::Field;
 
 constexpr Corner kCorners[] = {Corner::kFrontLeft, Corner::kBackLeft, Corner::kFrontRight, Corner::kBackRight};
-const char* const kCornerNames[] = {"FL", "BL", "FR", "BR"};
 const char* const kJointKeys[] = {"abad", "hip", "knee"};
 
 // The accepted ranges; the bounds are the leg model's own (leg_params.hpp,
@@ -140,7 +140,7 @@ class RobotReader {
     std::array<std::string, 4> pre;
     std::vector<Field> fields;
     for (std::size_t c = 0; c < 4; ++c)
-      fields.push_back({kCornerNames[c],
+      fields.push_back({corner_name(static_cast<Corner>(c)),
                         [&pre, c, this](const YAML::Node& v, const std::string& p) { pre[c] = y_.name(v, p); }, true});
     y_.read_map(n, path, fields);
     spec_.urdf.prefixes = pre;
@@ -453,7 +453,7 @@ class Assembler {
   std::array<detail::UrdfLegNames, 4> leg_names() const {
     std::array<detail::UrdfLegNames, 4> names;
     for (std::size_t c = 0; c < 4; ++c) {
-      names[c].corner = kCornerNames[c];
+      names[c].corner = corner_name(static_cast<Corner>(c));
       for (std::size_t i = 0; i < 3; ++i) names[c].joints[i] = s_.urdf.joints[i];
       names[c].foot = s_.urdf.foot;
     }
@@ -541,8 +541,9 @@ RobotDescription spirit40_robot() {
   RobotDescription d;
   d.name = "spirit40";
   for (std::size_t c = 0; c < 4; ++c) d.legs[c] = spirit40_leg_params<double>(kCorners[c]);
-  d.soft_stops.hip_rad = -0.5;  // the paper's soft stops (ReactionParams' defaults)
-  d.soft_stops.knee_rad = 0.3;
+  const ReactionParams<double> published;  // the paper's soft stops are ReactionParams' defaults
+  d.soft_stops.hip_rad = published.hip_soft_stop_rad;
+  d.soft_stops.knee_rad = published.knee_soft_stop_rad;
   return d;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -92,11 +93,36 @@ int line_of(const YAML::Node& n) {
   return m.is_null() ? 0 : m.line + 1;
 }
 
+/// YAML::Load reads the first document and drops the rest without a word: a
+/// document marker after content ("---" or "..." at a line's start) is refused.
+void StrictYaml::refuse_second_document(const std::string& text) const {
+  bool content = false;
+  int line = 1;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string row = text.substr(start, end - start);
+    const bool marker = (row.rfind("---", 0) == 0 || row.rfind("...", 0) == 0) &&
+                        (row.size() == 3 || row[3] == ' ' || row[3] == '\t' || row[3] == '\r');
+    if (marker && content)
+      throw RobotFileError(file_ + ":" + std::to_string(line) + ": (file): a second YAML document: a robot file is one");
+    const std::size_t first = row.find_first_not_of(" \t\r");
+    if (!marker && first != std::string::npos && row[first] != '#') content = true;
+    start = end + 1;
+    ++line;
+  }
+}
+
 YAML::Node StrictYaml::load() const {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file_, ec))
+    throw RobotFileError(file_ + ":0: (file): cannot be read: " +
+                         (std::filesystem::exists(file_, ec) ? "not a regular file" : "no such file"));
   std::ifstream in(file_, std::ios::binary);
   if (!in) throw RobotFileError(file_ + ":0: (file): cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
+  refuse_second_document(text.str());
   try {
     return YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
@@ -137,7 +163,9 @@ void StrictYaml::read_map(const YAML::Node& node, const std::string& path, const
 }
 
 double StrictYaml::number(const YAML::Node& n, const std::string& path) const {
-  if (!n.IsScalar() || n.Tag() == "!" || !is_plain_decimal(n.Scalar()))
+  // A plain scalar's tag is "?": a quoted one ("!") is a string, and an
+  // explicit tag (!!float, !foo) asks for a reading this file does not give.
+  if (!n.IsScalar() || n.Tag() != "?" || !is_plain_decimal(n.Scalar()))
     fail(n, path, "expected a number (a plain decimal such as 0.25 or 1.2e-4), got " + describe(n));
   const double v = std::strtod(n.Scalar().c_str(), nullptr);
   if (!std::isfinite(v)) fail(n, path, "\"" + n.Scalar() + "\" is out of the range of a double");

@@ -44,6 +44,7 @@ class StrictYaml {
 
   /// The file's one YAML document; a syntax error is "<file>:<line>: YAML syntax: ...".
   YAML::Node load() const;
+  void refuse_second_document(const std::string& text) const;
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& path, const std::string& rule) const;
   [[noreturn]] void fail_at_line(int line, const std::string& path, const std::string& rule) const;

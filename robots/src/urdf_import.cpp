@@ -1,6 +1,7 @@
 #include "urdf_import.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -33,11 +34,21 @@ class CollectingHandler : public console_bridge::OutputHandler {
 };
 
 urdf::ModelInterfaceSharedPtr parse(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw UrdfImportError{"urdf.file", "\"" + path + "\" is not a readable file"};
   CollectingHandler handler;
   console_bridge::useOutputHandler(&handler);
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDFFile(path);
+  } catch (const std::exception& e) {
+    handler.first_error = e.what();
+  }
   console_bridge::restorePreviousOutputHandler();
-  if (!model) {
+  // urdfdom reports some bad values (an inertia element that is not a number)
+  // as an error and goes on with a zero in its place: any error refuses.
+  if (!model || !handler.first_error.empty()) {
     std::string why = handler.first_error.empty() ? std::string("no reason given") : handler.first_error;
     for (char& c : why)
       if (c == '\n' || c == '\r') c = ' ';

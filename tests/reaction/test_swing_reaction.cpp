@@ -500,6 +500,40 @@ TEST(ReactionSoftStops, StraightDownLegGetsGeometricStopsInsideItsLimits) {
   DOUBLES_EQUAL(-(M_PI - 0.3), l.knee_rad, 1e-6);  // folded backward (knee angles negative)
 }
 
+// In every posture and travel direction (knees away from travel, as the
+// simulator walks, or toward it, as a robot backing up without turning its
+// knees round) each stop lies beyond the standing pose in the direction the
+// reaction drives that joint (the reaction's own signs), inside the limits:
+// a stop short of the stance would hold the joint against the retraction.
+TEST(ReactionSoftStops, EveryStopLiesBeyondTheStanceInTheDriveDirection) {
+  struct Case {
+    const char* name;
+    Leg leg;
+    Eigen::Vector2d stance;
+  };
+  Leg mirrored_spirit;
+  CHECK(mirrored_spirit.set_params(spirit40_knee_forward_params<double>(Corner::kFrontLeft)) == ParamStatus::kOk);
+  Leg mirrored_down;
+  CHECK(mirrored_down.set_params(mirrored_front_to_back(straight_down_leg().params())) == ParamStatus::kOk);
+  const Case cases[] = {{"spirit FL", spirit_leg(Corner::kFrontLeft), kStand},
+                        {"spirit BL", spirit_leg(Corner::kBackLeft), kStand},
+                        {"spirit mirrored", mirrored_spirit, kStand},
+                        {"straight down", straight_down_leg(), Eigen::Vector2d(0.9, -1.8)},
+                        {"straight down mirrored", mirrored_down, Eigen::Vector2d(0.9, -1.8)}};
+  for (const Case& c : cases) {
+    for (TravelDirection d : {TravelDirection::kForward, TravelDirection::kBackward}) {
+      const SoftStops<double> s = derived_soft_stops(c.leg, d);
+      ReactionParams<double> p;
+      p.hip_soft_stop_rad = s.hip_rad;
+      p.knee_soft_stop_rad = s.knee_rad;
+      Reaction r;
+      CHECK_TEXT(r.configure(p, c.leg, SwingStrategy::kOurs, d) == ReactionConfigStatus::kOk, c.name);
+      CHECK_TEXT(r.hip_back_sign() * (s.hip_rad - c.stance(0)) > 0.1, c.name);
+      CHECK_TEXT(r.knee_forward_sign() * (s.knee_rad - c.stance(1)) > 0.1, c.name);
+    }
+  }
+}
+
 // Each stop must be reachable: outside its joint's range configure and a
 // run-time change both refuse it, and the reaction keeps what it had.
 TEST(ReactionSoftStops, ConfigureRefusesStopsOutsideTheJointLimits) {

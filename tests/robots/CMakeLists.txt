@@ -14,7 +14,8 @@ untangle_add_suite(robots
     untangle::robot_files
     urdfdom::urdfdom_model
     ${console_bridge_LIBRARIES}
-    ${orocos_kdl_LIBRARIES})
+    ${orocos_kdl_LIBRARIES}
+    yaml-cpp)
 target_include_directories(robots SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 # The robot files in the source tree; the refusal cases are written to the build tree.
 target_compile_definitions(robots PRIVATE UNTANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -41,6 +41,8 @@
 #include "leg_model/spirit40_params.hpp"
 #include "robots/robot_file.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <CppUTest/TestHarness.h>
 
 namespace {
@@ -258,4 +260,8 @@ void untangle_test_warmup() {
   console_bridge::noOutputHandler();
   (void)urdf::parseURDF("<robot>");  // a parse failure: console_bridge's log path
   console_bridge::restorePreviousOutputHandler();
+  try {
+    (void)YAML::Load("a: !!float 12\nb: !foo 2\n");  // yaml-cpp's tag handling
+  } catch (const YAML::Exception&) {
+  }
 }

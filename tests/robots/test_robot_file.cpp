@@ -271,3 +271,51 @@ TEST(RobotFileRefusals, MissingKey) {
   check_refused(write_case("missing_key.yaml", text), line_in(text, "  abad:"), "leg.shin_radius_m",
                 "required key missing");
 }
+
+// urdfdom reports a value that is not a number (iyy="inf") as an error and
+// goes on with a zero in its place: the importer refuses it.
+TEST(RobotFileRefusals, UrdfValueUrdfdomCouldNotRead) {
+  const std::string bad = replaced(read_text(kSource + "/robots/go1/go1.urdf"), "iyy=\"0.063009565\"", "iyy=\"inf\"");
+  const std::string sidecar = read_text(go1_path());
+  check_refused(go1_case("inf_inertia", sidecar, bad), line_in(sidecar, "file:"), "urdf.file",
+                "does not parse as a URDF");
+}
+
+// A folder named as the URDF, or as the robot file itself: one line, no crash.
+TEST(RobotFileRefusals, FolderInsteadOfAFile) {
+  const std::string sidecar = replaced(read_text(go1_path()), "file: go1.urdf", "file: .");
+  check_refused(write_case("folder_urdf.yaml", sidecar), line_in(sidecar, "file: ."), "urdf.file",
+                "is not a readable file");
+  const std::string dir = write_case("folder_probe.yaml", "name: x\n");
+  const std::string folder = dir.substr(0, dir.rfind('/'));
+  check_refused(folder, 0, "(file)", "cannot be read: not a regular file");
+}
+
+// No rigid body has principal moments that break the triangle inequality.
+TEST(RobotFileRefusals, InertiaNoBodyHas) {
+  const std::string text =
+      replaced(read_text(spirit_path()), "inertia_diag_kgm2: [5e-3, 7e-3, 7e-3]", "inertia_diag_kgm2: [5e-3, 7e-3, 70]");
+  check_refused(write_case("triangle.yaml", text), line_in(text, "inertia_diag_kgm2: [5e-3, 7e-3, 70]"),
+                "leg.hip.link.inertia_diag_kgm2",
+                "breaks the triangle inequality");
+}
+
+// A thigh that lies along y has no length in the side view the models use.
+TEST(RobotFileRefusals, ThighWithNoSideViewLength) {
+  const std::string text = replaced(read_text(spirit_path()), "origin_m: [-0.206, 0, 0]", "origin_m: [0, 0.206, 0]");
+  check_refused(write_case("sideways.yaml", text), line_in(text, "leg:"), "leg",
+                "long in the side view (x-z): each must be at least 0.02 m");
+}
+
+// Explicit YAML tags ask for a reading this format does not give.
+TEST(RobotFileRefusals, TaggedNumber) {
+  const std::string text = replaced(read_text(spirit_path()), "gear_ratio: 12", "gear_ratio: !!float 12");
+  check_refused(write_case("tagged.yaml", text), line_in(text, "gear_ratio: !!float 12"), "leg.knee.motor.gear_ratio",
+                "expected a number");
+}
+
+// A second YAML document would be dropped by the parser without a word.
+TEST(RobotFileRefusals, SecondDocument) {
+  const std::string text = read_text(spirit_path()) + "---\nname: other\n";
+  check_refused(write_case("two_docs.yaml", text), line_in(text, "---\nname: other"), "(file)", "a second YAML document");
+}

@@ -290,5 +290,5 @@ TEST(DynamicsCommand, BadRobotFileIsOneLine) {
       sim_cli::run_cli({"dynamics", "--leg", "planar", "--robot", path, "--q", "0.9,-1.8", "--qd", "0,0"}, out, err);
   LONGS_EQUAL(2, status);
   STRCMP_EQUAL("", out.str().c_str());
-  STRCMP_EQUAL(("sim_host dynamics: --robot: " + path + ":0: (file): cannot be read\n").c_str(), err.str().c_str());
+  STRCMP_EQUAL(("sim_host dynamics: --robot: " + path + ":0: (file): cannot be read: no such file\n").c_str(), err.str().c_str());
 }

@@ -4,6 +4,9 @@
 // from their geometry, and the published detector and reaction clear a bungee
 // the default swing stalls on, with no false detection on a free walk.
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "leg_model/planar_leg.hpp"
@@ -103,6 +106,28 @@ TEST(RobotFileWalk, BungeeIsDetectedAndCleared) {
   const sim_runner::TrialMetrics plain = run_walk(go1_walk("default", 1.0, bungee));
   CHECK_FALSE(plain.success);
   LONGS_EQUAL(0, plain.obstacles_cleared);
+}
+
+// The plant's ground is level: a robot file whose gravity is not along -z is
+// refused, not walked with the plant's own 9.81 m/s^2 while the board's model
+// used the file's.
+TEST(RobotFileWalk, GravityNotAlongMinusZIsRefused) {
+  std::ifstream in(std::string(ROBOTS_DIR) + "/spirit40.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string path = "robot_file_walk_up_gravity.yaml";
+  std::string robot = text.str();
+  robot.replace(robot.find("gravity_mps2: [0, 0, -9.81]"), 27, "gravity_mps2: [0, 0, 9.81]");
+  std::ofstream(path) << robot;
+  std::string m;
+  try {
+    const sim_runner::Scenario s = sim_runner::parse_scenario(
+        "robot: {file: " + std::filesystem::absolute(path).string() + "}\n", "scenarios/robot.yaml");
+    (void)sim_runner::simulation_config(s, 1);
+  } catch (const sim_runner::ScenarioError& e) {
+    m = e.what();
+  }
+  STRCMP_CONTAINS("robot: the robot file's gravity_mps2 [0, 0, 9.81] is not along -z", m.c_str());
 }
 
 // A robot the scenario cannot use is one line naming the scenario, the key

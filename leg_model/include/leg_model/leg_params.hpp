@@ -59,6 +59,11 @@ enum class Corner : uint8_t { kFrontLeft = 0, kBackLeft = 1, kFrontRight = 2, kB
 constexpr bool is_left(Corner c) { return c == Corner::kFrontLeft || c == Corner::kBackLeft; }
 constexpr bool is_front(Corner c) { return c == Corner::kFrontLeft || c == Corner::kFrontRight; }
 
+/// "FL", "BL", "FR", "BR": the name every message, log and file uses.
+constexpr const char* corner_name(Corner c) {
+  return c == Corner::kFrontLeft ? "FL" : c == Corner::kBackLeft ? "BL" : c == Corner::kFrontRight ? "FR" : "BR";
+}
+
 /// Result of checking a parameter set. kOk or the first rule it breaks.
 enum class ParamStatus : uint8_t {
   kOk = 0,

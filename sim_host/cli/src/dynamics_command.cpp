@@ -237,16 +237,6 @@ std::string leg_json(const DynamicsRequest& r, const typename Model::Params& par
 
 const char* to_string(LegKind leg) { return leg == LegKind::kPlanar ? "planar" : "spirit3"; }
 
-const char* corner_name(Corner corner) {
-  switch (corner) {
-    case Corner::kFrontLeft: return "FL";
-    case Corner::kBackLeft: return "BL";
-    case Corner::kFrontRight: return "FR";
-    case Corner::kBackRight: return "BR";
-  }
-  return "?";
-}
-
 const char* dynamics_usage() { return kUsage; }
 
 DynamicsArgs parse_dynamics_args(const std::vector<std::string>& args) {

@@ -10,10 +10,7 @@
 namespace untangle {
 namespace sim {
 
-const char* leg_name(int leg) {
-  static const char* const names[kLegCount] = {"FL", "BL", "FR", "BR"};
-  return (leg >= 0 && leg < kLegCount) ? names[leg] : "?";
-}
+const char* leg_name(int leg) { return (leg >= 0 && leg < kLegCount) ? corner_name(kCorners[leg]) : "?"; }
 
 std::array<LegParams<double, 2>, kLegCount> spirit40_planar_legs() {
   std::array<LegParams<double, 2>, kLegCount> legs{};

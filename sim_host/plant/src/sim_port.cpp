@@ -126,9 +126,9 @@ SimPort::SimPort(const BoardSettings& settings, const Plant& plant, double contr
     for (int j = 0; j < kLegJoints; ++j) {
       const JointParams<double>& jp = plant.leg(i).params().joints[j];
       const double saturation_A = jp.tau_max_Nm / jp.torque_constant_NmpA;
-      if (32766.0 * settings.sensors.current_lsb_A < 1.1 * saturation_A)
+      if (kCurrentAdcFullScaleCounts * settings.sensors.current_lsb_A < kCurrentAdcHeadroom * saturation_A)
         throw std::invalid_argument("sensors: a current ADC of " + std::to_string(settings.sensors.current_lsb_A) +
-                                    " A per count spans " + std::to_string(32766.0 * settings.sensors.current_lsb_A) +
+                                    " A per count spans " + std::to_string(kCurrentAdcFullScaleCounts * settings.sensors.current_lsb_A) +
                                     " A, below 1.1 x the " + std::to_string(saturation_A) +
                                     " A a saturated joint draws (every saturated command would read as a fault)");
       JointSensorConfig<float>& s = core_config_.sensors[i][j];

@@ -251,20 +251,18 @@ std::string shown_value(const std::string& text, std::size_t max_chars) {
 
 namespace {
 
-/// The stance needs the hips within 0.9 of the stretched leg above the toe
-/// centres (the rule kMaxBodyHeight_m states for Spirit-40), on the robot's
-/// own legs: a smaller robot cannot stand as high.
+/// The rule kMaxBodyHeight_m is for Spirit-40 (0.9 of the stretched leg: a
+/// stance leg keeps knee travel for the stride and the height law), on the
+/// robot's own legs: a robot with shorter legs cannot walk as high.
 void check_height_within_reach(const Scenario& s) {
   for (const untangle::LegParams<double, 2>& p : planar_legs(s)) {
     const double thigh_m = std::hypot(p.joints[1].origin_m.x(), p.joints[1].origin_m.z());
     const double shin_m = std::hypot(p.foot_m.x(), p.foot_m.z());
-    const double hip_above_toe_m = s.gait.body_height_m + p.joints[0].origin_m.z() - p.foot_radius_m;
     const double limit_m = 0.9 * (thigh_m + shin_m);
-    if (hip_above_toe_m > limit_m)
-      throw ScenarioError(s.message(
-          "gait.body_height", num(s.gait.body_height_m) + " m puts the hips " + num(hip_above_toe_m) +
-                                  " m above the toe centres, beyond 0.9 of the " + s.robot + " leg's reach (" +
-                                  num(limit_m) + " m)"));
+    if (s.gait.body_height_m > limit_m)
+      throw ScenarioError(s.message("gait.body_height", num(s.gait.body_height_m) + " m is above 0.9 of the " + s.robot +
+                                                            " leg's stretched " + num(thigh_m + shin_m) + " m (" +
+                                                            num(limit_m) + " m): no knee travel is left for the stride"));
   }
 }
 

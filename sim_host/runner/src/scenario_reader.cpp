@@ -321,9 +321,10 @@ void read_gait(Reader& r, Scenario& s, const YAML::Node& n, const std::string& p
                                          "its sway and the trial can only stall)",
                                          true})},
               {"body_height", in(g.body_height_m, {untangle::sim::kMinBodyHeight_m, untangle::sim::kMaxBodyHeight_m, "m",
-                                                   "must be in [0.15, 0.37] m: at most 0.9 of the stretched 0.412 m "
-                                                   "leg (knee travel for the stride and the height law), the knee "
-                                                   "folded less than about 145 degrees"})},
+                                                   "must be in [0.15, 0.37] m, the trot controller's range (measured "
+                                                   "on Spirit-40: at most 0.9 of its stretched 0.412 m leg, for knee "
+                                                   "travel in the stride and the height law, and the knee folded less "
+                                                   "than about 145 degrees); a robot file's shorter legs lower the top"})},
               {"ground_clearance", in(g.ground_clearance_m, {0.01, 0.35, "m",
                                                              "must be at least 0.01 m (a swing lifts the toe off the "
                                                              "ground) and below body_height - 0.05 m"})}});

@@ -77,17 +77,28 @@ void set_soft_stops(const Scenario& s, const untangle::sim::PlantConfig& plant, 
   r.knee_soft_stop_rad = static_cast<float>(knee);
 }
 
+/// The plant's gravity from the robot file's (one value for the board's model
+/// and the plant): the planar plant needs it along -z.
+void set_gravity(const Scenario& s, untangle::sim::PlantConfig& plant) {
+  if (s.robot_description == nullptr) return;
+  const untangle::Vec3<double>& g = s.robot_description->legs[0].gravity_mps2;
+  if (g.x() != 0.0 || g.y() != 0.0 || !(g.z() < 0.0))
+    throw ScenarioError(s.message("robot", "the robot file's gravity_mps2 [" + num(g.x()) + ", " + num(g.y()) + ", " +
+                                               num(g.z()) + "] is not along -z, as the simulator's ground is level"));
+  plant.gravity_mps2 = -g.z();
+}
+
 /// The phase-current ADC's resolution for the robot's motors: 2 mA (Spirit-40's
-/// joints saturate at 38.5 A, inside the int16 ADC's +-65.5 A), coarser where
-/// a motor's saturation current needs it, so the ADC spans 1.25 x the largest
-/// (a range below it would read every saturated command as a rail fault).
+/// joints saturate at 38.5 A, inside the ADC's +-65.5 A), coarser where a
+/// motor's saturation current needs it (SimPort's rule, sim_port.hpp), in
+/// whole half-milliamps, a value a reader can write back.
 double current_lsb_for(const std::array<untangle::LegParams<double, 2>, untangle::sim::kLegCount>& legs) {
   double largest_A = 0.0;
   for (const untangle::LegParams<double, 2>& p : legs)
     for (const untangle::JointParams<double>& j : p.joints) largest_A = std::max(largest_A, j.tau_max_Nm / j.torque_constant_NmpA);
-  const double needed_A = 1.25 * largest_A / 32766.0;
-  const double step_A = 0.0005;  // whole half-milliamps: a value a reader can write back
-  return std::max(0.002, std::ceil(needed_A / step_A) * step_A);
+  const double needed_A = untangle::sim::kCurrentAdcHeadroom * largest_A / untangle::sim::kCurrentAdcFullScaleCounts;
+  const double step_A = 0.0005;
+  return std::max(untangle::sim::SensorSettings{}.current_lsb_A, std::ceil(needed_A / step_A) * step_A);
 }
 
 }  // namespace
@@ -155,6 +166,7 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
                                                     : untangle::sim::LegPosture::kKneeBackward;
   c.plant.legs = planar_legs(s);
   c.plant.body = robot_body(s);
+  set_gravity(s, c.plant);
   b.sensors.current_lsb_A = current_lsb_for(c.plant.legs);
   set_soft_stops(s, c.plant, b.reaction);
   return c;

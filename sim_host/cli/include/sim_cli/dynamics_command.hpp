@@ -45,6 +45,5 @@ const char* dynamics_usage();
 int run_dynamics(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 const char* to_string(LegKind leg);
-const char* corner_name(untangle::Corner corner);
 
 }  // namespace sim_cli

@@ -47,6 +47,12 @@ enum class BoardScalar : uint8_t {
   kQ20 = 1,    ///< fixed point, as on the FPU-less Cortex-M3
 };
 
+/// The phase-current ADC (int16): the counts its range spans either side of
+/// zero, and the share of a saturated joint's current it must span (below it
+/// every saturated command reads as the rail, a sensor fault).
+constexpr double kCurrentAdcFullScaleCounts = 32766.0;
+constexpr double kCurrentAdcHeadroom = 1.1;
+
 struct SensorSettings {
   int encoder_bits = 16;          ///< counts per joint revolution = 2^bits
   double current_noise_A = 0.05;  ///< RMS phase-current noise
