@@ -3,6 +3,7 @@
 #include "robots/robot_file.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "leg_model/spirit40_params.hpp"
@@ -547,12 +548,37 @@ RobotDescription spirit40_robot() {
   return d;
 }
 
+namespace {
+
+/// A message as one printable line: bytes outside printable ASCII (a newline
+/// a YAML error quotes from the file, a control byte in a name) as \xNN.
+std::string one_line(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f) {
+      out += ch;
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(c));
+      out += buf;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 RobotDescription load_robot_file(const std::string& path) {
-  RobotReader reader(path);
-  const FileSpec spec = reader.read();
-  RobotDescription d = Assembler(spec, reader.yaml()).build();
-  check_robot(d);
-  return d;
+  try {
+    RobotReader reader(path);
+    const FileSpec spec = reader.read();
+    RobotDescription d = Assembler(spec, reader.yaml()).build();
+    check_robot(d);
+    return d;
+  } catch (const RobotFileError& e) {
+    throw RobotFileError(one_line(e.what()));
+  }
 }
 
 }  // namespace robots

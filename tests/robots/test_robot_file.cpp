@@ -319,3 +319,10 @@ TEST(RobotFileRefusals, SecondDocument) {
   const std::string text = read_text(spirit_path()) + "---\nname: other\n";
   check_refused(write_case("two_docs.yaml", text), line_in(text, "---\nname: other"), "(file)", "a second YAML document");
 }
+
+// A YAML error that quotes a byte of the file (a newline) stays one
+// printable line: the input fuzz_robot_file found, kept in fuzz/regressions.
+TEST(RobotFileRefusals, YamlErrorQuotingANewlineIsOneLine) {
+  const std::string path = kSource + "/fuzz/regressions/fuzz_robot_file/yaml_error_quotes_a_newline";
+  check_refused(path, 18, "YAML syntax", "unknown escape character: \\x0A");
+}
