@@ -46,6 +46,31 @@ TEST(ForceLaws, BungeeIsPiecewiseLinearAndContinuousAtEightCentimetres) {
   DOUBLES_EQUAL(70.0, (law_force_N(b, 0.08 + 2 * h) - law_force_N(b, 0.08 + h)) / h, 1e-3);
 }
 
+// force_scale scales the whole law: at 4 x, 50 N at 5 cm and 4 x 22.8 N at
+// 12 cm; its stored energy scales with it (the law stays conservative).
+TEST(ForceLaws, BungeeForceScaleScalesTheWholeLaw) {
+  ObstacleSpec spec;
+  spec.type = ObstacleType::kBungee;
+  spec.force_scale = 4.0;
+  const ForceLaw b4 = cord_force_law(obstacle_defaults(spec));
+  DOUBLES_EQUAL(50.0, law_force_N(b4, 0.05), 1e-9);
+  DOUBLES_EQUAL(4.0 * 22.8, law_force_N(b4, 0.12), 1e-9);
+  spec.force_scale = 0.5;
+  const ForceLaw half = cord_force_law(obstacle_defaults(spec));
+  DOUBLES_EQUAL(0.5 * 22.8, law_force_N(half, 0.12), 1e-9);
+  // Energy: the integral of the force, 4 x the paper's law's.
+  const ForceLaw b1 = law_of(ObstacleType::kBungee);
+  DOUBLES_EQUAL(4.0 * law_energy_J(b1, 0.15), law_energy_J(b4, 0.15), 1e-12);
+  double integral_J = 0.0;
+  const int n = 15000;
+  for (int i = 0; i < n; ++i) integral_J += law_force_N(b4, (i + 0.5) * 0.15 / n) * 0.15 / n;
+  DOUBLES_EQUAL(integral_J, law_energy_J(b4, 0.15), 1e-6);
+  // The default is the paper's law.
+  ObstacleSpec plain;
+  plain.type = ObstacleType::kBungee;
+  DOUBLES_EQUAL(1.0, *obstacle_defaults(plain).force_scale, 0.0);
+}
+
 // Three bungees in series: each takes a third of the deflection, so the
 // stiffness is 250 / 3 N/m up to 24 cm and 70 / 3 beyond.
 TEST(ForceLaws, SoftBungeeIsThreeInSeries) {

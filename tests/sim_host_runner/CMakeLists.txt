@@ -14,6 +14,7 @@ untangle_add_suite(sim_runner_tests
     test_regressions.cpp
     test_physical_limits.cpp
     test_robot_file.cpp
+    test_published_method.cpp
   LIBS sim_runner sim_cli)
 target_compile_definitions(sim_runner_tests PRIVATE
   SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"

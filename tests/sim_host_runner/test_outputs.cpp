@@ -382,7 +382,8 @@ TEST(RunOutputs, AFaultedTrialIsWrittenWithNullFiguresAndKeptOutOfTheAggregate) 
   STRCMP_EQUAL("energy gained 12.5 J > 2 J", f.at("values").text.c_str());
   STRCMP_EQUAL("obstacle 0 (bungee) on FL lower, 80 N", f.at("contact").text.c_str());
   for (const char* key : {"distance_m", "duration_s", "P_f_W", "P_o_W", "v_f_mps", "v_o_mps", "retractions", "obstacles_cleared",
-                          "true_detections", "false_detections", "missed_detections", "contact_episodes", "detection_latency_s"})
+                          "true_detections", "false_detections", "missed_detections", "contact_episodes", "detection_latency_s",
+                          "held_on"})
     CHECK_TEXT(bad.at(key).type == sim_cli_test::JsonValue::Type::kNull, key);
   // The table: a row of dashes and the fault's own line under it.
   const std::string table = sim_cli::summary_table(s, 5, "out/w", trials);

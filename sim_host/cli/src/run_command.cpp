@@ -247,6 +247,18 @@ std::string trial_replay_path(const std::string& dir, int trial) {
 
 bool is_sim_fault(const TrialMetrics& m) { return m.fault.has_value() || m.outcome == "sim_fault"; }
 
+namespace {
+
+/// What held a stalled or timed-out trial, by surface ("torso", "hip_pod",
+/// "lower_link", ...; the leg is in summary.json's held_by): the column a
+/// sweep's failures are sorted by. Empty for a trial nothing held.
+std::string held_on(const TrialMetrics& m) {
+  if (!m.held_by || (m.outcome != "stall" && m.outcome != "timeout")) return "";
+  return m.held_by->torso() ? "torso" : untangle::sim::contact_feature_name(m.held_by->feature);
+}
+
+}  // namespace
+
 std::vector<TrialField> trial_fields(const TrialMetrics& m) {
   using Value = decltype(TrialField::value);
   auto optional = [](const std::optional<double>& v) { return v ? Value(*v) : Value(); };
@@ -266,7 +278,8 @@ std::vector<TrialField> trial_fields(const TrialMetrics& m) {
                                {"false_detections", count(m.false_detections)},
                                {"missed_detections", count(m.missed_detections)},
                                {"contact_episodes", count(m.contact_episodes)},
-                               {"detection_latency_s", optional(m.detection_latency_s)}};
+                               {"detection_latency_s", optional(m.detection_latency_s)},
+                               {"held_on", held_on(m)}};
   if (is_sim_fault(m)) {
     // Its figures are not figures: every one null, the obstacle count kept.
     for (TrialField& field : f) {

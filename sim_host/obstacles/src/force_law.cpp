@@ -39,11 +39,15 @@ ForceLaw cord_force_law(const ObstacleSpec& s) {
     case ObstacleType::kSoftBungee:
       law.series_count = kSoftBungeeSeries;
       [[fallthrough]];
-    case ObstacleType::kBungee:
-      law.stiffness_Npm = k;
+    case ObstacleType::kBungee: {
+      // force_scale scales the whole law (both stretches), as a stronger or
+      // weaker cord of the same make would.
+      const double scale = s.force_scale.value_or(1.0);
+      law.stiffness_Npm = scale * k;
       law.knee_deflection_m = kBungeeKnee_m;
-      law.beyond_knee_Npm = kBungeeBeyondKnee_Npm;
+      law.beyond_knee_Npm = scale * kBungeeBeyondKnee_Npm;
       break;
+    }
     case ObstacleType::kRope:
       law.stiffness_Npm = k;
       law.slack_m = s.slack_m.value_or(0.0);

@@ -68,6 +68,8 @@ ObstacleSpec obstacle_defaults(const ObstacleSpec& spec) {
     if (!s.stiffness_Npm) s.stiffness_Npm = default_stiffness_Npm(t);
     if (t == ObstacleType::kRope && !s.slack_m) s.slack_m = kRopeSlack_m;
     if (t == ObstacleType::kWire && !s.break_force_N) s.break_force_N = kWireBreakForce_N;
+    const bool bungee = t == ObstacleType::kBungee || t == ObstacleType::kSoftBungee;
+    if (bungee && !s.force_scale) s.force_scale = 1.0;
   } else if (t == ObstacleType::kNet) {
     if (!s.height_m) s.height_m = kNetHeight_m;
     if (!s.length_m) s.length_m = kNetLength_m;

@@ -89,6 +89,7 @@ struct Range {
 const Range kCordHeight{0.005, 1.0, "m",
                             "a height must be in [0.005, 1] m (lower, a cord lies on the ground; above 1 m "
                             "nothing of the robot reaches it)"};
+const Range kForceScale{0.1, 10.0, "", "a force_scale must be in [0.1, 10] (times the paper's bungee force law)"};
 const Range kVinesDepth{0.005, 1.0, "m", "a tangle's depth must be in [0.005, 1] m (the robot is under 1 m tall)"};
 // A net finer than 2 cm is a sheet, not strands: its strand count would grow
 // without bound (1e-7 m took gigabytes).
@@ -391,7 +392,7 @@ void read_sim(Reader& r, Scenario& s, const YAML::Node& n, const std::string& pa
 std::vector<std::string> obstacle_keys(ObstacleType t) {
   switch (t) {
     case ObstacleType::kBungee:
-    case ObstacleType::kSoftBungee: return {"height", "stiffness"};
+    case ObstacleType::kSoftBungee: return {"height", "stiffness", "force_scale"};
     case ObstacleType::kRope: return {"height", "slack", "stiffness"};
     case ObstacleType::kRigid: return {"height"};
     case ObstacleType::kWire: return {"height", "break_force"};
@@ -445,7 +446,8 @@ void read_obstacle(Reader& r, Scenario& s, const YAML::Node& n, const std::strin
       {"mesh", opt(spec.mesh_m, kNetMesh)},
       {"slack", opt(spec.slack_m, kSlack)},
       {"break_force", opt(spec.break_force_N, kBreakForce)},
-      {"stiffness", [&](const YAML::Node& v, const std::string& p) { spec.stiffness_Npm = r.stiffness(v, p); }}};
+      {"stiffness", [&](const YAML::Node& v, const std::string& p) { spec.stiffness_Npm = r.stiffness(v, p); }},
+      {"force_scale", opt(spec.force_scale, kForceScale)}};
   std::vector<std::string> allowed = obstacle_keys(spec.type);
   allowed.insert(allowed.begin(), {"type", "x"});
   // A key of another type is a clearer error than "unknown key".
@@ -468,6 +470,15 @@ void read_obstacle(Reader& r, Scenario& s, const YAML::Node& n, const std::strin
     for (const std::string& a : allowed)
       if (a == f.name) fields.push_back(f);
   r.read_map(n, path, fields);
+  if (spec.force_scale) {
+    // The scaled law's stiffer part must still be one the plant step integrates.
+    const double k_Npm = *untangle::sim::obstacle_defaults(spec).stiffness_Npm * *spec.force_scale;
+    const double k_max = max_contact_stiffness_Npm(planar_legs(s));
+    if (k_Npm > k_max)
+      r.fail(n["force_scale"], path + ".force_scale",
+             num(*spec.force_scale) + " makes the bungee " + num(k_Npm) + " N/m, above the " + num(k_max) +
+                 " N/m the plant step integrates");
+  }
   s.obstacles.push_back(spec);
 }
 

@@ -29,6 +29,7 @@ struct ObstacleSpec {
   std::optional<double> slack_m;           ///< rope: slack before it goes taut
   std::optional<double> break_force_N;     ///< wire: breaks above this force
   std::optional<double> stiffness_Npm;     ///< bungee small-deflection / rope taut / net strand stiffness override
+  std::optional<double> force_scale;       ///< bungee, soft_bungee: the whole force law times this (the paper's: 1)
   int source_line = 0;                     ///< line in the scenario file (for messages), 0 if built in code
 };
 
