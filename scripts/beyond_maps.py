@@ -28,16 +28,11 @@ STRATEGY = "controller.strategy"
 
 
 def read_rows(path):
-    rows = []
     with open(path) as f:
-        for line in f:
-            line = line.strip()
-            if not line:
-                continue
-            obj = json.loads(line)
-            if "point" in obj and "trial" in obj:
-                rows.append(obj)
-    return rows
+        doc = json.load(f)
+    if doc.get("format") != "untangle.sim_host.sweep":
+        sys.exit("beyond_maps.py: %s is not a sweep's trials.json" % path)
+    return doc["rows"]
 
 
 def main(argv):
