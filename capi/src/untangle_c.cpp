@@ -35,7 +35,7 @@ static_assert(static_cast<int>(BoardConfigStatus::kBadLegParams) == UNTANGLE_BAD
                   static_cast<int>(BoardConfigStatus::kSoftStopOutsideJointRange) ==
                       UNTANGLE_SOFT_STOP_OUTSIDE_JOINT_RANGE,
               "untangle_status maps BoardConfigStatus one to one");
-static_assert(kSwingStrategyCount == UNTANGLE_STRATEGY_ALWAYS_RETRACT + 1, "strategy codes");
+static_assert(kSwingStrategyCount == UNTANGLE_STRATEGY_OURS_PLUS + 1, "strategy codes");
 
 /// What the opaque handle points at.
 struct Handle {
@@ -162,6 +162,7 @@ UNTANGLE_SETUP BoardConfig<Model, kLegs> board_config_from_c(const untangle_boar
   cfg.reaction.over_foothold_m = r.over_foothold_m;
   cfg.reaction.reach_margin = r.reach_margin;
   cfg.reaction.entrapped_after = r.entrapped_after;
+  cfg.reaction.plus_parts = r.plus_parts;
   cfg.reaction.period_s = period;
   cfg.strategy = static_cast<SwingStrategy>(c.strategy < kSwingStrategyCount ? c.strategy : 0);
   cfg.travel = c.walk_backward != 0 ? TravelDirection::kBackward : TravelDirection::kForward;
@@ -241,6 +242,7 @@ UNTANGLE_SETUP void untangle_spirit40_planar_defaults(untangle_board_config* cfg
   r.over_foothold_m = d.reaction.over_foothold_m;
   r.reach_margin = d.reaction.reach_margin;
   r.entrapped_after = d.reaction.entrapped_after;
+  r.plus_parts = d.reaction.plus_parts;
   cfg->control_period_s = d.observer.period_s;
   cfg->link_timeout_ticks = d.link_timeout_ticks;
   cfg->damping_speed_window_ticks = d.damping_speed_window_ticks;

@@ -52,7 +52,7 @@ ReplayStatus encode_header(const ReplayHeader& h, uint8_t* out, std::size_t capa
   w.u8(static_cast<uint8_t>(h.observer.torque_sampling));
   w.u8(static_cast<uint8_t>(h.strategy));
   w.u8(h.reaction.entrapped_after);
-  w.u8(0);
+  w.u8(h.reaction.plus_parts);
   w.u32(h.link_timeout_ticks);
   w.f32(h.observer.period_s);
   w.f32(h.observer.reset_window_s);
@@ -132,9 +132,9 @@ ReplayStatus decode_header(const uint8_t* in, std::size_t length, ReplayHeader& 
   const uint8_t sampling = r.u8();
   const uint8_t strategy = r.u8();
   out.reaction.entrapped_after = r.u8();
-  const uint8_t reserved8 = r.u8();
+  out.reaction.plus_parts = r.u8();
   if ((travel != 1 && travel != -1) || (flags & ~(kHeaderFlagFriction | kHeaderFlagFreeOnKneeOnly)) != 0 || disc > 2 ||
-      reset > 1 || sampling > 1 || strategy > kMaxStrategy || reserved8 != 0)
+      reset > 1 || sampling > 1 || strategy > kMaxStrategy || (out.reaction.plus_parts & ~kPlusPartsAll) != 0)
     return ReplayStatus::kBadField;
   out.strategy = static_cast<SwingStrategy>(strategy);
   out.observer.friction_compensation = (flags & kHeaderFlagFriction) != 0;

@@ -36,7 +36,7 @@ class Reader : public bytes::ByteReader {
 
 constexpr uint8_t kHeaderFlagFriction = 0x01u;
 constexpr uint8_t kHeaderFlagFreeOnKneeOnly = 0x02u;
-constexpr uint8_t kMaxStrategy = static_cast<uint8_t>(SwingStrategy::kAlwaysRetract);
+constexpr uint8_t kMaxStrategy = static_cast<uint8_t>(SwingStrategy::kOursPlus);
 constexpr uint8_t kMaxReactionState = static_cast<uint8_t>(ReactionState::kExtendDescend);
 
 /// The reaction parameters in their file order (REPLAY_FORMAT.md, offsets 68..120).

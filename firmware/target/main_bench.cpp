@@ -72,6 +72,7 @@ SwingInput<S> reaction_input(const LegPieces& leg, int32_t tick, bool stuck, con
   in.ticks_to_touchdown = 270 - tick;
   in.stuck = stuck;
   in.free_condition = !stuck || tick > 20;  // the retracting leg comes free after 20 ms
+  in.unloaded = in.free_condition;
   in.q_rad = Vec2<S>(q(0), q(1));
   in.qd_radps = Vec2<S>(qd(0), qd(1));
   const auto& hip = leg.chain.params().joints[0].origin_m;

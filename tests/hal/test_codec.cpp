@@ -402,7 +402,7 @@ TEST(Codec, RejectsOutOfRangeFieldsAndKeepsLastGoodCommand) {
   const std::size_t leg0 = 4, leg3 = 4 + 3 * 47, slot0 = 192;
   const Edit edits[] = {
       {0, 3, 0, false},                 // board mode 3
-      {1, 5, 0, false},                 // strategy 5
+      {1, 6, 0, false},                 // strategy 6 (one past ours_plus)
       {2, 0x04, 0, false},              // reserved command flag
       {3, 9, 0, false},                 // param count 9 > 8
       {leg0 + 0, 3, 0, false},          // leg mode 3

@@ -160,7 +160,7 @@ struct FieldList {
 std::vector<FieldCase> command_fields() {
   FieldList l;
   l.add("board mode", -1, -1, 0, Wire::kU8, 0, 2);
-  l.add("strategy", -1, -1, 1, Wire::kU8, 0, 4);
+  l.add("strategy", -1, -1, 1, Wire::kU8, 0, kStrategyCount - 1);
   l.add("command flags", -1, -1, 2, Wire::kU8, 0, 255, 0xFCu);
   for (int i = 0; i < 4; ++i) {
     const std::size_t leg = 4 + 47 * static_cast<std::size_t>(i);
@@ -246,7 +246,7 @@ TEST(CodecProperties, FieldTablesUseTheCodecRanges) {
   LONGS_EQUAL(-32000, kJointTorqueSpec.raw_min);
   LONGS_EQUAL(32000, kJointTorqueSpec.raw_max);
   LONGS_EQUAL(60000, kTimeMsSpec.raw_max);
-  LONGS_EQUAL(5, kStrategyCount);
+  LONGS_EQUAL(6, kStrategyCount);
   LONGS_EQUAL(4, kReactionStateCount);
   LONGS_EQUAL(12, kParamIdCount);
   // The tables cover each payload byte exactly once.
@@ -468,7 +468,7 @@ TEST(CodecProperties, EveryRawValueOfEveryCommandFieldRoundTripsExactly) {
   }
   // 3 + 4 * (6 + 15) + 8 fields of 8 or 16 bits; the counts are what the
   // ranges imply (e.g. an i16 of +-32767 accepts 65535 of 65536 values).
-  const uint32_t expected_in_range = 3 + 5 + 4 +                                 // modes, strategy, flags
+  const uint32_t expected_in_range = 3 + 6 + 4 +                                 // modes, strategy, flags
                                      4 * (3 + 10001 + 3 * 60001 + 3 * 20001 + 5001) +  // leg fields
                                      12 * (3 * 65535 + 2 * 65536) +             // joint commands
                                      8 * 12;                                    // param ids
@@ -777,7 +777,7 @@ TEST(CodecProperties, OutOfRangeJointCommandsStrategyAndParamValuesReject) {
       t.expect_rejected(joint + 8, Wire::kI16, -32768);  // tau_ff
     }
   }
-  t.expect_rejected(1, Wire::kU8, 5);  // strategy: one past the last code
+  t.expect_rejected(1, Wire::kU8, 6);  // strategy: one past the last code (5, ours_plus)
   t.expect_rejected(1, Wire::kU8, 255);
   for (int k = 0; k < 3; ++k) {  // the three used slots of the sample
     const std::size_t value = 192 + 5 * static_cast<std::size_t>(k) + 1;
@@ -841,7 +841,7 @@ TEST(CodecProperties, OutOfRangeJointStatesAndReactionReject) {
 // ---- Encoder side of the new fields ---------------------------------------------
 
 TEST(CodecProperties, InvalidStrategyAndReactionAreSentAsZeroAndReported) {
-  for (uint8_t code : {uint8_t{5}, uint8_t{17}, uint8_t{255}}) {
+  for (uint8_t code : {uint8_t{6}, uint8_t{17}, uint8_t{255}}) {
     PlannerCommand c = sample_command();
     c.strategy = code;
     uint8_t out[kMaxWireFrameSize];

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "leg_model/planar_ik.hpp"
 #include "leg_model/spirit40_params.hpp"
@@ -554,4 +556,115 @@ TEST(ReactionSoftStops, ConfigureRefusesStopsOutsideTheJointLimits) {
         ReactionConfigStatus::kSoftStopOutsideJointRange);
   DOUBLES_EQUAL(-1.57, r.params().hip_soft_stop_rad, 0.0);
   STRCMP_CONTAINS("soft stop", to_string(ReactionConfigStatus::kSoftStopOutsideJointRange));
+}
+
+// ---- ours_plus: each addition on its own, and none of them when switched off
+
+namespace {
+
+struct Signals {
+  bool stuck;
+  bool free_condition;
+  bool unloaded;
+};
+
+/// One swing of `ticks` ticks with the given detector signals; the states the
+/// reaction went through, tick by tick.
+std::vector<ReactionState> run_swing(SwingStrategy strategy, uint8_t parts, const std::vector<Signals>& signals) {
+  const Leg leg = spirit_leg();
+  Reaction r;
+  ReactionParams<double> p;
+  p.plus_parts = parts;
+  CHECK(r.configure(p, leg, strategy, TravelDirection::kForward) == ReactionConfigStatus::kOk);
+  const int ticks = static_cast<int>(signals.size());
+  std::vector<ReactionState> states;
+  for (int k = 0; k < ticks; ++k) {
+    SwingInput<double> in{};
+    in.swing = true;
+    in.ticks_to_touchdown = ticks - k;
+    in.stuck = signals[static_cast<std::size_t>(k)].stuck;
+    in.free_condition = signals[static_cast<std::size_t>(k)].free_condition;
+    in.unloaded = signals[static_cast<std::size_t>(k)].unloaded;
+    in.q_rad = kStand;
+    in.qd_radps = Eigen::Vector2d::Zero();
+    in.foothold_m = leg.foot_position(kStand) + Eigen::Vector2d(0.07, 0.0);
+    states.push_back(r.update(in).state);
+  }
+  return states;
+}
+
+int retractions_in(const std::vector<ReactionState>& states) {
+  int n = 0;
+  for (std::size_t k = 0; k < states.size(); ++k)
+    if (states[k] == ReactionState::kRetract && (k == 0 || states[k - 1] != ReactionState::kRetract)) ++n;
+  return n;
+}
+
+/// Stuck during [from, to); free (opposing part below end) otherwise; loaded
+/// (some |r| above end) during [loaded_from, loaded_to).
+std::vector<Signals> pulses(int ticks, const std::vector<std::pair<int, int>>& stuck, int loaded_from = -1,
+                            int loaded_to = -1) {
+  std::vector<Signals> s(static_cast<std::size_t>(ticks), Signals{false, true, true});
+  for (const auto& [from, to] : stuck)
+    for (int k = from; k < to; ++k) s[static_cast<std::size_t>(k)] = Signals{true, false, false};
+  for (int k = loaded_from; k >= 0 && k < loaded_to; ++k) s[static_cast<std::size_t>(k)].unloaded = false;
+  return s;
+}
+
+}  // namespace
+
+TEST_GROUP(OursPlus){};
+
+// A leg retracting against a rope that pulls it back reads free to the
+// published test (its opposing part is below the threshold) while the load is
+// still on it: ours advances after its dwell, ours_plus with free_by_load
+// keeps retracting until the load has gone.
+TEST(OursPlus, FreeByLoadRetractsUntilTheLoadHasGone) {
+  const std::vector<Signals> s = pulses(600, {{60, 70}}, 70, 300);
+  const std::vector<ReactionState> ours = run_swing(SwingStrategy::kOurs, kPlusPartsAll, s);
+  const std::vector<ReactionState> plus = run_swing(SwingStrategy::kOursPlus, kPlusFreeByLoad, s);
+  CHECK(ours[61] == ReactionState::kRetract && plus[61] == ReactionState::kRetract);
+  CHECK(ours[200] == ReactionState::kExtendAdvance);  // left at 160: min_switch, and free by sign
+  CHECK(plus[200] == ReactionState::kRetract);
+  CHECK(plus[299] == ReactionState::kRetract);
+  CHECK(plus[301] == ReactionState::kExtendAdvance);  // the load gone (and dwelt): advance
+}
+
+// The fixed dwell leaves one retraction per swing: three catches inside the
+// 270-tick swing's first 135 ticks (before t_down) get one retraction from
+// ours and three from ours_plus with force_hysteresis, which leaves RETRACT
+// 20 ms after the leg reads free and re-enters it at once when stuck again.
+TEST(OursPlus, ForceHysteresisRetractsOnEveryCatch) {
+  const std::vector<Signals> s = pulses(270, {{20, 30}, {60, 70}, {100, 110}});
+  const std::vector<ReactionState> ours = run_swing(SwingStrategy::kOurs, kPlusPartsAll, s);
+  const std::vector<ReactionState> plus = run_swing(SwingStrategy::kOursPlus, kPlusForceHysteresis, s);
+  LONGS_EQUAL(1, retractions_in(ours));
+  LONGS_EQUAL(3, retractions_in(plus));
+  // Out of RETRACT on the 20th free tick (free from tick 30), not after min_switch.
+  CHECK(plus[48] == ReactionState::kRetract);
+  CHECK(plus[49] == ReactionState::kExtendAdvance);
+  CHECK(ours[49] == ReactionState::kRetract);
+}
+
+// With every addition switched off ours_plus is ours, tick for tick, on
+// arbitrary detector signals (and ours ignores plus_parts).
+TEST(OursPlus, WithNoPartsItIsThePublishedMethod) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Signals> s(300);
+    bool stuck = false;
+    for (Signals& x : s) {
+      if (rng() % 23 == 0) stuck = !stuck;
+      x = Signals{stuck, !stuck && rng() % 5 != 0, !stuck && rng() % 3 != 0};
+    }
+    const std::vector<ReactionState> ours = run_swing(SwingStrategy::kOurs, kPlusPartsAll, s);
+    CHECK(ours == run_swing(SwingStrategy::kOurs, 0, s));
+    CHECK(ours == run_swing(SwingStrategy::kOursPlus, 0, s));
+  }
+}
+
+TEST(OursPlus, UnknownPartBitsAreRefused) {
+  ReactionParams<double> p;
+  p.plus_parts = static_cast<uint8_t>(kPlusPartsAll | 0x80u);
+  CHECK(Reaction::check(p) == ReactionConfigStatus::kBadParam);
 }

@@ -43,7 +43,7 @@ using sim_runner::Scenario;
 constexpr uint64_t kFirstSeed = 1;
 constexpr int kScenariosPerGroup = 100;
 /// FNV-1a of the text of seeds 1..100 (TextIsPinned).
-constexpr const char* kPinnedChecksum = "a7abd64135a485d3";
+constexpr const char* kPinnedChecksum = "3d3845ccd286f18d";
 
 /// Runs seeds [first, first + count) and returns one report per failing scenario.
 std::vector<std::string> run_seeds(uint64_t first, int count) {
@@ -185,9 +185,10 @@ TEST(RandomScenarioGenerator, AcceptedAndCoversTheSchema) {
       "gait.ground_clearance", "sensors", "sensors.encoder_bits", "sensors.current_noise", "sim", "sim.duration",
       "sim.seed", "sim.course_length", "obstacles", "obstacles[].type", "obstacles[].x", "obstacles[].height",
       "obstacles[].length", "obstacles[].depth", "obstacles[].density", "obstacles[].mesh", "obstacles[].slack",
-      "obstacles[].break_force", "obstacles[].stiffness"};
+      "obstacles[].break_force", "obstacles[].stiffness", "obstacles[].force_scale", "controller.plus_free_by_load",
+      "controller.plus_force_hysteresis"};
   for (const char* k : expected) CHECK_TRUE_TEXT(keys.count(k) == 1, (std::string("never generated: ") + k).c_str());
-  LONGS_EQUAL(5, strategies.size());
+  LONGS_EQUAL(6, strategies.size());
   LONGS_EQUAL(7, types.size());
   for (int n = 0; n <= 6; ++n) CHECK_TRUE_TEXT(obstacle_counts.count(n) == 1, ("never " + std::to_string(n) + " obstacles").c_str());
   CHECK_TRUE(backward);

@@ -106,6 +106,7 @@ typedef struct untangle_reaction_params {
   float over_foothold_m;
   float reach_margin;
   uint8_t entrapped_after;
+  uint8_t plus_parts; /* ours_plus's additions (reaction/swing_reaction.hpp PlusPart): bit 0 free by load, bit 1 force hysteresis */
 } untangle_reaction_params;
 
 typedef struct untangle_sensor_config {
@@ -122,7 +123,8 @@ typedef enum untangle_strategy {
   UNTANGLE_STRATEGY_DEFAULT = 1,
   UNTANGLE_STRATEGY_HIGH_STEP = 2,
   UNTANGLE_STRATEGY_KNEE_FORWARD = 3,
-  UNTANGLE_STRATEGY_ALWAYS_RETRACT = 4
+  UNTANGLE_STRATEGY_ALWAYS_RETRACT = 4,
+  UNTANGLE_STRATEGY_OURS_PLUS = 5 /* ours with the additions reaction.plus_parts switches on */
 } untangle_strategy;
 
 typedef struct untangle_board_config {

@@ -66,6 +66,7 @@ template <typename To, typename From> ReactionParams<To> cast_reaction_params(co
   out.over_foothold_m = static_cast<To>(p.over_foothold_m);
   out.reach_margin = static_cast<To>(p.reach_margin);
   out.entrapped_after = p.entrapped_after;
+  out.plus_parts = p.plus_parts;
   out.period_s = static_cast<To>(p.period_s);
   return out;
 }

@@ -37,7 +37,7 @@ namespace untangle {
 
 // The link carries the reaction layer's enums as their numbers.
 static_assert(kSwingStrategyCount == link::kStrategyCount, "strategy wire codes are SwingStrategy's values");
-static_assert(static_cast<uint8_t>(SwingStrategy::kAlwaysRetract) + 1 == kSwingStrategyCount, "dense strategy codes");
+static_assert(static_cast<uint8_t>(SwingStrategy::kOursPlus) + 1 == kSwingStrategyCount, "dense strategy codes");
 static_assert(kReactionStateCount == link::kReactionStateCount, "reaction wire codes are ReactionState's values");
 static_assert(static_cast<uint8_t>(ReactionState::kExtendDescend) + 1 == kReactionStateCount, "dense state codes");
 
@@ -382,14 +382,16 @@ template <typename Model, int NLegs> class BoardCore {
     const Vector& r = leg.observer.residual();
     bool stuck = false;
     bool free_now = true;
+    bool unloaded = true;
     for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = T(0);
     if (swing) {
       const DetectorOutput<T, kDof> d = leg.detector.update(r);
       stuck = d.stuck;
       free_now = d.free_condition && !d.input_fault;
+      unloaded = d.unloaded_condition && !d.input_fault;
       for (int j = 0; j < kDof; ++j) out.opposing_Nm[i][j] = d.opposing_Nm[j];
     }
-    react(i, swing, stuck, free_now, q, qd, cmd, out);
+    react(i, swing, stuck, free_now, unloaded, q, qd, cmd, out);
     // The swing occupies ticks 0 .. swing_ticks - 1 after lift-off.
     out.touchdown_late[i] = swing && leg.ticks_since_liftoff >= leg.swing_ticks;
     if (swing && leg.ticks_since_liftoff < (1 << 30)) ++leg.ticks_since_liftoff;
@@ -399,7 +401,7 @@ template <typename Model, int NLegs> class BoardCore {
     out.sensor_faults[i] = sensor_faults;
   }
 
-  void react(int i, bool swing, bool stuck, bool free_now, const Vector& q, const Vector& qd,
+  void react(int i, bool swing, bool stuck, bool free_now, bool unloaded, const Vector& q, const Vector& qd,
              const link::PlannerCommand& cmd, Output& out) {
     LegChannel& leg = legs_[i];
     SwingInput<T> in{};
@@ -407,6 +409,7 @@ template <typename Model, int NLegs> class BoardCore {
     in.ticks_to_touchdown = leg.swing_ticks - leg.ticks_since_liftoff;
     in.stuck = stuck;
     in.free_condition = free_now;
+    in.unloaded = unloaded;
     in.q_rad = Vec2<T>(q(kHip), q(kKnee));
     in.qd_radps = Vec2<T>(qd(kHip), qd(kKnee));
     // The planner gives the foothold relative to the hip; the reaction works

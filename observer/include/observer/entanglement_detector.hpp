@@ -49,6 +49,7 @@ template <typename T, int N> struct DetectorOutput {
   T opposing_Nm[std::size_t{N}];  ///< s_j r_j: the part of the estimate that opposes travel
   bool stuck_condition;           ///< this sample says stuck
   bool free_condition;            ///< this sample says free
+  bool unloaded_condition;        ///< every |r_j| below the free threshold: no load of either sign (ours_plus)
   bool stuck;                     ///< latched: set by stuck_condition, cleared by free_condition
   bool input_fault;               ///< the estimate was out of range; the state was held
 };
@@ -113,12 +114,15 @@ template <typename T, int N> class EntanglementDetector {
     const T end = cfg_.tau_contact_end_Nm;
     out.stuck_condition = out.opposing_Nm[kKnee] > start || (hip_armed && out.opposing_Nm[kHip] > start);
     bool all_below = true;
+    bool unloaded = true;
     for (int j = 0; j < N; ++j) {
       if (exactly_equal(sign_[j], T(0))) continue;
+      if (!(abs_value(out.opposing_Nm[j]) < end)) unloaded = false;
       if (cfg_.free_on_knee_only && j != kKnee) continue;
       if (!(out.opposing_Nm[j] < end)) all_below = false;
     }
     out.free_condition = all_below;
+    out.unloaded_condition = unloaded;
     if (out.stuck_condition) {
       stuck_ = true;
     } else if (out.free_condition) {

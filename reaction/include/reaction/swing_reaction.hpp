@@ -36,8 +36,37 @@ enum class SwingStrategy : uint8_t {
   kHighStep = 2,       ///< nominal swing with 0.20 m clearance (the planner's change)
   kKneeForward = 3,    ///< nominal swing in the mirrored posture (the planner's change)
   kAlwaysRetract = 4,  ///< the retract-extend motion on every swing
+  kOursPlus = 5,       ///< ours with the additions ReactionParams::plus_parts switches on (below)
 };
-constexpr uint8_t kSwingStrategyCount = 5;  ///< also the planner link's wire codes 0..4
+constexpr uint8_t kSwingStrategyCount = 6;  ///< also the planner link's wire codes 0..5
+
+/// The additions of ours_plus to the published method, one bit each in
+/// ReactionParams::plus_parts, so each is measured on its own (ours never
+/// uses them: it stays the published method).
+enum PlusPart : uint8_t {
+  /// Retracting, "free" means every |r_j| below tau_contact_end, not only the
+  /// part opposing travel: a leg pulled back by a loaded rope while it
+  /// retracts has s_j r_j < 0 and read free to the published test.
+  kPlusFreeByLoad = 1u << 0,
+  /// The mode switches on force, not on the fixed dwell: RETRACT ends once
+  /// the leg has been free for kPlusFreeDwell_s, and a stuck leg that is
+  /// advancing retracts again at once. The published min_switch (0.1 s) in
+  /// each mode plus t_down (0.135 s) leave one retraction per 0.27 s swing.
+  kPlusForceHysteresis = 1u << 1,
+};
+constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusForceHysteresis;
+/// Each part's name (logs, the ablation tables) and its scenario key.
+struct PlusPartName {
+  PlusPart part;
+  const char* name;
+  const char* key;  ///< "plus_" + name
+};
+constexpr PlusPartName kPlusPartNames[] = {{kPlusFreeByLoad, "free_by_load", "plus_free_by_load"},
+                                           {kPlusForceHysteresis, "force_hysteresis", "plus_force_hysteresis"}};
+/// How long "free" must hold before kPlusForceHysteresis ends a retraction:
+/// half the observer's 40 ms time constant, long enough that a noisy sample
+/// below the threshold does not count.
+constexpr double kPlusFreeDwell_s = 0.02;
 
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
 /// leaves implicit, stated.
@@ -56,6 +85,7 @@ template <typename T> struct ReactionParams {
   T over_foothold_m = T(0.01);    ///< the advance ends this close to the foothold's x
   T reach_margin = T(0.97);       ///< foot targets stay inside this share of the stretched leg
   uint8_t entrapped_after = 3;    ///< consecutive stuck swings that raise ENTRAPPED
+  uint8_t plus_parts = kPlusPartsAll;  ///< PlusPart bits ours_plus uses (ours ignores them)
   T period_s = T(0.001);
 };
 
@@ -88,6 +118,7 @@ template <typename T> struct SwingInput {
   int32_t ticks_to_touchdown;  ///< planned; <= 0 once the planned touchdown has passed
   bool stuck;                  ///< detector's latched decision
   bool free_condition;         ///< detector: every s_j r_j below tau_contact_end
+  bool unloaded;               ///< detector: every |r_j| below tau_contact_end (ours_plus, kPlusFreeByLoad)
   Vec2<T> q_rad;               ///< hip, knee (measured)
   Vec2<T> qd_radps;
   Vec2<T> foothold_m;  ///< planned touchdown point of the toe centre, base frame (x, z)
@@ -143,7 +174,7 @@ template <typename T> class SwingReaction {
                     in_range(p.hip_soft_stop_rad, T(-8), T(8)) && in_range(p.knee_soft_stop_rad, T(-8), T(8)) &&
                     in_range(p.advance_share, T(0.05), T(0.95)) && in_range(p.over_foothold_m, T(1e-4), T(0.2)) &&
                     in_range(p.reach_margin, T(0.5), T(1)) && in_range(p.period_s, T(1e-5), T(0.1)) &&
-                    reciprocal_representable(p.period_s);
+                    reciprocal_representable(p.period_s) && (p.plus_parts & ~kPlusPartsAll) == 0;
     return ok ? ReactionConfigStatus::kOk : ReactionConfigStatus::kBadParam;
   }
 
@@ -201,7 +232,7 @@ template <typename T> class SwingReaction {
       return finish(out, true);
     }
     const bool late = in.ticks_to_touchdown < t_down_ticks_;
-    if (strategy_ == SwingStrategy::kOurs && in.stuck) {
+    if (detects() && in.stuck) {
       // Any stuck decision makes this a stuck swing (escalation counts it);
       // within the last t_down it also latches the next swing into RETRACT.
       stuck_this_swing_ = true;
@@ -241,6 +272,7 @@ template <typename T> class SwingReaction {
     min_switch_ticks_ = ticks_of(p.min_switch_s);
     inverse_period_ = T(1) / p.period_s;
     t_down_ticks_ = ticks_of(p.t_down_s);
+    free_dwell_ticks_ = ticks_of(T(kPlusFreeDwell_s));
     planar_reach_limits(leg, reach_min_m_, reach_max_m_);
     ik_ = planar_ik_constants(leg);
     const auto& j = leg.params().joints;
@@ -266,8 +298,7 @@ template <typename T> class SwingReaction {
   void begin_swing(const SwingInput<T>& in, SwingOutput<T>& out) {
     in_swing_ = true;
     stuck_this_swing_ = false;
-    const bool retract_first =
-        strategy_ == SwingStrategy::kAlwaysRetract || (strategy_ == SwingStrategy::kOurs && latched_);
+    const bool retract_first = strategy_ == SwingStrategy::kAlwaysRetract || (detects() && latched_);
     latched_ = false;
     enter(retract_first ? ReactionState::kRetract : ReactionState::kNominal);
     if (in.ticks_to_touchdown <= 0) {
@@ -289,27 +320,40 @@ template <typename T> class SwingReaction {
   void enter(ReactionState s) {
     state_ = s;
     ticks_in_state_ = 0;
+    free_ticks_ = 0;
+  }
+
+  /// The strategies whose detector decisions move the state machine.
+  bool detects() const { return strategy_ == SwingStrategy::kOurs || strategy_ == SwingStrategy::kOursPlus; }
+  /// An ours_plus addition that is switched on (never under ours).
+  bool uses(PlusPart part) const {
+    return strategy_ == SwingStrategy::kOursPlus && (params_.plus_parts & part) != 0;
   }
 
   /// `goal` is foothold(in), formed by the caller whenever the state is not
   /// NOMINAL.
   void step_state(const SwingInput<T>& in, bool late, const Vec2<T>& goal) {
-    const bool ours = strategy_ == SwingStrategy::kOurs;
+    const bool ours = detects();
     const bool dwelt = ticks_in_state_ >= min_switch_ticks_;
+    const bool hysteresis = uses(kPlusForceHysteresis);
     switch (state_) {
       case ReactionState::kNominal:
         if (ours && in.stuck && !late) enter(ReactionState::kRetract);
         break;
-      case ReactionState::kRetract:
+      case ReactionState::kRetract: {
+        const bool free_now = uses(kPlusFreeByLoad) ? in.unloaded : in.free_condition;
+        free_ticks_ = free_now ? free_ticks_ + 1 : 0;
+        const bool may_leave = hysteresis ? free_ticks_ >= free_dwell_ticks_ : dwelt && free_now;
         if (late) {
-          if (ours && !in.free_condition) latched_ = true;
+          if (ours && !free_now) latched_ = true;
           enter_advance(in);
-        } else if (dwelt && (in.free_condition || strategy_ == SwingStrategy::kAlwaysRetract)) {
+        } else if (may_leave || (dwelt && strategy_ == SwingStrategy::kAlwaysRetract)) {
           enter_advance(in);
         }
         break;
+      }
       case ReactionState::kExtendAdvance:
-        if (ours && in.stuck && !late && dwelt) {
+        if (ours && in.stuck && !late && (dwelt || hysteresis)) {
           enter(ReactionState::kRetract);
         } else if (abs_value(foot(in).x() - goal.x()) <= params_.over_foothold_m || ticks_in_state_ >= segment_ticks_) {
           // Over the foothold, or the advance's share of the time is used up
@@ -460,6 +504,8 @@ template <typename T> class SwingReaction {
   int32_t min_switch_ticks_ = 100;
   T inverse_period_ = T(1000);
   int32_t t_down_ticks_ = 135;
+  int32_t free_dwell_ticks_ = 20;  ///< kPlusFreeDwell_s in ticks
+  int32_t free_ticks_ = 0;         ///< ticks in a row the leg has read free, in RETRACT
   T reach_min_m_ = T(0);
   T reach_max_m_ = T(0);
   PlanarIkConstants<T> ik_{};  ///< the leg's inverse-kinematics constants, formed by configure()

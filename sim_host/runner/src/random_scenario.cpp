@@ -163,7 +163,7 @@ void section(Rng& rng, std::string& yaml, const char* name, const std::vector<En
   yaml += std::string(name) + ":" + (flow ? " " : "") + body + "\n";
 }
 
-const char* const kStrategies[] = {"ours", "default", "high_step", "knee_forward", "always_retract"};
+const char* const kStrategies[] = {"ours", "default", "high_step", "knee_forward", "always_retract", "ours_plus"};
 
 struct ObstacleKind {
   const char* type;
@@ -171,8 +171,8 @@ struct ObstacleKind {
   std::vector<const char*> keys;  ///< besides type and x (scenario_reader.cpp obstacle_keys)
 };
 const std::vector<ObstacleKind> kObstacleKinds = {
-    {"bungee", untangle::sim::ObstacleType::kBungee, {"height", "stiffness"}},
-    {"soft_bungee", untangle::sim::ObstacleType::kSoftBungee, {"height", "stiffness"}},
+    {"bungee", untangle::sim::ObstacleType::kBungee, {"height", "stiffness", "force_scale"}},
+    {"soft_bungee", untangle::sim::ObstacleType::kSoftBungee, {"height", "stiffness", "force_scale"}},
     {"rope", untangle::sim::ObstacleType::kRope, {"height", "slack", "stiffness"}},
     {"rigid", untangle::sim::ObstacleType::kRigid, {"height"}},
     {"wire", untangle::sim::ObstacleType::kWire, {"height", "break_force"}},
@@ -191,6 +191,8 @@ NumSpec obstacle_key_spec(const std::string& key) {
   if (key == "mesh") return {0.02, 1.0, false, false, -3, 0.05, 0.30, -1, -1};
   if (key == "slack") return {0.0, 1.0, false, false, -3, 0.0, 0.30, -3, 0};
   if (key == "break_force") return {0.1, 1e4, false, false, -1, 5.0, 500.0, -1, 4};
+  // At most 10 x the law, and so at most 10 x 250 N/m: far inside the stiffness limit.
+  if (key == "force_scale") return {0.1, 10.0, false, false, -2, 0.5, 4.0, -1, 0};
   const double k_max = max_contact_stiffness_Npm();
   return {1.0, k_max, false, false, -1, 50.0, std::fmin(30000.0, k_max), 0, 6};
 }
@@ -262,7 +264,7 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
   // The strategy first: high_step swings at 0.20 m whatever ground_clearance
   // says (simulation_setup.cpp), which needs a body higher than 0.25 m.
   const bool strategy_given = rng.chance(85);
-  const char* strategy = strategy_given ? kStrategies[rng.between(0, 4)] : "ours";
+  const char* strategy = strategy_given ? kStrategies[rng.between(0, 5)] : "ours";
   const bool high_step = std::string(strategy) == "high_step";
 
   // ---- gait next: the swing bounds the controller's times.
@@ -395,6 +397,8 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
     controller.push_back({"entrapped_after", std::to_string(n)});
   }
   if (rng.chance(40)) controller.push_back({"free_on_knee_only", rng.chance(50) ? "true" : "false"});
+  for (const untangle::PlusPartName& part : untangle::kPlusPartNames)
+    if (rng.chance(30)) controller.push_back({part.key, rng.chance(50) ? "true" : "false"});
   if (board_given) controller.push_back({"board", q20 ? "q20" : "float"});
   if (rng.chance(40)) controller.push_back({"level3", rng.chance(50) ? "true" : "false"});
   if (rng.chance(40)) controller.push_back({"level3_clearance", draw_number(rng, {0.01, 0.3, false, false, -3, 0.05, 0.2, -2, -1})});
@@ -455,9 +459,18 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
       entries.resize(keyed);
       untangle::sim::ObstacleSpec spec;
       spec.type = kind.kind;
+      double stiffness_Npm = 0.0;  // drawn before force_scale (the kinds' key order)
       for (const char* key : kind.keys) {
         if (!rng.chance(60)) continue;
-        const std::string text = draw_number(rng, obstacle_key_spec(key));
+        NumSpec num_spec = obstacle_key_spec(key);
+        // A drawn stiffness times the scale must stay within what the plant integrates.
+        if (std::string(key) == "force_scale" && stiffness_Npm > 0.0)
+          num_spec.hi = std::fmin(num_spec.hi, 0.999 * max_contact_stiffness_Npm() / stiffness_Npm);
+        if (num_spec.hi < num_spec.lo) continue;
+        num_spec.typ_hi = std::fmin(num_spec.typ_hi, num_spec.hi);
+        num_spec.typ_lo = std::fmin(num_spec.typ_lo, num_spec.typ_hi);
+        const std::string text = draw_number(rng, num_spec);
+        if (std::string(key) == "stiffness") stiffness_Npm = value_of(text);
         entries.push_back({key, text});
         const std::string k = key;
         if (k == "length") spec.length_m = value_of(text);

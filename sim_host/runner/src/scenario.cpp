@@ -30,7 +30,8 @@ constexpr StrategyName kStrategyNames[] = {{Strategy::kOurs, "ours"},
                                            {Strategy::kDefault, "default"},
                                            {Strategy::kHighStep, "high_step"},
                                            {Strategy::kKneeForward, "knee_forward"},
-                                           {Strategy::kAlwaysRetract, "always_retract"}};
+                                           {Strategy::kAlwaysRetract, "always_retract"},
+                                           {Strategy::kOursPlus, "ours_plus"}};
 
 /// Short number for messages: %.6g is enough to tell a user which value is wrong.
 std::string num(double v) {
@@ -115,6 +116,12 @@ const char* strategy_name(Strategy s) {
   for (const StrategyName& n : kStrategyNames)
     if (n.strategy == s) return n.name;
   return "?";
+}
+
+std::string strategy_names() {
+  std::string out;
+  for (const StrategyName& n : kStrategyNames) out += (out.empty() ? "" : ", ") + std::string(n.name);
+  return out;
 }
 
 bool parse_strategy(const std::string& name, Strategy& s) {

@@ -263,12 +263,12 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
   };
   // Ranges: what the joints and the detector can physically mean (speed and
   // torque limits of docs/METHOD.md section 1), not tuning advice.
-  r.read_map(n, path,
-             {{"strategy",
+  std::vector<Reader::Field> fields = {
+             {"strategy",
                [&](const YAML::Node& v, const std::string& p) {
                  const std::string name = r.name(v, p);
                  if (!parse_strategy(name, c.strategy))
-                   r.fail(v, p, "unknown strategy '" + shown_value(name) + "' (ours, default, high_step, knee_forward, always_retract)");
+                   r.fail(v, p, "unknown strategy '" + shown_value(name) + "' (" + strategy_names() + ")");
                }},
               {"retract_vel", in(c.retract_vel_radps, {0.1, 37.7, "rad/s",
                                                         "must be in [0.1, 37.7] rad/s (0.1 rad/s: about one 16-bit encoder "
@@ -296,7 +296,16 @@ void read_controller(Reader& r, Scenario& s, const YAML::Node& n, const std::str
                }},
               {"level3", [&](const YAML::Node& v, const std::string& p) { c.level3 = r.flag(v, p); }},
               {"level3_clearance", in(c.level3_clearance_m, {0.01, 0.3, "m", "must be in [0.01, 0.3] m"})},
-              {"level3_speed_factor", in(c.level3_speed_factor, {0.05, 1.0, "", "must be in [0.05, 1]"})}});
+              {"level3_speed_factor", in(c.level3_speed_factor, {0.05, 1.0, "", "must be in [0.05, 1]"})}};
+  // ours_plus's additions, one switch each (ignored by the other strategies, as on the board).
+  for (const untangle::PlusPartName& part : untangle::kPlusPartNames) {
+    const uint8_t bit = part.part;
+    fields.push_back({part.key, [&r, &c, bit](const YAML::Node& v, const std::string& p) {
+                        c.plus_parts = r.flag(v, p) ? static_cast<uint8_t>(c.plus_parts | bit)
+                                                    : static_cast<uint8_t>(c.plus_parts & ~bit);
+                      }});
+  }
+  r.read_map(n, path, fields);
 }
 
 void read_gait(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {

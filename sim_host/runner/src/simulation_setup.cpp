@@ -152,6 +152,7 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   b.reaction.min_switch_s = static_cast<float>(s.controller.min_switch_s);
   b.reaction.t_down_s = static_cast<float>(s.controller.t_down_s);
   b.reaction.entrapped_after = static_cast<uint8_t>(s.controller.entrapped_after);
+  b.reaction.plus_parts = s.controller.plus_parts;
   b.scalar = s.controller.fixed_point_board ? untangle::sim::BoardScalar::kQ20 : untangle::sim::BoardScalar::kFloat;
   c.controller.level3_enabled = s.controller.level3;
   c.controller.level3_clearance_m = s.controller.level3_clearance_m;

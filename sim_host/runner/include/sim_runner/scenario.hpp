@@ -39,8 +39,10 @@ class ScenarioError : public std::runtime_error {
 /// scenario, the board and the link's wire code).
 using Strategy = untangle::SwingStrategy;
 
-/// "ours", "default", "high_step", "knee_forward", "always_retract".
+/// "ours", "default", "high_step", "knee_forward", "always_retract", "ours_plus".
 const char* strategy_name(Strategy s);
+/// Every name, ", "-separated, for messages.
+std::string strategy_names();
 /// False for an unknown name.
 bool parse_strategy(const std::string& name, Strategy& s);
 
@@ -58,6 +60,7 @@ struct ControllerSettings {
   double observer_gain_per_s = 25.0;  ///< K_O (1/s, not Hz)
   double reset_window_s = 0.03;       ///< swing-start re-initialisation window
   int entrapped_after = 3;            ///< consecutive stuck swings before ENTRAPPED (assumed)
+  uint8_t plus_parts = untangle::kPlusPartsAll;  ///< ours_plus's additions switched on (plus_<name> keys)
   bool free_on_knee_only = false;     ///< the reference's release rule (knee alone below tau_contact_end)
   bool fixed_point_board = false;     ///< `board: q20`: the FPU-less board's Q20 build in the loop (default `float`)
   bool level3 = false;                ///< escalation: on ENTRAPPED, higher clearance and slower body
