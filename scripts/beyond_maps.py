@@ -75,6 +75,25 @@ def main(argv):
         lines.append("| %s | %d | %d | %d | %d | %d | %d | %d | %d | %d |" % (
             s, ok, len(mine), faults, held({"torso"}), held({"hip_pod"}), held({"upper_link", "knee"}),
             held({"lower_link", "toe"}), held({""}), silent))
+    # Cell by cell against ours: where a strategy falls more than one trial short.
+    def cell_successes(strategy):
+        cells = {}
+        for t in trials:
+            if t[0] == strategy:
+                cells[(t[1], t[2])] = cells.get((t[1], t[2]), 0) + (1 if t[3]["success"] else 0)
+        return cells
+    if "ours" in strategies:
+        ours_cells = cell_successes("ours")
+        lines.append("")
+        lines.append("| strategy | cells more than one trial below ours | cells above ours |")
+        lines.append("|---|---|---|")
+        for s in strategies:
+            if s == "ours":
+                continue
+            mine = cell_successes(s)
+            below = [k for k in ours_cells if mine.get(k, 0) < ours_cells[k] - 1]
+            above = [k for k in ours_cells if mine.get(k, 0) > ours_cells[k]]
+            lines.append("| %s | %d%s | %d |" % (s, len(below), (" (" + ", ".join("%s at %.2f m" % k for k in sorted(below)[:6]) + (", ..." if len(below) > 6 else "") + ")") if below else "", len(above)))
     table = "\n".join(lines) + "\n"
     sys.stdout.write(table)
     if table_path:
@@ -87,7 +106,8 @@ def main(argv):
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, axes = plt.subplots(len(strategies), 1, figsize=(11, 2.6 * len(strategies)), squeeze=False)
+        fig, axes = plt.subplots(len(strategies), 1, figsize=(11, 2.7 * len(strategies)), squeeze=False)
+        fig.subplots_adjust(hspace=0.45, top=0.95, bottom=0.06)
         for ax, s in zip(axes[:, 0], strategies):
             grid = [[math.nan] * len(heights) for _ in row_labels]
             for i, lab in enumerate(row_labels):

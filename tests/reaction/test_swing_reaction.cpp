@@ -630,20 +630,21 @@ TEST(OursPlus, FreeByLoadRetractsUntilTheLoadHasGone) {
   CHECK(plus[301] == ReactionState::kExtendAdvance);  // the load gone (and dwelt): advance
 }
 
-// The fixed dwell leaves one retraction per swing: three catches inside the
-// 270-tick swing's first 135 ticks (before t_down) get one retraction from
-// ours and three from ours_plus with force_hysteresis, which leaves RETRACT
-// 20 ms after the leg reads free and re-enters it at once when stuck again.
+// A catch soon after the leg began to advance again: ours waits out the
+// min_switch dwell in EXTEND-ADVANCE (by then the 10-tick catch has passed and
+// the leg reads free) and retracts twice in the swing; ours_plus with
+// force_hysteresis retracts on each of the three catches, at once. Both keep
+// the 100-tick dwell in RETRACT (the lift).
 TEST(OursPlus, ForceHysteresisRetractsOnEveryCatch) {
-  const std::vector<Signals> s = pulses(270, {{20, 30}, {60, 70}, {100, 110}});
+  const std::vector<Signals> s = pulses(600, {{20, 30}, {130, 140}, {250, 260}});
   const std::vector<ReactionState> ours = run_swing(SwingStrategy::kOurs, kPlusPartsAll, s);
   const std::vector<ReactionState> plus = run_swing(SwingStrategy::kOursPlus, kPlusForceHysteresis, s);
-  LONGS_EQUAL(1, retractions_in(ours));
+  LONGS_EQUAL(2, retractions_in(ours));
   LONGS_EQUAL(3, retractions_in(plus));
-  // Out of RETRACT on the 20th free tick (free from tick 30), not after min_switch.
-  CHECK(plus[48] == ReactionState::kRetract);
-  CHECK(plus[49] == ReactionState::kExtendAdvance);
-  CHECK(ours[49] == ReactionState::kRetract);
+  CHECK(ours[119] == ReactionState::kRetract && plus[119] == ReactionState::kRetract);
+  CHECK(ours[121] == ReactionState::kExtendAdvance && plus[121] == ReactionState::kExtendAdvance);
+  CHECK(ours[131] == ReactionState::kExtendAdvance);
+  CHECK(plus[131] == ReactionState::kRetract);
 }
 
 // With every addition switched off ours_plus is ours, tick for tick, on

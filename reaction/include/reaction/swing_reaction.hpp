@@ -48,10 +48,13 @@ enum PlusPart : uint8_t {
   /// part opposing travel: a leg pulled back by a loaded rope while it
   /// retracts has s_j r_j < 0 and read free to the published test.
   kPlusFreeByLoad = 1u << 0,
-  /// The mode switches on force, not on the fixed dwell: RETRACT ends once
-  /// the leg has been free for kPlusFreeDwell_s, and a stuck leg that is
-  /// advancing retracts again at once. The published min_switch (0.1 s) in
-  /// each mode plus t_down (0.135 s) leave one retraction per 0.27 s swing.
+  /// Advancing, a stuck leg retracts again at once: the detector's start/end
+  /// hysteresis alone decides, without the published min_switch dwell in
+  /// EXTEND-ADVANCE (which, with the dwell in RETRACT and t_down, leaves room
+  /// for one retraction per 0.27 s swing). The dwell in RETRACT stays: it is
+  /// what lifts the leg (ending RETRACT 20 ms after the leg read free, an
+  /// earlier version, cut the grid's successes from 184 to 48 of 264 bungee
+  /// trials: scenarios/sweeps/beyond/ablation_bungee.yaml).
   kPlusForceHysteresis = 1u << 1,
 };
 constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusForceHysteresis;
@@ -63,10 +66,7 @@ struct PlusPartName {
 };
 constexpr PlusPartName kPlusPartNames[] = {{kPlusFreeByLoad, "free_by_load", "plus_free_by_load"},
                                            {kPlusForceHysteresis, "force_hysteresis", "plus_force_hysteresis"}};
-/// How long "free" must hold before kPlusForceHysteresis ends a retraction:
-/// half the observer's 40 ms time constant, long enough that a noisy sample
-/// below the threshold does not count.
-constexpr double kPlusFreeDwell_s = 0.02;
+
 
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
 /// leaves implicit, stated.
@@ -272,7 +272,6 @@ template <typename T> class SwingReaction {
     min_switch_ticks_ = ticks_of(p.min_switch_s);
     inverse_period_ = T(1) / p.period_s;
     t_down_ticks_ = ticks_of(p.t_down_s);
-    free_dwell_ticks_ = ticks_of(T(kPlusFreeDwell_s));
     planar_reach_limits(leg, reach_min_m_, reach_max_m_);
     ik_ = planar_ik_constants(leg);
     const auto& j = leg.params().joints;
@@ -320,7 +319,6 @@ template <typename T> class SwingReaction {
   void enter(ReactionState s) {
     state_ = s;
     ticks_in_state_ = 0;
-    free_ticks_ = 0;
   }
 
   /// The strategies whose detector decisions move the state machine.
@@ -342,12 +340,10 @@ template <typename T> class SwingReaction {
         break;
       case ReactionState::kRetract: {
         const bool free_now = uses(kPlusFreeByLoad) ? in.unloaded : in.free_condition;
-        free_ticks_ = free_now ? free_ticks_ + 1 : 0;
-        const bool may_leave = hysteresis ? free_ticks_ >= free_dwell_ticks_ : dwelt && free_now;
         if (late) {
           if (ours && !free_now) latched_ = true;
           enter_advance(in);
-        } else if (may_leave || (dwelt && strategy_ == SwingStrategy::kAlwaysRetract)) {
+        } else if (dwelt && (free_now || strategy_ == SwingStrategy::kAlwaysRetract)) {
           enter_advance(in);
         }
         break;
@@ -504,8 +500,6 @@ template <typename T> class SwingReaction {
   int32_t min_switch_ticks_ = 100;
   T inverse_period_ = T(1000);
   int32_t t_down_ticks_ = 135;
-  int32_t free_dwell_ticks_ = 20;  ///< kPlusFreeDwell_s in ticks
-  int32_t free_ticks_ = 0;         ///< ticks in a row the leg has read free, in RETRACT
   T reach_min_m_ = T(0);
   T reach_max_m_ = T(0);
   PlanarIkConstants<T> ik_{};  ///< the leg's inverse-kinematics constants, formed by configure()

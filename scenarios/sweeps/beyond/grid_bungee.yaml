@@ -8,6 +8,6 @@ scenario: ../one_bungee.yaml
 trials: 3
 seed: 1
 axes:
-  controller.strategy: [default, always_retract, ours]
+  controller.strategy: [default, always_retract, ours, ours_plus]
   obstacles[0].force_scale: [0.5, 1, 2, 4]
   obstacles[0].height: {from: 0.05, to: 0.26, step: 0.01}

@@ -5,6 +5,6 @@ scenario: one_rope.yaml
 trials: 3
 seed: 1
 axes:
-  controller.strategy: [default, always_retract, ours]
+  controller.strategy: [default, always_retract, ours, ours_plus]
   obstacles[0].slack: [0.02, 0.05, 0.1]
   obstacles[0].height: {from: 0.05, to: 0.26, step: 0.01}

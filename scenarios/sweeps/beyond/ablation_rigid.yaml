@@ -1,0 +1,13 @@
+# The ablation of ours_plus on the grid_rigid.yaml cells: each addition switched
+# off in turn (both off is ours again: the rows must equal ours's).
+#   sim_host sweep scenarios/sweeps/beyond/ablation_rigid.yaml -j2
+name: ablation_rigid
+scenario: one_rigid.yaml
+trials: 3
+seed: 1
+axes:
+  controller.strategy: [ours_plus]
+  controller.plus_free_by_load: [true, false]
+  controller.plus_force_hysteresis: [true, false]
+
+  obstacles[0].height: {from: 0.05, to: 0.26, step: 0.01}
