@@ -43,7 +43,7 @@ using sim_runner::Scenario;
 constexpr uint64_t kFirstSeed = 1;
 constexpr int kScenariosPerGroup = 100;
 /// FNV-1a of the text of seeds 1..100 (TextIsPinned).
-constexpr const char* kPinnedChecksum = "3d3845ccd286f18d";
+constexpr const char* kPinnedChecksum = "4743604fe09f9b4f";
 
 /// Runs seeds [first, first + count) and returns one report per failing scenario.
 std::vector<std::string> run_seeds(uint64_t first, int count) {
@@ -237,4 +237,18 @@ TEST(RandomScenarioGenerator, SoakRefusesABadCommandLine) {
   std::ostringstream out, err;
   LONGS_EQUAL(0, sim_cli::run_cli({"soak", "--help"}, out, err));
   CHECK_TRUE(out.str().find("usage: sim_host soak") != std::string::npos);
+}
+
+// The speed rules' exemption is narrow: only a net or vines whose strands span
+// the standing robot (+-0.3 m of its start), not one ahead, nor a cord.
+TEST(RandomScenarioGenerator, FieldUnderTheStandingRobotIsOnlyANetOrVinesOverIt) {
+  auto field_under = [](const std::string& obstacles) {
+    return sim_runner::field_under_standing_robot(
+        sim_runner::parse_scenario("obstacles:\n" + obstacles, "field.yaml"));
+  };
+  CHECK_TRUE(field_under("  - {type: net, x: -0.485, length: 0.686}\n"));   // [-0.485, 0.201]
+  CHECK_TRUE(field_under("  - {type: vines, x: -2.0, length: 20}\n"));
+  CHECK_FALSE(field_under("  - {type: net, x: 0.35, length: 1.0}\n"));     // ahead
+  CHECK_FALSE(field_under("  - {type: net, x: -1.5, length: 1.0}\n"));     // behind: [-1.5, -0.5]
+  CHECK_FALSE(field_under("  - {type: bungee, x: 0.1, height: 0.5}\n"));   // a cord is not a field
 }

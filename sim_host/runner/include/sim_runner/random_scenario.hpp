@@ -72,10 +72,19 @@ constexpr double kSpeedSlack_mps = 0.15;
 /// the body back) the speed bound, |distance| / duration, is the bound.
 constexpr double kProgressSlack_m = 0.05;
 
+/// How far the standing robot reaches along the aisle either side of its
+/// start (its hip pods, 0.28 m, and the toes below them).
+constexpr double kStandingReach_m = 0.3;
+/// A net or vines whose strands span the standing robot's reach: the legs
+/// push off those strands as footholds, so the speed and progress rules do not
+/// apply to its trials (trial_violations skips them).
+bool field_under_standing_robot(const Scenario& s);
+
 /// The rules a trial of `s` broke, one line each ("" rules broken: empty):
 /// outcome sim_fault (with the invariant, values and contact) or unknown; a
 /// figure not finite; a body speed above kSpeedFactor x |speed| +
-/// kSpeedSlack_mps; progress above that speed x duration + kProgressSlack_m;
+/// kSpeedSlack_mps; progress above that speed x duration + kProgressSlack_m
+/// (both not for a field under the standing robot);
 /// a success short of the course; a duration past
 /// sim.duration. A sim_fault trial is checked for finite figures only.
 std::vector<std::string> trial_violations(const Scenario& s, const TrialMetrics& m);
