@@ -61,8 +61,7 @@ template <typename T> UNTANGLE_SETUP Vec2<T> standing_reference(const PlanarLeg<
   T farthest_m = T(0);
   planar_reach_limits(leg, nearest_m, farthest_m);
   const Vec3<T>& hip = leg.params().joints[0].origin_m;
-  const PlanarIkResult<T> ik =
-      planar_inverse_kinematics(leg, Vec2<T>(hip.x(), hip.z() - T(0.8) * farthest_m));
+  const PlanarIkResult<T> ik = planar_inverse_kinematics(leg, Vec2<T>(hip.x(), hip.z() - T(0.8) * farthest_m));
   if (ik.status == PlanarIkStatus::kOk) return ik.q;
   const auto& j = leg.params().joints;
   return Vec2<T>(T(0.5) * (j[0].q_min_rad + j[0].q_max_rad), T(0.5) * (j[1].q_min_rad + j[1].q_max_rad));

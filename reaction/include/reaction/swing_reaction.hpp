@@ -67,7 +67,6 @@ struct PlusPartName {
 constexpr PlusPartName kPlusPartNames[] = {{kPlusFreeByLoad, "free_by_load", "plus_free_by_load"},
                                            {kPlusForceHysteresis, "force_hysteresis", "plus_force_hysteresis"}};
 
-
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
 /// leaves implicit, stated.
 template <typename T> struct ReactionParams {
@@ -78,13 +77,13 @@ template <typename T> struct ReactionParams {
   T retract_kd_Nms = T(1);      ///< hip damping while retracting (kp = 0)
   T extend_kp_Nm = T(10);       ///< joint law while extending (as the nominal swing)
   T extend_kd_Nms = T(1);
-  T soft_stop_kp_Nm = T(10);      ///< holds a joint at its soft stop
-  T hip_soft_stop_rad = T(-0.5);  ///< retraction drives the hip no further than this (Spirit, forward)
-  T knee_soft_stop_rad = T(0.3);  ///< tau_push drives the knee no further than this (Spirit, forward)
-  T advance_share = T(0.6);       ///< share of the time left that the horizontal advance takes
-  T over_foothold_m = T(0.01);    ///< the advance ends this close to the foothold's x
-  T reach_margin = T(0.97);       ///< foot targets stay inside this share of the stretched leg
-  uint8_t entrapped_after = 3;    ///< consecutive stuck swings that raise ENTRAPPED
+  T soft_stop_kp_Nm = T(10);           ///< holds a joint at its soft stop
+  T hip_soft_stop_rad = T(-0.5);       ///< retraction drives the hip no further than this (Spirit, forward)
+  T knee_soft_stop_rad = T(0.3);       ///< tau_push drives the knee no further than this (Spirit, forward)
+  T advance_share = T(0.6);            ///< share of the time left that the horizontal advance takes
+  T over_foothold_m = T(0.01);         ///< the advance ends this close to the foothold's x
+  T reach_margin = T(0.97);            ///< foot targets stay inside this share of the stretched leg
+  uint8_t entrapped_after = 3;         ///< consecutive stuck swings that raise ENTRAPPED
   uint8_t plus_parts = kPlusPartsAll;  ///< PlusPart bits ours_plus uses (ours ignores them)
   T period_s = T(0.001);
 };
@@ -324,9 +323,7 @@ template <typename T> class SwingReaction {
   /// The strategies whose detector decisions move the state machine.
   bool detects() const { return strategy_ == SwingStrategy::kOurs || strategy_ == SwingStrategy::kOursPlus; }
   /// An ours_plus addition that is switched on (never under ours).
-  bool uses(PlusPart part) const {
-    return strategy_ == SwingStrategy::kOursPlus && (params_.plus_parts & part) != 0;
-  }
+  bool uses(PlusPart part) const { return strategy_ == SwingStrategy::kOursPlus && (params_.plus_parts & part) != 0; }
 
   /// `goal` is foothold(in), formed by the caller whenever the state is not
   /// NOMINAL.

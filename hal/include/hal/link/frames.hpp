@@ -24,7 +24,8 @@ constexpr uint8_t kBoardModeCount = 3;
 /// enums themselves are the reaction layer's (SwingStrategy, ReactionState),
 /// above this one; the board maps the two with compile-time checks. The
 /// counts bound the codes the decoder accepts.
-constexpr uint8_t kStrategyCount = 6;  ///< 0 ours, 1 default, 2 high_step, 3 knee_forward, 4 always_retract, 5 ours_plus
+constexpr uint8_t kStrategyCount =
+    6;  ///< 0 ours, 1 default, 2 high_step, 3 knee_forward, 4 always_retract, 5 ours_plus
 constexpr uint8_t kReactionStateCount = 4;  ///< 0 nominal, 1 retract, 2 extend-advance, 3 extend-descend
 
 /// What the planner schedules for one leg now.
