@@ -63,7 +63,8 @@ add_library(untangle_fuzz_robots STATIC
   ${UNTANGLE_ROOT}/robots/src/robot_file.cpp
   ${UNTANGLE_ROOT}/robots/src/strict_yaml.cpp
   ${UNTANGLE_ROOT}/robots/src/urdf_import.cpp
-  ${UNTANGLE_ROOT}/robots/src/check_robot.cpp)
+  ${UNTANGLE_ROOT}/robots/src/check_robot.cpp
+  ${UNTANGLE_ROOT}/robots/src/key_text.cpp)
 target_include_directories(untangle_fuzz_robots PUBLIC ${UNTANGLE_ROOT}/robots/include PRIVATE ${UNTANGLE_ROOT}/robots/src)
 target_include_directories(untangle_fuzz_robots SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(untangle_fuzz_robots PUBLIC untangle_fuzz_core yaml-cpp urdfdom::urdfdom_model ${console_bridge_LIBRARIES})

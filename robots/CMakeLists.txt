@@ -19,7 +19,8 @@ add_library(untangle_robot_files STATIC
   src/robot_file.cpp
   src/strict_yaml.cpp
   src/urdf_import.cpp
-  src/check_robot.cpp)
+  src/check_robot.cpp
+  src/key_text.cpp)
 add_library(untangle::robot_files ALIAS untangle_robot_files)
 target_include_directories(untangle_robot_files PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(untangle_robot_files SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

@@ -57,7 +57,10 @@ def main(argv):
             if axis and v not in values:
                 continue
             trials.append((r[STRATEGY], label.format(v) if axis else label, r[HEIGHT], r))
-    strategies = sorted({t[0] for t in trials}, key=["default", "high_step", "knee_forward", "always_retract", "ours", "ours_plus"].index)
+    # The baselines first, then the method and its variants; a name this list
+    # does not know goes last, in alphabetical order.
+    order = ["default", "high_step", "knee_forward", "always_retract", "ours", "ours_plus"]
+    strategies = sorted({t[0] for t in trials}, key=lambda n: (order.index(n) if n in order else len(order), n))
     row_labels = []
     for sweep, axis, values, label in GRIDS:
         row_labels += [label.format(v) if axis else label for v in values]

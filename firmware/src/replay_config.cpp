@@ -62,6 +62,8 @@ ReplayHeader make_header(const BoardConfig<Model, NLegs>& cfg, uint32_t tick_rat
   copy_observer_config(cfg.observer, h.observer);
   h.detector = cfg.detector;
   h.reaction = cfg.reaction;
+  // Only ours_plus reads its additions: every other strategy records 0 (REPLAY_FORMAT.md, byte 27).
+  if (cfg.strategy != SwingStrategy::kOursPlus) h.reaction.plus_parts = 0;
   h.strategy = cfg.strategy;
   for (int i = 0; i < NLegs; ++i)
     for (int j = 0; j < kDof; ++j) h.sensors[i][j] = cfg.sensors[i][j];

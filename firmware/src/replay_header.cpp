@@ -134,7 +134,7 @@ ReplayStatus decode_header(const uint8_t* in, std::size_t length, ReplayHeader& 
   out.reaction.entrapped_after = r.u8();
   out.reaction.plus_parts = r.u8();
   if ((travel != 1 && travel != -1) || (flags & ~(kHeaderFlagFriction | kHeaderFlagFreeOnKneeOnly)) != 0 || disc > 2 ||
-      reset > 1 || sampling > 1 || strategy > kMaxStrategy || (out.reaction.plus_parts & ~kPlusPartsAll) != 0)
+      reset > 1 || sampling > 1 || strategy > kMaxStrategy)
     return ReplayStatus::kBadField;
   out.strategy = static_cast<SwingStrategy>(strategy);
   out.observer.friction_compensation = (flags & kHeaderFlagFriction) != 0;

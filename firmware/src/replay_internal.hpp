@@ -71,6 +71,9 @@ inline bool header_fields_valid(const ReplayHeader& h) {
   if (static_cast<uint8_t>(h.observer.discretisation) > 2 || static_cast<uint8_t>(h.observer.reset_mode) > 1 ||
       static_cast<uint8_t>(h.observer.torque_sampling) > 1 || static_cast<uint8_t>(h.strategy) > kMaxStrategy)
     return false;
+  // Byte 27: ours_plus's additions, known bits only, and 0 under every other strategy.
+  if ((h.reaction.plus_parts & ~kPlusPartsAll) != 0) return false;
+  if (h.strategy != SwingStrategy::kOursPlus && h.reaction.plus_parts != 0) return false;
   return true;
 }
 

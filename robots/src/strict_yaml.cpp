@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "robots/key_text.hpp"
 #include "robots/robot_file.hpp"
 
 namespace untangle {
@@ -26,61 +27,13 @@ std::string describe(const YAML::Node& n) {
   return "\"" + s + "\"";
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0u : 1u)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string unknown_key_rule(const std::string& name, const std::vector<StrictYaml::Field>& fields) {
-  std::string known;
-  const char* closest = nullptr;
-  std::size_t best = 3;  // suggest only a near miss
-  for (const StrictYaml::Field& f : fields) {
-    known += (known.empty() ? "" : ", ") + std::string(f.name);
-    const std::size_t d = edit_distance(name, f.name);
-    if (d < best) {
-      best = d;
-      closest = f.name;
-    }
-  }
-  std::string rule = "unknown key";
-  if (closest != nullptr) rule += " (did you mean " + std::string(closest) + "?)";
-  return rule + "; the keys here are: " + known;
+  std::vector<std::string> known;
+  for (const StrictYaml::Field& f : fields) known.push_back(f.name);
+  return robots::unknown_key_rule(name, known);
 }
 
 }  // namespace
-
-bool is_plain_decimal(std::string_view s) {
-  std::size_t i = 0;
-  auto digits = [&]() {
-    const std::size_t start = i;
-    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
-    return i - start;
-  };
-  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
-  std::size_t n = digits();
-  if (i < s.size() && s[i] == '.') {
-    ++i;
-    n += digits();
-  }
-  if (n == 0) return false;
-  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
-    ++i;
-    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
-    if (digits() == 0) return false;
-  }
-  return i == s.size();
-}
 
 std::string num(double v) {
   char buf[32];

@@ -14,12 +14,13 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "robots/key_text.hpp"
+
 namespace untangle {
 namespace robots {
 namespace detail {
 
-/// [+-]digits[.digits][e[+-]digits], at least one digit before the exponent.
-bool is_plain_decimal(std::string_view text);
+using robots::is_plain_decimal;
 
 /// A number for a message: 6 significant digits.
 std::string num(double v);

@@ -18,7 +18,7 @@ add_library(sim_runner STATIC
 target_include_directories(sim_runner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # observer: header-only use of travel_opposing_sign (the detector's s_j), so
 # missed detections are scored with the same sign convention the board uses.
-target_link_libraries(sim_runner PUBLIC sim_plant untangle::observer PRIVATE yaml-cpp untangle::replay_writer untangle::robot_files)
+target_link_libraries(sim_runner PUBLIC sim_plant untangle::observer untangle::robot_files PRIVATE yaml-cpp untangle::replay_writer)
 # The obstacle models (sim_host/obstacles): linked and wired in
 # (simulation_setup.cpp) when the library is there; without it the runner
 # still builds and refuses scenarios that have obstacles.

@@ -182,6 +182,48 @@ TEST(ReplayCodec, LegParametersRoundTripOrComeFromTheDefaults) {
   for (int i = 0; i < 4; ++i) CHECK(std::memcmp(&ref.legs[i], &back.legs[i], sizeof ref.legs[i]) == 0);
 }
 
+// Byte 27 holds ours_plus's additions: each value round-trips under
+// ours_plus; under ours it is 0 (make_header clears it), and a file with bits
+// set under another strategy, or an unknown bit, is refused, by the encoder
+// and the decoder alike.
+TEST(ReplayCodec, PlusPartsAreByte27UnderOursPlusOnly) {
+  for (uint8_t parts : {uint8_t{0}, uint8_t{1}, uint8_t{2}, uint8_t{3}}) {
+    ReplayHeader h = default_header();
+    h.strategy = SwingStrategy::kOursPlus;
+    h.reaction.plus_parts = parts;
+    uint8_t buf[kMaxHeaderSize];
+    std::size_t n = 0, used = 0;
+    CHECK(encode_header(h, buf, sizeof buf, n) == ReplayStatus::kOk);
+    LONGS_EQUAL(parts, buf[27]);
+    LONGS_EQUAL(5, buf[25]);
+    ReplayHeader d;
+    CHECK(decode_header(buf, n, d, used) == ReplayStatus::kOk);
+    LONGS_EQUAL(parts, d.reaction.plus_parts);
+  }
+  BoardConfig<Model, 4> cfg = default_planar_board_config<4>();
+  cfg.strategy = SwingStrategy::kOurs;
+  cfg.reaction.plus_parts = kPlusPartsAll;
+  LONGS_EQUAL(0, make_header(cfg, 10).reaction.plus_parts);
+  ReplayHeader bad = default_header();
+  bad.reaction.plus_parts = 1;  // under ours
+  uint8_t buf[kMaxHeaderSize];
+  std::size_t n = 0, used = 0;
+  CHECK(encode_header(bad, buf, sizeof buf, n) == ReplayStatus::kBadField);
+  bad.strategy = SwingStrategy::kOursPlus;
+  bad.reaction.plus_parts = 4;  // no such addition
+  CHECK(encode_header(bad, buf, sizeof buf, n) == ReplayStatus::kBadField);
+  bad.reaction.plus_parts = 3;
+  CHECK(encode_header(bad, buf, sizeof buf, n) == ReplayStatus::kOk);
+  buf[27] = 4;
+  refresh_crc(buf, n);
+  ReplayHeader d;
+  CHECK(decode_header(buf, n, d, used) == ReplayStatus::kBadField);
+  buf[27] = 1;
+  buf[25] = 0;  // ours with an addition set
+  refresh_crc(buf, n);
+  CHECK(decode_header(buf, n, d, used) == ReplayStatus::kBadField);
+}
+
 TEST(ReplayCodec, DamagedHeaderGetsItsStatus) {
   uint8_t buf[kMaxHeaderSize];
   std::size_t n = 0, used = 0;

@@ -3,6 +3,8 @@
 // Jacobian and the inverse kinematics against forward kinematics.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <string>
 #include <limits>
 #include <random>
 #include <utility>
@@ -24,6 +26,8 @@ using Leg = PlanarLeg<double>;
 using Reaction = SwingReaction<double>;
 
 const Eigen::Vector2d kStand(0.76, 1.52);
+
+bool bits_equal(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 Leg spirit_leg(Corner c = Corner::kFrontLeft) {
   Leg leg;
@@ -633,12 +637,12 @@ TEST(OursPlus, FreeByLoadRetractsUntilTheLoadHasGone) {
 // A catch soon after the leg began to advance again: ours waits out the
 // min_switch dwell in EXTEND-ADVANCE (by then the 10-tick catch has passed and
 // the leg reads free) and retracts twice in the swing; ours_plus with
-// force_hysteresis retracts on each of the three catches, at once. Both keep
+// retract_again retracts on each of the three catches, at once. Both keep
 // the 100-tick dwell in RETRACT (the lift).
-TEST(OursPlus, ForceHysteresisRetractsOnEveryCatch) {
+TEST(OursPlus, RetractAgainOnEveryCatch) {
   const std::vector<Signals> s = pulses(600, {{20, 30}, {130, 140}, {250, 260}});
   const std::vector<ReactionState> ours = run_swing(SwingStrategy::kOurs, kPlusPartsAll, s);
-  const std::vector<ReactionState> plus = run_swing(SwingStrategy::kOursPlus, kPlusForceHysteresis, s);
+  const std::vector<ReactionState> plus = run_swing(SwingStrategy::kOursPlus, kPlusRetractAgain, s);
   LONGS_EQUAL(2, retractions_in(ours));
   LONGS_EQUAL(3, retractions_in(plus));
   CHECK(ours[119] == ReactionState::kRetract && plus[119] == ReactionState::kRetract);
@@ -647,20 +651,74 @@ TEST(OursPlus, ForceHysteresisRetractsOnEveryCatch) {
   CHECK(plus[131] == ReactionState::kRetract);
 }
 
-// With every addition switched off ours_plus is ours, tick for tick, on
-// arbitrary detector signals (and ours ignores plus_parts).
-TEST(OursPlus, WithNoPartsItIsThePublishedMethod) {
-  std::mt19937 rng(7);
-  for (int trial = 0; trial < 20; ++trial) {
-    std::vector<Signals> s(300);
-    bool stuck = false;
-    for (Signals& x : s) {
+namespace {
+
+/// Five swings of 270 ticks with 30 ticks of stance between, random detector
+/// signals, the leg following every extend command: every output, in order.
+std::vector<SwingOutput<double>> run_swings(SwingStrategy strategy, uint8_t parts, uint32_t seed) {
+  const Leg leg = spirit_leg();
+  Reaction r;
+  ReactionParams<double> p;
+  p.plus_parts = parts;
+  CHECK(r.configure(p, leg, strategy, TravelDirection::kForward) == ReactionConfigStatus::kOk);
+  std::mt19937 rng(seed);
+  std::vector<SwingOutput<double>> outs;
+  Eigen::Vector2d q = kStand;
+  bool stuck = false;
+  for (int swing = 0; swing < 5; ++swing) {
+    for (int k = 0; k < 300; ++k) {
       if (rng() % 23 == 0) stuck = !stuck;
-      x = Signals{stuck, !stuck && rng() % 5 != 0, !stuck && rng() % 3 != 0};
+      SwingInput<double> in{};
+      in.swing = k < 270;
+      in.ticks_to_touchdown = 270 - k;
+      in.stuck = stuck;
+      in.free_condition = !stuck && rng() % 5 != 0;
+      in.unloaded = !stuck && rng() % 3 != 0;
+      in.q_rad = q;
+      in.qd_radps = Eigen::Vector2d::Zero();
+      in.foothold_m = leg.foot_position(kStand) + Eigen::Vector2d(0.07, 0.0);
+      const SwingOutput<double> out = r.update(in);
+      if (out.overrides_nominal && out.state != ReactionState::kRetract)
+        q = Eigen::Vector2d(out.joints[0].q_des_rad, out.joints[1].q_des_rad);
+      if (!in.swing) q = kStand;
+      outs.push_back(out);
     }
-    const std::vector<ReactionState> ours = run_swing(SwingStrategy::kOurs, kPlusPartsAll, s);
-    CHECK(ours == run_swing(SwingStrategy::kOurs, 0, s));
-    CHECK(ours == run_swing(SwingStrategy::kOursPlus, 0, s));
+  }
+  return outs;
+}
+
+bool same_output(const SwingOutput<double>& a, const SwingOutput<double>& b) {
+  bool same = a.state == b.state && a.overrides_nominal == b.overrides_nominal && a.entrapped == b.entrapped &&
+              a.consecutive_stuck_swings == b.consecutive_stuck_swings && a.faults == b.faults &&
+              a.stuck_latched == b.stuck_latched;
+  for (int j = 0; j < 2; ++j) {
+    const JointTarget<double>& x = a.joints[j];
+    const JointTarget<double>& y = b.joints[j];
+    same = same && bits_equal(x.q_des_rad, y.q_des_rad) && bits_equal(x.qd_des_radps, y.qd_des_radps) &&
+           bits_equal(x.kp_Nmprad, y.kp_Nmprad) && bits_equal(x.kd_Nmsprad, y.kd_Nmsprad) &&
+           bits_equal(x.tau_ff_Nm, y.tau_ff_Nm);
+  }
+  return same;
+}
+
+}  // namespace
+
+// With every addition switched off ours_plus is ours, tick for tick and bit
+// for bit (every output field, the latch and the stuck-swing count carried
+// over five swings), on arbitrary detector signals; and ours ignores plus_parts.
+TEST(OursPlus, WithNoPartsItIsThePublishedMethod) {
+  for (uint32_t seed = 1; seed <= 10; ++seed) {
+    const std::vector<SwingOutput<double>> ours = run_swings(SwingStrategy::kOurs, kPlusPartsAll, seed);
+    const std::vector<SwingOutput<double>> ours_no_parts = run_swings(SwingStrategy::kOurs, 0, seed);
+    const std::vector<SwingOutput<double>> plus_off = run_swings(SwingStrategy::kOursPlus, 0, seed);
+    LONGS_EQUAL(ours.size(), plus_off.size());
+    int retracting = 0;
+    for (std::size_t k = 0; k < ours.size(); ++k) {
+      CHECK_TEXT(same_output(ours[k], ours_no_parts[k]), ("ours, tick " + std::to_string(k)).c_str());
+      CHECK_TEXT(same_output(ours[k], plus_off[k]), ("ours_plus with no parts, tick " + std::to_string(k)).c_str());
+      retracting += ours[k].state == ReactionState::kRetract ? 1 : 0;
+    }
+    CHECK_TRUE(retracting > 0);  // the signals did drive the reaction
   }
 }
 

@@ -136,7 +136,8 @@ TEST(RunOutputs, RefusedScenarioWritesNothing) {
 
 // Every strategy runs: a short free walk with each finishes and writes its summary.
 TEST(RunOutputs, EveryStrategyRuns) {
-  for (const char* name : {"ours", "default", "high_step", "knee_forward", "always_retract"}) {
+  for (int k = 0; k < untangle::kSwingStrategyCount; ++k) {
+    const std::string name = sim_runner::strategy_name(static_cast<sim_runner::Strategy>(k));
     std::string text = kShortWalk;
     const std::string key = "strategy: default";
     text.replace(text.find(key), key.size(), std::string("strategy: ") + name);

@@ -43,7 +43,7 @@ using sim_runner::Scenario;
 constexpr uint64_t kFirstSeed = 1;
 constexpr int kScenariosPerGroup = 100;
 /// FNV-1a of the text of seeds 1..100 (TextIsPinned).
-constexpr const char* kPinnedChecksum = "4743604fe09f9b4f";
+constexpr const char* kPinnedChecksum = "fc74340b9403be44";
 
 /// Runs seeds [first, first + count) and returns one report per failing scenario.
 std::vector<std::string> run_seeds(uint64_t first, int count) {
@@ -186,7 +186,7 @@ TEST(RandomScenarioGenerator, AcceptedAndCoversTheSchema) {
       "sim.seed", "sim.course_length", "obstacles", "obstacles[].type", "obstacles[].x", "obstacles[].height",
       "obstacles[].length", "obstacles[].depth", "obstacles[].density", "obstacles[].mesh", "obstacles[].slack",
       "obstacles[].break_force", "obstacles[].stiffness", "obstacles[].force_scale", "controller.plus_free_by_load",
-      "controller.plus_force_hysteresis"};
+      "controller.plus_retract_again"};
   for (const char* k : expected) CHECK_TRUE_TEXT(keys.count(k) == 1, (std::string("never generated: ") + k).c_str());
   LONGS_EQUAL(6, strategies.size());
   LONGS_EQUAL(7, types.size());
@@ -240,7 +240,8 @@ TEST(RandomScenarioGenerator, SoakRefusesABadCommandLine) {
 }
 
 // The speed rules' exemption is narrow: only a net or vines whose strands span
-// the standing robot (+-0.3 m of its start), not one ahead, nor a cord.
+// the standing robot (Spirit-40: +-0.281 m of its start), not one ahead, nor a
+// cord; and it lifts the speed and progress rules only.
 TEST(RandomScenarioGenerator, FieldUnderTheStandingRobotIsOnlyANetOrVinesOverIt) {
   auto field_under = [](const std::string& obstacles) {
     return sim_runner::field_under_standing_robot(
@@ -251,4 +252,16 @@ TEST(RandomScenarioGenerator, FieldUnderTheStandingRobotIsOnlyANetOrVinesOverIt)
   CHECK_FALSE(field_under("  - {type: net, x: 0.35, length: 1.0}\n"));     // ahead
   CHECK_FALSE(field_under("  - {type: net, x: -1.5, length: 1.0}\n"));     // behind: [-1.5, -0.5]
   CHECK_FALSE(field_under("  - {type: bungee, x: 0.1, height: 0.5}\n"));   // a cord is not a field
+  DOUBLES_EQUAL(0.2263 + 0.055, sim_runner::standing_reach_m(sim_runner::parse_scenario("", "reach.yaml")), 1e-12);
+  const sim_runner::Scenario s = sim_runner::parse_scenario(
+      "sim: {course_length: 3.0}\nobstacles:\n  - {type: net, x: -0.485, length: 0.686}\n", "field.yaml");
+  sim_runner::TrialMetrics m;
+  m.outcome = "success";
+  m.success = true;
+  m.distance_m = 2.0;  // short of the 3 m course
+  m.duration_s = 1.0;
+  m.v_f_mps = 5.0;  // far above any speed rule: not reported here
+  const std::vector<std::string> v = sim_runner::trial_violations(s, m);
+  LONGS_EQUAL(1, v.size());
+  STRCMP_CONTAINS("success with distance 2 m short of the course", v[0].c_str());
 }

@@ -156,8 +156,10 @@ TEST(ScenarioRejects, UnknownStrategy) {
 }
 
 TEST(ScenarioRejects, EveryKnownStrategyIsRunnable) {
-  for (const char* name : {"ours", "default", "high_step", "knee_forward", "always_retract"})
-    STRCMP_EQUAL("", runnable_error(std::string("controller: {strategy: ") + name + "}\n").c_str());
+  for (int k = 0; k < untangle::kSwingStrategyCount; ++k) {
+    const std::string name = sim_runner::strategy_name(static_cast<sim_runner::Strategy>(k));
+    STRCMP_EQUAL("", runnable_error("controller: {strategy: " + name + "}\n").c_str());
+  }
   STRCMP_EQUAL("", runnable_error("robot: spirit40\n").c_str());
 }
 
@@ -474,4 +476,20 @@ TEST(ScenarioLimits, YamlTagsAreRefused) {
   STRCMP_CONTAINS("scenarios/x.yaml:1: robot: YAML tag '!foo' is not read", parse_error("robot: !foo spirit40\n").c_str());
   STRCMP_CONTAINS("YAML tag '!!str'", parse_error("controller: {strategy: !!str default}\n").c_str());
   STRCMP_CONTAINS("obstacles[0]: YAML tag '!!map'", parse_error("obstacles:\n  - !!map {type: rigid, x: 1}\n").c_str());
+}
+
+// ours_plus's switches: booleans, and only under ours_plus; force_scale in
+// [0.1, 10] and within the stiffness the plant step integrates.
+TEST(ScenarioRejects, OursPlusSwitchesAndForceScale) {
+  STRCMP_CONTAINS("scenarios/x.yaml:1: controller.plus_free_by_load: expected true or false",
+                  parse_error("controller: {strategy: ours_plus, plus_free_by_load: 1}\n").c_str());
+  STRCMP_CONTAINS("scenarios/x.yaml:1: controller.plus_retract_again: applies to strategy ours_plus only; the strategy is ours",
+                  parse_error("controller: {strategy: ours, plus_retract_again: false}\n").c_str());
+  STRCMP_EQUAL("", parse_error("controller: {strategy: ours_plus, plus_retract_again: false}\n").c_str());
+  STRCMP_CONTAINS("obstacles[0].force_scale: 20 is too large: a force_scale must be in [0.1, 10]",
+                  parse_error("obstacles:\n  - {type: bungee, x: 0.6, force_scale: 20}\n").c_str());
+  STRCMP_CONTAINS("obstacles[0].force_scale: 9 makes the bungee 1.8e+07 N/m, above the",
+                  parse_error("obstacles:\n  - {type: bungee, x: 0.6, stiffness: 2e6, force_scale: 9}\n").c_str());
+  STRCMP_CONTAINS("obstacles[0].force_scale: does not apply to a rope obstacle",
+                  parse_error("obstacles:\n  - {type: rope, x: 0.6, force_scale: 2}\n").c_str());
 }

@@ -106,8 +106,7 @@ typedef struct untangle_reaction_params {
   float over_foothold_m;
   float reach_margin;
   uint8_t entrapped_after;
-  uint8_t plus_parts; /* ours_plus's additions (reaction/swing_reaction.hpp PlusPart): bit 0 free by load, bit 1 force
-                         hysteresis */
+  uint8_t plus_parts; /* ours_plus's additions (PlusPart): bit 0 free by load, bit 1 retract again */
 } untangle_reaction_params;
 
 typedef struct untangle_sensor_config {

@@ -48,16 +48,16 @@ enum PlusPart : uint8_t {
   /// part opposing travel: a leg pulled back by a loaded rope while it
   /// retracts has s_j r_j < 0 and read free to the published test.
   kPlusFreeByLoad = 1u << 0,
-  /// Advancing, a stuck leg retracts again at once: the detector's start/end
-  /// hysteresis alone decides, without the published min_switch dwell in
+  /// Advancing, a stuck leg retracts again at once: the detector's stuck
+  /// decision alone, without the published min_switch dwell in
   /// EXTEND-ADVANCE (which, with the dwell in RETRACT and t_down, leaves room
   /// for one retraction per 0.27 s swing). The dwell in RETRACT stays: it is
   /// what lifts the leg (ending RETRACT 20 ms after the leg read free, an
   /// earlier version, cut the grid's successes from 184 to 48 of 264 bungee
   /// trials: scenarios/sweeps/beyond/ablation_bungee.yaml).
-  kPlusForceHysteresis = 1u << 1,
+  kPlusRetractAgain = 1u << 1,
 };
-constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusForceHysteresis;
+constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain;
 /// Each part's name (logs, the ablation tables) and its scenario key.
 struct PlusPartName {
   PlusPart part;
@@ -65,7 +65,7 @@ struct PlusPartName {
   const char* key;  ///< "plus_" + name
 };
 constexpr PlusPartName kPlusPartNames[] = {{kPlusFreeByLoad, "free_by_load", "plus_free_by_load"},
-                                           {kPlusForceHysteresis, "force_hysteresis", "plus_force_hysteresis"}};
+                                           {kPlusRetractAgain, "retract_again", "plus_retract_again"}};
 
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
 /// leaves implicit, stated.
@@ -330,7 +330,7 @@ template <typename T> class SwingReaction {
   void step_state(const SwingInput<T>& in, bool late, const Vec2<T>& goal) {
     const bool ours = detects();
     const bool dwelt = ticks_in_state_ >= min_switch_ticks_;
-    const bool hysteresis = uses(kPlusForceHysteresis);
+    const bool retract_again = uses(kPlusRetractAgain);
     switch (state_) {
       case ReactionState::kNominal:
         if (ours && in.stuck && !late) enter(ReactionState::kRetract);
@@ -346,7 +346,7 @@ template <typename T> class SwingReaction {
         break;
       }
       case ReactionState::kExtendAdvance:
-        if (ours && in.stuck && !late && (dwelt || hysteresis)) {
+        if (ours && in.stuck && !late && (dwelt || retract_again)) {
           enter(ReactionState::kRetract);
         } else if (abs_value(foot(in).x() - goal.x()) <= params_.over_foothold_m || ticks_in_state_ >= segment_ticks_) {
           // Over the foothold, or the advance's share of the time is used up

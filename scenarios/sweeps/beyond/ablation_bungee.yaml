@@ -8,6 +8,6 @@ seed: 1
 axes:
   controller.strategy: [ours_plus]
   controller.plus_free_by_load: [true, false]
-  controller.plus_force_hysteresis: [true, false]
+  controller.plus_retract_again: [true, false]
   obstacles[0].force_scale: [0.5, 1, 2, 4]
   obstacles[0].height: {from: 0.05, to: 0.26, step: 0.01}

@@ -165,7 +165,9 @@ void section(Rng& rng, std::string& yaml, const char* name, const std::vector<En
 
 constexpr uint64_t kLaterKeysStream = 0x4c415445ull;  ///< seeded_value stream of later_keys ("LATE")
 
-const char* const kStrategies[] = {"ours", "default", "high_step", "knee_forward", "always_retract"};
+/// The strategies (codes 0 .. 4) the generator's main stream draws from, as
+/// when it was pinned; later ones come from the later keys' stream.
+constexpr int64_t kPinnedStrategyCount = 5;
 
 struct ObstacleKind {
   const char* type;
@@ -256,8 +258,10 @@ std::string draw_x(Rng& rng, std::vector<double>& along_x, double course_abs, bo
 RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& options) {
   Rng rng(seed);
   // Keys added to the schema after the generator was first pinned draw from
-  // their own stream: the main stream, and so each seed's scenario apart from
-  // those keys, stays what the property runs were validated on.
+  // their own stream, so the main stream's values up to the obstacles stay as
+  // they were for every seed. Draws after them (a section's layout, a key
+  // order, an obstacle moved off the robot) see the extra keys and can change:
+  // of seeds 1-300, 48 differ in more than the new keys, mostly in layout.
   Rng later_keys(seeded_value(seed, kLaterKeysStream));
   RandomScenario out;
   out.seed = seed;
@@ -269,10 +273,15 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
 
   // The strategy first: high_step swings at 0.20 m whatever ground_clearance
   // says (simulation_setup.cpp), which needs a body higher than 0.25 m.
-  const bool strategy_given = rng.chance(85);
-  const char* strategy = strategy_given ? kStrategies[rng.between(0, 4)] : "ours";
-  // ours_plus (added after the others) from the later keys' stream, in place of ours.
-  if (std::string(strategy) == "ours" && later_keys.chance(40)) strategy = "ours_plus";
+  bool strategy_given = rng.chance(85);
+  const char* strategy = strategy_given ? strategy_name(static_cast<Strategy>(rng.between(0, kPinnedStrategyCount - 1))) : "ours";
+  // ours_plus (added after the generator was pinned) from the later keys'
+  // stream, in place of ours (written or the default).
+  if (std::string(strategy) == "ours" && later_keys.chance(40)) {
+    strategy = strategy_name(Strategy::kOursPlus);
+    strategy_given = true;
+  }
+  const bool ours_plus = std::string(strategy) == strategy_name(Strategy::kOursPlus);
   const bool high_step = std::string(strategy) == "high_step";
 
   // ---- gait next: the swing bounds the controller's times.
@@ -406,7 +415,7 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
   }
   if (rng.chance(40)) controller.push_back({"free_on_knee_only", rng.chance(50) ? "true" : "false"});
   for (const untangle::PlusPartName& part : untangle::kPlusPartNames)
-    if (later_keys.chance(30)) controller.push_back({part.key, later_keys.chance(50) ? "true" : "false"});
+    if (ours_plus && later_keys.chance(30)) controller.push_back({part.key, later_keys.chance(50) ? "true" : "false"});
   if (board_given) controller.push_back({"board", q20 ? "q20" : "float"});
   if (rng.chance(40)) controller.push_back({"level3", rng.chance(50) ? "true" : "false"});
   if (rng.chance(40)) controller.push_back({"level3_clearance", draw_number(rng, {0.01, 0.3, false, false, -3, 0.05, 0.2, -2, -1})});
@@ -574,12 +583,19 @@ std::string trial_figures(const TrialMetrics& m) {
   return out;
 }
 
+double standing_reach_m(const Scenario& s) {
+  double hip_m = 0.0;
+  for (const untangle::LegParams<double, 2>& p : planar_legs(s)) hip_m = std::fmax(hip_m, std::fabs(p.joints[0].origin_m.x()));
+  return hip_m + robot_body(s).hip_pod_radius_m;
+}
+
 bool field_under_standing_robot(const Scenario& s) {
+  const double reach_m = standing_reach_m(s);
   for (const untangle::sim::ObstacleSpec& o : s.obstacles) {
     if (o.type != untangle::sim::ObstacleType::kNet && o.type != untangle::sim::ObstacleType::kVines) continue;
     const double from_m = o.x_m;
     const double to_m = o.x_m + *untangle::sim::obstacle_defaults(o).length_m;  // strands span [x, x + length]
-    if (from_m < kStandingReach_m && to_m > -kStandingReach_m) return true;
+    if (from_m < reach_m && to_m > -reach_m) return true;
   }
   return false;
 }
@@ -609,15 +625,17 @@ std::vector<std::string> trial_violations(const Scenario& s, const TrialMetrics&
   // A sim_fault's figures are not figures (sim_fault.hpp): finite is all they owe.
   if (!finite || o == "sim_fault") return out;
 
-  // A net or a tangle under the standing robot: its strands are footholds the
-  // legs push off, and no speed rule holds (random seeds 128 and 985 of the
-  // generator with the ours_plus and force_scale keys: 0.18 m/s at a 0.01 m/s
-  // command and 0.63 m/s at 0.197 m/s, the obstacles' net work on the robot
-  // negative, the motors' the source). The rules above still hold.
-  if (field_under_standing_robot(s)) return out;
   const double speed = std::fabs(s.gait.speed_mps);
   const double speed_limit = kSpeedFactor * speed + kSpeedSlack_mps;
+  // A net or a tangle under the standing robot: its strands are footholds the
+  // legs push off, and the speed and progress rules do not hold (measured:
+  // random scenarios of a first version of the later keys' stream, seed 128
+  // with a 20 m net of 24.9 kN/m strands, 0.18 m/s at a 0.01 m/s command, and
+  // seed 985 with a net over the start, 0.63 m/s at 0.197 m/s; neither broke
+  // an invariant, energy balance included, so the motors were the source).
+  const bool footholds = field_under_standing_robot(s);
   auto check_speed = [&](const char* name, const std::optional<double>& v) {
+    if (footholds) return;
     if (v && std::fabs(*v) > speed_limit)
       out.push_back(std::string(name) + " " + fixed(*v) + " m/s is implausible: above " + fixed(kSpeedFactor) + " x " +
                     fixed(speed) + " + " + fixed(kSpeedSlack_mps) + " = " + fixed(speed_limit) + " m/s");
@@ -626,7 +644,7 @@ std::vector<std::string> trial_violations(const Scenario& s, const TrialMetrics&
   check_speed("v_o", m.v_o_mps);
   if (m.duration_s > 0.0) check_speed("|distance| / duration", std::fabs(m.distance_m) / m.duration_s);
   const double progress_limit = speed_limit * m.duration_s + kProgressSlack_m;
-  if (m.distance_m > progress_limit)
+  if (!footholds && m.distance_m > progress_limit)
     out.push_back("progress " + fixed(m.distance_m) + " m is more than the gait walks in " + fixed(m.duration_s) +
                   " s at its plausible top speed: (" + fixed(kSpeedFactor) + " x |speed| + " + fixed(kSpeedSlack_mps) +
                   " m/s) x duration + " + fixed(kProgressSlack_m) + " m = " + fixed(progress_limit) + " m");

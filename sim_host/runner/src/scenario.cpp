@@ -305,6 +305,14 @@ void check_scenario(const Scenario& s) {
                                                            num(s.gait.speed_mps) +
                                                            " m/s the course runs the other way (negative speed: negative course)"));
   const ControllerSettings& c = s.controller;
+  // ours_plus's switches do nothing under another strategy: a file that sets
+  // one there means something the run would not do.
+  for (const untangle::PlusPartName& part : untangle::kPlusPartNames) {
+    const std::string key = std::string("controller.") + part.key;
+    if (c.strategy != Strategy::kOursPlus && s.key_lines.count(key) != 0)
+      throw ScenarioError(s.message(key, std::string("applies to strategy ours_plus only; the strategy is ") +
+                                             strategy_name(c.strategy)));
+  }
   if (c.tau_contact_end_Nm > c.tau_contact_start_Nm)
     throw ScenarioError(s.message("controller.tau_contact_end", num(c.tau_contact_end_Nm) +
                                                                     " N m is above tau_contact_start (" +

@@ -12,6 +12,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "robots/key_text.hpp"
 #include "robots/robot_file.hpp"
 #include "sim_runner/board_limits.hpp"
 #include "sim_runner/scenario.hpp"
@@ -48,22 +49,6 @@ std::string num(double v) {
 int line_of(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   return m.is_null() ? 0 : m.line + 1;
-}
-
-/// Levenshtein distance, for "did you mean" on a misspelt key.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0u : 1u)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
 }
 
 bool is_unsigned_integer(const std::string& s) {
@@ -221,21 +206,9 @@ class Reader {
 
  private:
   static std::string unknown_key_rule(const std::string& name, const std::vector<Field>& fields) {
-    std::string best;
-    std::size_t best_d = 3;  // suggest only close spellings
-    std::string known;
-    for (const Field& f : fields) {
-      known += known.empty() ? "" : ", ";
-      known += f.name;
-      const std::size_t d = edit_distance(name, f.name);
-      if (d < best_d) {
-        best_d = d;
-        best = f.name;
-      }
-    }
-    std::string rule = "unknown key";
-    if (!best.empty()) rule += " (did you mean '" + best + "'?)";
-    return rule + "; known keys: " + known;
+    std::vector<std::string> known;
+    for (const Field& f : fields) known.push_back(f.name);
+    return untangle::robots::unknown_key_rule(name, known);
   }
 
   Scenario& s_;
@@ -654,28 +627,6 @@ DocumentScan scan_documents(const std::string& text) {
 }
 
 }  // namespace
-
-bool is_plain_decimal(std::string_view s) {
-  std::size_t i = 0;
-  auto digits = [&]() {
-    const std::size_t start = i;
-    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
-    return i - start;
-  };
-  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
-  std::size_t n = digits();
-  if (i < s.size() && s[i] == '.') {
-    ++i;
-    n += digits();
-  }
-  if (n == 0) return false;
-  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
-    ++i;
-    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
-    if (digits() == 0) return false;
-  }
-  return i == s.size();
-}
 
 Scenario parse_scenario(const std::string& text, const std::string& file) {
   Scenario s;

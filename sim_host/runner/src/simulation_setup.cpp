@@ -144,7 +144,7 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   b.detector.tau_contact_end_Nm = static_cast<float>(s.controller.tau_contact_end_Nm);
   b.detector.t_up_s = static_cast<float>(s.controller.t_up_s);
   b.detector.free_on_knee_only = s.controller.free_on_knee_only;
-  // The strategy: the reaction runs on the board (ours, always_retract); the
+  // The strategy: the reaction runs on the board (ours, ours_plus, always_retract); the
   // two open-loop baselines change what the planner asks for.
   b.strategy = s.controller.strategy;
   b.reaction.retract_vel_radps = static_cast<float>(s.controller.retract_vel_radps);

@@ -73,11 +73,11 @@ constexpr double kSpeedSlack_mps = 0.15;
 constexpr double kProgressSlack_m = 0.05;
 
 /// How far the standing robot reaches along the aisle either side of its
-/// start (its hip pods, 0.28 m, and the toes below them).
-constexpr double kStandingReach_m = 0.3;
+/// start: its farthest hip plus the hip pod's radius (Spirit-40: 0.281 m).
+double standing_reach_m(const Scenario& s);
 /// A net or vines whose strands span the standing robot's reach: the legs
 /// push off those strands as footholds, so the speed and progress rules do not
-/// apply to its trials (trial_violations skips them).
+/// apply to its trials (trial_violations skips those two, no other rule).
 bool field_under_standing_robot(const Scenario& s);
 
 /// The rules a trial of `s` broke, one line each ("" rules broken: empty):

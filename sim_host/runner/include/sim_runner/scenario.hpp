@@ -21,6 +21,7 @@
 #include <vector>
 
 
+#include "robots/key_text.hpp"
 #include "robots/robot_description.hpp"
 #include "sim_obstacles/obstacle_spec.hpp"
 #include "reaction/swing_reaction.hpp"
@@ -192,11 +193,8 @@ double plant_step_s();
 /// ellipsis (U+2026).
 std::string shown_value(const std::string& text, std::size_t max_chars = 60);
 
-/// True for a plain decimal number: [+-] digits [. digits] [(e|E) [+-] digits],
-/// with a digit before or after the point. YAML's other spellings (.inf, .nan,
-/// 0x10, 0o7) and anything strtod would also take (blanks, "nan", trailing
-/// junk) are false: the one number grammar of the scenario and sweep files,
-/// the logs `observe` reads and the command line.
-bool is_plain_decimal(std::string_view text);
+/// The one number grammar of the scenario and sweep files, the logs
+/// `observe` reads, the command line and the robot files (robots/key_text.hpp).
+using untangle::robots::is_plain_decimal;
 
 }  // namespace sim_runner
