@@ -58,7 +58,8 @@ void StrictYaml::refuse_second_document(const std::string& text) const {
     const bool marker = (row.rfind("---", 0) == 0 || row.rfind("...", 0) == 0) &&
                         (row.size() == 3 || row[3] == ' ' || row[3] == '\t' || row[3] == '\r');
     if (marker && content)
-      throw RobotFileError(file_ + ":" + std::to_string(line) + ": (file): a second YAML document: a robot file is one");
+      throw RobotFileError(file_ + ":" + std::to_string(line) +
+                           ": (file): a second YAML document: a robot file is one");
     const std::size_t first = row.find_first_not_of(" \t\r");
     if (!marker && first != std::string::npos && row[first] != '#') content = true;
     start = end + 1;

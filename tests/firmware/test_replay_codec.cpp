@@ -28,7 +28,9 @@ using Model = PlanarLeg<float>;
 using In = BoardTickInput<4, 2>;
 using Out = RecordedOutput<4, 2>;  // the supervisor's whole output
 
-uint32_t le32(const uint8_t* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
+uint32_t le32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
 uint16_t le16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | p[1] << 8); }
 uint32_t bits(float f) {
   uint32_t u;
@@ -85,16 +87,16 @@ TEST(ReplayCodec, HeaderLayoutIsAsDocumented) {
   CHECK(std::memcmp(buf, "UTRP", 4) == 0);
   LONGS_EQUAL(2, le16(buf + 4));
   LONGS_EQUAL(1224, le16(buf + 6));
-  LONGS_EQUAL(0, buf[8]);   // planar
+  LONGS_EQUAL(0, buf[8]);  // planar
   LONGS_EQUAL(4, buf[9]);
   LONGS_EQUAL(2, buf[10]);
   LONGS_EQUAL(2, buf[11]);  // leg parameters explicit
   LONGS_EQUAL(1000, le32(buf + 12));
   LONGS_EQUAL(1234, le32(buf + 16));
-  LONGS_EQUAL(1, buf[20]);  // forward
+  LONGS_EQUAL(1, buf[20]);     // forward
   LONGS_EQUAL(0x01, buf[21]);  // friction compensation on, free_on_knee_only off
-  LONGS_EQUAL(0, buf[25]);  // strategy: ours
-  LONGS_EQUAL(3, buf[26]);  // entrapped_after
+  LONGS_EQUAL(0, buf[25]);     // strategy: ours
+  LONGS_EQUAL(3, buf[26]);     // entrapped_after
   LONGS_EQUAL(100, le32(buf + 28));
   LONGS_EQUAL(bits(0.001f), le32(buf + 32));
   LONGS_EQUAL(bits(0.03f), le32(buf + 36));
@@ -365,7 +367,8 @@ TEST(ReplayCodec, ComparisonIsByBits) {
   Out b = a;
   LONGS_EQUAL(0, compare_outputs(a, b).differing_fields);
   b.core.residual_Nm[2][1] = -b.core.residual_Nm[2][1];
-  if (a.core.residual_Nm[2][1] == 0.0f) CHECK(bits(a.core.residual_Nm[2][1]) != bits(b.core.residual_Nm[2][1]));  // +0 vs -0
+  if (a.core.residual_Nm[2][1] == 0.0f)
+    CHECK(bits(a.core.residual_Nm[2][1]) != bits(b.core.residual_Nm[2][1]));  // +0 vs -0
   b.core.qd_radps[3][0] = std::nextafter(a.core.qd_radps[3][0], 1e9f);
   b.core.stuck[1] = !a.core.stuck[1];
   b.core.command[0][1].tau_ff_Nm = std::nextafter(a.core.command[0][1].tau_ff_Nm, -1e9f);

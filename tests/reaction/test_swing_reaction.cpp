@@ -104,7 +104,7 @@ TEST(ReactionDirections, RetractMovesFootBackAndKneePushMovesItForward) {
     const double travel = d == TravelDirection::kForward ? 1.0 : -1.0;
     for (const Eigen::Vector2d& q : {kStand, Eigen::Vector2d(0.4, 1.9), Eigen::Vector2d(1.1, 1.6)}) {
       const Eigen::Matrix2d jac = leg.foot_jacobian(q);
-      CHECK_TRUE(travel * jac(0, 0) * r.hip_back_sign() < 0.0);  // foot x moves against travel
+      CHECK_TRUE(travel * jac(0, 0) * r.hip_back_sign() < 0.0);      // foot x moves against travel
       CHECK_TRUE(travel * jac(0, 1) * r.knee_forward_sign() > 0.0);  // foot x moves with travel
     }
   }
