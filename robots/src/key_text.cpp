@@ -1,6 +1,7 @@
 #include "robots/key_text.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace untangle {
 namespace robots {
@@ -25,6 +26,12 @@ bool is_plain_decimal(std::string_view s) {
     if (digits() == 0) return false;
   }
   return i == s.size();
+}
+
+std::string message_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {

@@ -35,11 +35,7 @@ std::string unknown_key_rule(const std::string& name, const std::vector<StrictYa
 
 }  // namespace
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return untangle::robots::message_number(v); }
 
 int line_of(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();

@@ -17,6 +17,10 @@ namespace robots {
 /// junk) are false.
 bool is_plain_decimal(std::string_view text);
 
+/// A number for a one-line message: %.6g, enough to tell a user which value
+/// is wrong.
+std::string message_number(double v);
+
 /// Levenshtein distance, for "did you mean" on a misspelt key.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 

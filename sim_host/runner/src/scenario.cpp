@@ -2,6 +2,8 @@
 // reading itself is in scenario_reader.cpp.
 #include "sim_runner/scenario.hpp"
 
+#include "robots/key_text.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -33,12 +35,7 @@ constexpr StrategyName kStrategyNames[] = {{Strategy::kOurs, "ours"},
                                            {Strategy::kAlwaysRetract, "always_retract"},
                                            {Strategy::kOursPlus, "ours_plus"}};
 
-/// Short number for messages: %.6g is enough to tell a user which value is wrong.
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return untangle::robots::message_number(v); }
 
 std::string file_stem(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');

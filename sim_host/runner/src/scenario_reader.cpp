@@ -40,11 +40,7 @@ namespace {
 using untangle::sim::ObstacleSpec;
 using untangle::sim::ObstacleType;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return untangle::robots::message_number(v); }
 
 int line_of(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
