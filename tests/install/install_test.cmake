@@ -9,22 +9,7 @@
 #                                        untangle_link_decode installed; the example built against them
 #       -P install_test.cmake
 cmake_minimum_required(VERSION 3.25)
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}):\n${ARGN}\n${out}\n${err}")
-  endif()
-  set(run_out "${out}" PARENT_SCOPE)
-endfunction()
-function(expect_flags what text)
-  foreach(flag -ffp-contract=off -DEIGEN_DONT_VECTORIZE -DEIGEN_MPL2_ONLY)
-    string(FIND "${text}" "${flag}" at)
-    if(at EQUAL -1)
-      message(FATAL_ERROR "${what} lacks ${flag}:\n${text}")
-    endif()
-  endforeach()
-  message(STATUS "${what}: -ffp-contract=off -DEIGEN_DONT_VECTORIZE -DEIGEN_MPL2_ONLY present")
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/install_steps.cmake)
 
 if(NOT EXISTS "${BUILD}/CMakeCache.txt")
   message(FATAL_ERROR "no untangle build at ${BUILD} (for the Cortex-M4F: make cross)")

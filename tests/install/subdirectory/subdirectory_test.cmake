@@ -3,13 +3,7 @@
 # beside the project's own `hal` target), builds and runs the consumer, and
 # checks its compile command carries the flags bit-exactness needs.
 cmake_minimum_required(VERSION 3.25)
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}):\n${ARGN}\n${out}\n${err}")
-  endif()
-  set(run_out "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../install_steps.cmake)
 file(REMOVE_RECURSE "${WORK}")
 run("configure" ${CMAKE_COMMAND} -S "${SRC}/tests/install/subdirectory" -B "${WORK}" -G "${GENERATOR}"
     -DUNTANGLE_SOURCE_DIR=${SRC} -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
@@ -22,10 +16,5 @@ if(at EQUAL -1)
 endif()
 file(READ "${WORK}/compile_commands.json" commands)
 string(REGEX MATCH "\"command\": \"[^\"]*examples/consumer/main.cpp[^\"]*\"" consumer_command "${commands}")
-foreach(flag -ffp-contract=off -DEIGEN_DONT_VECTORIZE -DEIGEN_MPL2_ONLY)
-  string(FIND "${consumer_command}" "${flag}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "the consumer's compile command lacks ${flag}:\n${consumer_command}")
-  endif()
-endforeach()
+expect_flags("the consumer's compile command" "${consumer_command}")
 message(STATUS "add_subdirectory beside the project's own hal: built, ran, flags present")
