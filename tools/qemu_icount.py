@@ -46,8 +46,8 @@ def main():
     ap.add_argument("--leg-target", type=int, default=1500,
                     help="typical path per leg (observer + detector + reaction, nominal swing): fail above this")
     ap.add_argument("--worst-target", type=int,
-                    help="worst path per leg (observer + detector + the costlier of RETRACT and "
-                         "EXTEND-ADVANCE): fail above this")
+                    help="worst path per leg (observer + detector + the costliest of RETRACT, "
+                         "EXTEND-ADVANCE and the catch tick): fail above this")
     ap.add_argument("--keep-log", help="keep the exec trace at this path")
     a = ap.parse_args()
 
@@ -113,7 +113,10 @@ def main():
         print(f"{label:<28}{min(v):>8}{int(statistics.median(v)):>8}{max(v):>8}")
 
     typical = [o + d + r for o, d, r in zip(net["observer"], net["detector"], net["reaction"])]
-    worst_r = [max(x, y) for x, y in zip(net["retract"], net["extend"])]
+    # The costliest reaction tick: RETRACT, EXTEND-ADVANCE, or a swing that
+    # begins stuck (ours_plus placing the contact), if the image measures it.
+    caught = net.get("catch", [0] * len(net["retract"]))
+    worst_r = [max(x, y, z) for x, y, z in zip(net["retract"], net["extend"], caught)]
     worst = [o + d + r for o, d, r in zip(net["observer"], net["detector"], worst_r)]
     row("per leg obs+det+reaction", typical)
     row("  + sensors (2 joints)", [t + s for t, s in zip(typical, net["sensors"])])

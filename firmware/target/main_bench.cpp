@@ -62,7 +62,10 @@ struct LegPieces {
   EntanglementDetector<S, kDof> detector;
   JointSensor<S> sensors[kDof];
   PlanarLeg<S> chain;  // the reaction's hip-knee chain (planar: the leg itself)
-  SwingReaction<S> nominal, retract, extend;
+  // ours_plus with every addition (its ticks cost at least ours's); `caught`
+  // measures the costliest tick, a swing that begins stuck: begin_swing, the
+  // switch to RETRACT and the contact's placement (kPlusLocalise).
+  SwingReaction<S> nominal, retract, extend, caught;
 };
 
 SwingInput<S> reaction_input(const LegPieces& leg, int32_t tick, bool stuck, const Model::Vector& q,
@@ -75,6 +78,8 @@ SwingInput<S> reaction_input(const LegPieces& leg, int32_t tick, bool stuck, con
   in.unloaded = in.free_condition;
   in.q_rad = Vec2<S>(q(0), q(1));
   in.qd_radps = Vec2<S>(qd(0), qd(1));
+  // A catch below the knee pushing against travel (what ours_plus's localise places).
+  in.r_Nm = stuck ? Vec2<S>(S(-2.5), S(0.5)) : Vec2<S>(S(0), S(0));
   const auto& hip = leg.chain.params().joints[0].origin_m;
   in.foothold_m = Vec2<S>(hip.x() + S(0.05), hip.z() - S(0.26));
   return in;
@@ -121,9 +126,12 @@ int main() {
     semihost::exit(3);
   ReactionParams<S> rp = cfg.reaction;
   rp.period_s = cfg.observer.period_s;
-  if (leg.nominal.configure(rp, leg.chain, cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk ||
-      leg.retract.configure(rp, leg.chain, cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk ||
-      leg.extend.configure(rp, leg.chain, cfg.strategy, cfg.travel) != ReactionConfigStatus::kOk)
+  rp.plus_parts = kPlusPartsAll;
+  const SwingStrategy plus = SwingStrategy::kOursPlus;
+  if (leg.nominal.configure(rp, leg.chain, plus, cfg.travel) != ReactionConfigStatus::kOk ||
+      leg.retract.configure(rp, leg.chain, plus, cfg.travel) != ReactionConfigStatus::kOk ||
+      leg.extend.configure(rp, leg.chain, plus, cfg.travel) != ReactionConfigStatus::kOk ||
+      leg.caught.configure(rp, leg.chain, plus, cfg.travel) != ReactionConfigStatus::kOk)
     semihost::exit(4);
   // `extend` runs kExtendLead ticks ahead: stuck at lift-off, retracting for
   // min_switch (100 ms), then in EXTEND-ADVANCE when the measured ticks come.
@@ -147,7 +155,7 @@ int main() {
   link::LinkTransmitter tx;
   link::LinkTransmitter status_tx;
   LoopTiming timing;
-  port::Log::line("bench: segments=tick,sensors,observer,detector,reaction,retract,extend,telemetry,empty");
+  port::Log::line("bench: segments=tick,sensors,observer,detector,reaction,retract,extend,catch,telemetry,empty");
 
   ReactionState states[3] = {};
   for (uint32_t t = 0; t < kWarmupTicks + kMeasuredTicks; ++t) {
@@ -186,6 +194,12 @@ int main() {
     if (measure) bench_begin();
     const SwingOutput<S> rc = leg.extend.update(in_extend);
     if (measure) bench_end();
+    leg.caught.reset();  // between swings: the next update begins one
+    SwingInput<S> in_caught = in_retract;
+    in_caught.ticks_to_touchdown = 270;
+    if (measure) bench_begin();
+    const SwingOutput<S> rd = leg.caught.update(in_caught);
+    if (measure) bench_end();
     if (measure) {
       states[0] = ra.state;
       states[1] = rb.state;
@@ -201,7 +215,7 @@ int main() {
       bench_begin();
       bench_end();
     }
-    g_sink = static_cast<int32_t>(d.opposing_Nm[1] + g_output.core.residual_Nm[0][1]) + f +
+    g_sink = static_cast<int32_t>(d.opposing_Nm[1] + g_output.core.residual_Nm[0][1]) + f + rd.faults +
              static_cast<int32_t>(sent.length);
   }
   char line[160];

@@ -674,6 +674,8 @@ std::vector<SwingOutput<double>> run_swings(SwingStrategy strategy, uint8_t part
       in.stuck = stuck;
       in.free_condition = !stuck && rng() % 5 != 0;
       in.unloaded = !stuck && rng() % 3 != 0;
+      // Residuals that place contacts (ours must ignore them).
+      in.r_Nm = Eigen::Vector2d(-0.001 * static_cast<double>(rng() % 20000), 0.001 * static_cast<double>(rng() % 8000));
       in.q_rad = q;
       in.qd_radps = Eigen::Vector2d::Zero();
       in.foothold_m = leg.foot_position(kStand) + Eigen::Vector2d(0.07, 0.0);
@@ -726,4 +728,91 @@ TEST(OursPlus, UnknownPartBitsAreRefused) {
   ReactionParams<double> p;
   p.plus_parts = static_cast<uint8_t>(kPlusPartsAll | 0x80u);
   CHECK(Reaction::check(p) == ReactionConfigStatus::kBadParam);
+}
+
+namespace {
+
+/// One swing of ours or ours_plus with localise only: stuck during ticks
+/// [20, 30) at the pose `caught`, the residual being what a 30 N horizontal
+/// push against travel at share `share` of the lower link turns there (tau =
+/// J^T F with the point's Jacobian); from tick 30 on the leg stands at
+/// `retracted` and reads free. Every output.
+std::vector<SwingOutput<double>> localised_swing(SwingStrategy strategy, const Eigen::Vector2d& caught, double share,
+                                                 const Eigen::Vector2d& retracted) {
+  const Leg leg = spirit_leg();
+  Reaction r;
+  ReactionParams<double> p;
+  p.plus_parts = kPlusLocalise;
+  CHECK(r.configure(p, leg, strategy, TravelDirection::kForward) == ReactionConfigStatus::kOk);
+  const Vec3<double> offset = share * leg.params().foot_m;
+  const Eigen::Vector2d tau = leg.point_jacobian(caught, 1, offset).transpose() * Eigen::Vector2d(-30.0, 0.0);
+  std::vector<SwingOutput<double>> outs;
+  for (int k = 0; k < 270; ++k) {
+    const bool stuck = k >= 20 && k < 30;
+    SwingInput<double> in{};
+    in.swing = true;
+    in.ticks_to_touchdown = 270 - k;
+    in.stuck = stuck;
+    in.free_condition = !stuck;
+    in.unloaded = !stuck;
+    in.r_Nm = stuck ? tau : Eigen::Vector2d(0.0, 0.0);
+    in.q_rad = k < 30 ? caught : retracted;
+    in.qd_radps = Eigen::Vector2d::Zero();
+    in.foothold_m = leg.foot_position(kStand) + Eigen::Vector2d(0.07, 0.0);
+    outs.push_back(r.update(in));
+  }
+  return outs;
+}
+
+}  // namespace
+
+// RETRACT ends once the toe is above the placed contact plus the toe's radius
+// and 2 cm (or as high as the soft stops let it), and the advance runs no
+// lower than that; ours ends RETRACT on its dwell and advances at the height
+// retraction left. A contact low on the shin changes nothing.
+TEST(OursPlus, LocaliseRetractsAndAdvancesAboveThePlacedContact) {
+  const Leg leg = spirit_leg();
+  const ReactionParams<double> p;
+  const auto goal_of = [&](const Eigen::Vector2d& q, double share) {
+    return leg.point_position(q, 1, share * leg.params().foot_m).y() + leg.params().foot_radius_m + 0.02;
+  };
+  const auto target_height = [&](const SwingOutput<double>& o) {
+    return leg.foot_position(Eigen::Vector2d(o.joints[0].q_des_rad, o.joints[1].q_des_rad)).y();
+  };
+  const double toe_at_stops_m = leg.foot_position(Eigen::Vector2d(p.hip_soft_stop_rad, p.knee_soft_stop_rad)).y();
+  const Eigen::Vector2d low_toe(0.2, 1.0);                                        // toe 0.19 m below the hip
+  const Eigen::Vector2d at_stops(p.hip_soft_stop_rad, p.knee_soft_stop_rad);  // toe 0.05 m below it
+
+  // Caught just below the knee standing; held where the toe is below the goal:
+  // ours advances after its dwell, ours_plus retracts until t_down is left.
+  CHECK(leg.foot_position(low_toe).y() < goal_of(kStand, 0.1));
+  const auto ours = localised_swing(SwingStrategy::kOurs, kStand, 0.1, low_toe);
+  const auto plus = localised_swing(SwingStrategy::kOursPlus, kStand, 0.1, low_toe);
+  CHECK(ours[125].state == ReactionState::kExtendAdvance);
+  CHECK(plus[125].state == ReactionState::kRetract);
+  CHECK(plus[134].state == ReactionState::kRetract);
+  CHECK(plus[136].state == ReactionState::kExtendAdvance);  // t_down: extend anyway
+
+  // The same contact with the toe lifted above its goal: as ours.
+  const auto plus_cleared = localised_swing(SwingStrategy::kOursPlus, kStand, 0.1, at_stops);
+  CHECK(plus_cleared[121].state == ReactionState::kExtendAdvance);
+  DOUBLES_EQUAL(toe_at_stops_m, target_height(plus_cleared[125]), 1e-9);
+
+  // Caught just below the knee with the leg half lifted: the goal lies above
+  // what the soft stops reach, so RETRACT ends at the stops and the advance
+  // climbs to the goal; ours advances at the stops' height.
+  const Eigen::Vector2d half_lifted(0.2, 1.0);
+  const double high_goal_m = goal_of(half_lifted, 0.1);
+  CHECK(high_goal_m > toe_at_stops_m);
+  const auto ours_high = localised_swing(SwingStrategy::kOurs, half_lifted, 0.1, at_stops);
+  const auto plus_high = localised_swing(SwingStrategy::kOursPlus, half_lifted, 0.1, at_stops);
+  CHECK(plus_high[121].state == ReactionState::kExtendAdvance);
+  DOUBLES_EQUAL(toe_at_stops_m, target_height(ours_high[125]), 1e-9);
+  DOUBLES_EQUAL(high_goal_m, target_height(plus_high[125]), 1e-9);
+
+  // Caught at the toe: its goal lies below where the toe stands retracted.
+  const auto ours_toe = localised_swing(SwingStrategy::kOurs, kStand, 1.0, low_toe);
+  const auto plus_toe = localised_swing(SwingStrategy::kOursPlus, kStand, 1.0, low_toe);
+  CHECK(plus_toe[121].state == ReactionState::kExtendAdvance);
+  DOUBLES_EQUAL(target_height(ours_toe[125]), target_height(plus_toe[125]), 0.0);
 }

@@ -23,7 +23,7 @@ extern "C" {
  * x86-64, 6616 B on the Cortex-M4F; rounded up to 64 B, checked at compile
  * time in capi/src/untangle_c.cpp). */
 #if UINTPTR_MAX > 0xFFFFFFFFu
-#define UNTANGLE_BOARD_STORAGE_SIZE 6784
+#define UNTANGLE_BOARD_STORAGE_SIZE 6848
 #else
 #define UNTANGLE_BOARD_STORAGE_SIZE 6656
 #endif
@@ -106,7 +106,7 @@ typedef struct untangle_reaction_params {
   float over_foothold_m;
   float reach_margin;
   uint8_t entrapped_after;
-  uint8_t plus_parts; /* ours_plus's additions (PlusPart): bit 0 free by load, bit 1 retract again */
+  uint8_t plus_parts; /* ours_plus's additions (PlusPart): bit 0 free by load, bit 1 retract again, bit 2 localise */
 } untangle_reaction_params;
 
 typedef struct untangle_sensor_config {

@@ -412,6 +412,8 @@ template <typename Model, int NLegs> class BoardCore {
     in.unloaded = unloaded;
     in.q_rad = Vec2<T>(q(kHip), q(kKnee));
     in.qd_radps = Vec2<T>(qd(kHip), qd(kKnee));
+    const Vector& residual = leg.observer.residual();
+    in.r_Nm = Vec2<T>(residual(kHip), residual(kKnee));
     // The planner gives the foothold relative to the hip; the reaction works
     // in the chain's base frame.
     const auto& hip = sagittal(leg).params().joints[0].origin_m;

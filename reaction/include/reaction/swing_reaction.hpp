@@ -22,6 +22,7 @@
 #include "leg_model/planar_ik.hpp"
 #include "leg_model/planar_leg.hpp"
 #include "observer/entanglement_detector.hpp"
+#include "reaction/contact_estimate.hpp"
 
 namespace untangle {
 
@@ -56,8 +57,16 @@ enum PlusPart : uint8_t {
   /// earlier version, cut the grid's successes from 184 to 48 of 264 bungee
   /// trials: scenarios/sweeps/beyond/ablation_bungee.yaml).
   kPlusRetractAgain = 1u << 1,
+  /// The retraction's height and the advance's from where the leg is
+  /// touched (reaction/contact_estimate.hpp), not from the dwell alone:
+  /// RETRACT ends only once the toe is above the placed contact plus the
+  /// toe's radius and 2 cm (or as high as the soft stops let it go), and the
+  /// advance runs no lower than that. (Driving the hip past its soft stop to
+  /// the joint limit was measured first: on Spirit-40 it raises the toe by
+  /// 6 mm, the folded shin hanging back under the raised knee.)
+  kPlusLocalise = 1u << 2,
 };
-constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain;
+constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain | kPlusLocalise;
 /// Each part's name (logs, the ablation tables) and its scenario key.
 struct PlusPartName {
   PlusPart part;
@@ -65,7 +74,8 @@ struct PlusPartName {
   const char* key;  ///< "plus_" + name
 };
 constexpr PlusPartName kPlusPartNames[] = {{kPlusFreeByLoad, "free_by_load", "plus_free_by_load"},
-                                           {kPlusRetractAgain, "retract_again", "plus_retract_again"}};
+                                           {kPlusRetractAgain, "retract_again", "plus_retract_again"},
+                                           {kPlusLocalise, "localise", "plus_localise"}};
 
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
 /// leaves implicit, stated.
@@ -118,6 +128,7 @@ template <typename T> struct SwingInput {
   bool stuck;                  ///< detector's latched decision
   bool free_condition;         ///< detector: every s_j r_j below tau_contact_end
   bool unloaded;               ///< detector: every |r_j| below tau_contact_end (ours_plus, kPlusFreeByLoad)
+  Vec2<T> r_Nm;                ///< observer residual, hip and knee (ours_plus, kPlusLocalise)
   Vec2<T> q_rad;               ///< hip, knee (measured)
   Vec2<T> qd_radps;
   Vec2<T> foothold_m;  ///< planned touchdown point of the toe centre, base frame (x, z)
@@ -201,6 +212,7 @@ template <typename T> class SwingReaction {
     stuck_this_swing_ = false;
     consecutive_stuck_ = 0;
     ticks_in_state_ = 0;
+    have_contact_ = false;
   }
 
   SwingOutput<T> update(const SwingInput<T>& in) {
@@ -233,9 +245,13 @@ template <typename T> class SwingReaction {
     const bool late = in.ticks_to_touchdown < t_down_ticks_;
     if (detects() && in.stuck) {
       // Any stuck decision makes this a stuck swing (escalation counts it);
-      // within the last t_down it also latches the next swing into RETRACT.
+      // within the last t_down it also latches the next swing into RETRACT
+      // (which then retracts to where this contact was placed).
       stuck_this_swing_ = true;
-      if (late) latched_ = true;
+      if (late && !latched_) {
+        latched_ = true;
+        note_contact(in);
+      }
     }
     // The foothold moved into reach, formed once per tick (a square root):
     // EXTEND-ADVANCE's exit test and every overriding command use it.
@@ -268,6 +284,7 @@ template <typename T> class SwingReaction {
     const T d = travel == TravelDirection::kForward ? T(1) : T(-1);
     hip_back_sign_ = sign_of(d * leg.params().joints[0].axis.y());
     knee_forward_sign_ = -sign_of(d * leg.params().joints[1].axis.y());
+    travel_sign_ = d;
     min_switch_ticks_ = ticks_of(p.min_switch_s);
     inverse_period_ = T(1) / p.period_s;
     t_down_ticks_ = ticks_of(p.t_down_s);
@@ -281,6 +298,11 @@ template <typename T> class SwingReaction {
     }
     reach_far_m_ = p.reach_margin * reach_max_m_;
     reach_near_m_ = reach_min_m_ + (T(1) - p.reach_margin) * reach_max_m_;
+    // kPlusLocalise: the toe's height with both joints at their soft stops
+    // (the most the retraction can lift it), and the clearance kept above a
+    // placed contact (the toe's radius and 2 cm).
+    toe_height_at_stops_m_ = leg.foot_position(Vec2<T>(p.hip_soft_stop_rad, p.knee_soft_stop_rad)).y();
+    contact_clearance_m_ = leg.params().foot_radius_m + T(0.02);
   }
 
   int32_t ticks_of(T seconds) const { return static_cast<int32_t>(seconds / params_.period_s + T(0.5)); }
@@ -297,6 +319,7 @@ template <typename T> class SwingReaction {
     in_swing_ = true;
     stuck_this_swing_ = false;
     const bool retract_first = strategy_ == SwingStrategy::kAlwaysRetract || (detects() && latched_);
+    if (!(detects() && latched_)) have_contact_ = false;  // a latched swing keeps the late contact's place
     latched_ = false;
     enter(retract_first ? ReactionState::kRetract : ReactionState::kNominal);
     if (in.ticks_to_touchdown <= 0) {
@@ -333,20 +356,24 @@ template <typename T> class SwingReaction {
     const bool retract_again = uses(kPlusRetractAgain);
     switch (state_) {
       case ReactionState::kNominal:
-        if (ours && in.stuck && !late) enter(ReactionState::kRetract);
+        if (ours && in.stuck && !late) {
+          note_contact(in);
+          enter(ReactionState::kRetract);
+        }
         break;
       case ReactionState::kRetract: {
         const bool free_now = uses(kPlusFreeByLoad) ? in.unloaded : in.free_condition;
         if (late) {
           if (ours && !free_now) latched_ = true;
           enter_advance(in);
-        } else if (dwelt && (free_now || strategy_ == SwingStrategy::kAlwaysRetract)) {
+        } else if (dwelt && (free_now || strategy_ == SwingStrategy::kAlwaysRetract) && toe_cleared(in)) {
           enter_advance(in);
         }
         break;
       }
       case ReactionState::kExtendAdvance:
         if (ours && in.stuck && !late && (dwelt || retract_again)) {
+          note_contact(in);
           enter(ReactionState::kRetract);
         } else if (abs_value(foot(in).x() - goal.x()) <= params_.over_foothold_m || ticks_in_state_ >= segment_ticks_) {
           // Over the foothold, or the advance's share of the time is used up
@@ -383,10 +410,40 @@ template <typename T> class SwingReaction {
     return target;
   }
 
+  /// kPlusLocalise: where the residual places the contact now (kept until
+  /// the next swing that is not latched; an unplaced reading keeps the last).
+  void note_contact(const SwingInput<T>& in) {
+    if (!uses(kPlusLocalise)) return;
+    const ContactEstimate<T> e = locate_contact(*leg_, in.q_rad, in.r_Nm, travel_sign_);
+    if (e.site == ContactSite::kNone) return;
+    contact_height_m_ = e.height_m;
+    have_contact_ = true;
+  }
+
+  /// The height the toe must clear: the placed contact and the clearance.
+  bool contact_goal(T& height_m) const {
+    if (!uses(kPlusLocalise) || !have_contact_) return false;
+    height_m = contact_height_m_ + contact_clearance_m_;
+    return true;
+  }
+
+  /// RETRACT may end: without a placed contact always; with one, once the
+  /// toe is above its goal height, or within 1 cm of the highest the soft
+  /// stops let it go.
+  bool toe_cleared(const SwingInput<T>& in) const {
+    T goal_m = T(0);
+    if (!contact_goal(goal_m)) return true;
+    const T reachable_m = toe_height_at_stops_m_ - T(0.01);
+    return foot(in).y() >= (goal_m < reachable_m ? goal_m : reachable_m);
+  }
+
   void enter_advance(const SwingInput<T>& in) {
     enter(ReactionState::kExtendAdvance);
     have_q_des_ = false;  // the tracked path starts here: no speed from an older target
     segment_start_ = foot(in);
+    advance_height_m_ = segment_start_.y();
+    T goal_m = T(0);
+    if (contact_goal(goal_m) && goal_m > advance_height_m_) advance_height_m_ = goal_m;
     const int32_t left = in.ticks_to_touchdown > 1 ? in.ticks_to_touchdown : 1;
     segment_ticks_ = truncated_count(params_.advance_share, left) + 1;
   }
@@ -409,10 +466,11 @@ template <typename T> class SwingReaction {
       case ReactionState::kRetract: retract(in, out); break;
       case ReactionState::kExtendAdvance: {
         // Horizontal at the height the foot had when the advance began (as
-        // high as retraction left it), lowered only where the leg cannot
-        // reach that far at that height.
+        // high as retraction left it; kPlusLocalise: at least the contact's
+        // goal height), lowered only where the leg cannot reach that far at
+        // that height.
         const T s = segment_progress();
-        const Vec2<T> target(segment_start_.x() + (goal.x() - segment_start_.x()) * s, segment_start_.y());
+        const Vec2<T> target(segment_start_.x() + (goal.x() - segment_start_.x()) * s, advance_height_m_);
         track(reachable(target), in, out);
         break;
       }
@@ -492,6 +550,7 @@ template <typename T> class SwingReaction {
   SwingStrategy strategy_ = SwingStrategy::kDefault;
   T hip_back_sign_ = T(-1);
   T knee_forward_sign_ = T(-1);
+  T travel_sign_ = T(1);
   /// Larger changes of the IK target in one tick are jumps, not motion.
   static constexpr T kMaxTargetStepRad = T(0.2);
   int32_t min_switch_ticks_ = 100;
@@ -514,6 +573,12 @@ template <typename T> class SwingReaction {
   int32_t ticks_in_state_ = 0;
   Vec2<T> segment_start_ = Vec2<T>::Zero();
   int32_t segment_ticks_ = 1;
+  T advance_height_m_ = T(0);  ///< EXTEND-ADVANCE's foot height
+  // kPlusLocalise (formed by apply, then per swing).
+  T toe_height_at_stops_m_ = T(0);
+  T contact_clearance_m_ = T(0);
+  T contact_height_m_ = T(0);  ///< the last placed contact's height, base frame
+  bool have_contact_ = false;
   Vec2<T> last_q_des_ = Vec2<T>::Zero();
   bool have_q_des_ = false;
 };
