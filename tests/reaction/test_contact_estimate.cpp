@@ -70,12 +70,14 @@ TEST(ContactEstimate, PlacesHorizontalForcesOnTheLowerLink) {
         for (double f : {5.0, 30.0, 120.0}) {
           const Eigen::Vector2d tau = torque_of(leg, q, 1, s, Eigen::Vector2d(-f, 0.0));
           const ContactEstimate<double> e = locate_contact(leg, q, tau, 1.0);
-          CHECK(e.site == ContactSite::kLowerLink);
           const Eigen::Vector2d truth = point_on(leg, q, 1, s);
-          worst_cm = std::fmax(worst_cm, 100.0 * (e.point_m - truth).norm());
+          // Within 2 cm in height of the knee, a point reads as the knee.
+          const bool below_knee = truth.y() < leg.knee_position(q).y() - 0.02;
+          CHECK(e.site == (below_knee ? ContactSite::kLowerLink : ContactSite::kAtKneeOrAbove));
+          const Eigen::Vector2d placed = point_on(leg, q, 1, e.share_of_lower);
+          worst_cm = std::fmax(worst_cm, 100.0 * (placed - truth).norm());
           worst_force = std::fmax(worst_force, std::fabs(e.force_N - f) / f);
-          DOUBLES_EQUAL(truth.y(), e.height_m, 1e-6);
-          DOUBLES_EQUAL((truth - leg.knee_position(q)).norm(), e.along_lower_m, 1e-6);
+          DOUBLES_EQUAL(s, e.share_of_lower, 1e-6);
         }
       }
     }

@@ -232,6 +232,9 @@ TEST(ReactionRules, ExtendFeedsTheTargetSpeedForward) {
     const SwingOutput<double> out = drv.tick(k, false, true);
     if (out.state != ReactionState::kExtendAdvance) continue;
     if (first) {
+      // The path starts at the foot: its first tick holds the measured angles.
+      DOUBLES_EQUAL(before(0), out.joints[0].q_des_rad, 0.0);
+      DOUBLES_EQUAL(before(1), out.joints[1].q_des_rad, 0.0);
       DOUBLES_EQUAL(0.0, out.joints[0].qd_des_radps, 0.0);
       first = false;
       continue;

@@ -19,13 +19,13 @@ extern "C" {
 #define UNTANGLE_MAX_STATUS_FRAME 245
 
 /* Storage for one board: at least this many bytes, aligned to this. The
- * object holds pointers, so its size depends on the pointer width (6744 B on
- * x86-64, 6616 B on the Cortex-M4F; rounded up to 64 B, checked at compile
+ * object holds pointers, so its size depends on the pointer width (6840 B on
+ * x86-64, 6712 B on the Cortex-M4F; rounded up to 64 B, checked at compile
  * time in capi/src/untangle_c.cpp). */
 #if UINTPTR_MAX > 0xFFFFFFFFu
 #define UNTANGLE_BOARD_STORAGE_SIZE 6848
 #else
-#define UNTANGLE_BOARD_STORAGE_SIZE 6656
+#define UNTANGLE_BOARD_STORAGE_SIZE 6720
 #endif
 #define UNTANGLE_BOARD_STORAGE_ALIGN 8
 

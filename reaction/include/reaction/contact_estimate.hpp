@@ -38,10 +38,9 @@ enum class ContactSite : uint8_t {
 
 template <typename T> struct ContactEstimate {
   ContactSite site = ContactSite::kNone;
-  T force_N = T(0);           ///< |F_x|, against travel
-  T height_m = T(0);          ///< p_z, base frame (the hip's frame, z up)
-  T along_lower_m = T(0);     ///< distance from the knee along the lower link (0 at or above the knee)
-  Vec2<T> point_m = Vec2<T>::Zero();  ///< the point, base frame (x, z)
+  T force_N = T(0);                   ///< |F_x|, against travel
+  T share_of_lower = T(0);  ///< where on the lower link: 0 at the knee (or above), 1 at the toe
+  T height_m = T(0);        ///< the point's z, base frame (the hip's frame, z up)
 };
 
 /// Smallest force placed: below it the torques are the observer's noise and
@@ -50,32 +49,35 @@ template <typename T> constexpr T kContactMinForceN = T(2);
 
 /// The contact of the horizontal force against travel `travel_sign` (+1
 /// forward, -1 backward) that turns the residual r (hip, knee) at q.
+///
+/// The heights come from the toe's Jacobian, one evaluation of the chain: its
+/// knee column is k_s S a and its hip column h_s S (k + a), with a the
+/// knee-to-toe vector, k the hip-to-knee vector and S v = (v_z, -v_x), so the
+/// columns' x parts are the two vectors' heights. (The point along the lower
+/// link is knee + share_of_lower a.)
 template <typename T>
 ContactEstimate<T> locate_contact(const PlanarLeg<T>& leg, const Vec2<T>& q, const Vec2<T>& r_Nm, T travel_sign) {
   ContactEstimate<T> e;
-  const Vec3<T>& hip3 = leg.params().joints[0].origin_m;
-  const Vec2<T> hip(hip3.x(), hip3.z());
-  const Vec2<T> knee = leg.knee_position(q);
-  const Vec2<T> toe = leg.foot_position(q);
-  const T u_hip = r_Nm(0) * leg.axis_sign(0);
-  const T u_knee = r_Nm(1) * leg.axis_sign(1);
-  const T knee_drop_m = knee.y() - hip.y();
+  const T hip_sign = leg.axis_sign(0);
+  const T knee_sign = leg.axis_sign(1);
+  const typename PlanarLeg<T>::Jacobian jac = leg.foot_jacobian(q);
+  const T shin_drop_m = knee_sign * jac(0, 1);               // z_toe - z_knee
+  const T knee_drop_m = hip_sign * jac(0, 0) - shin_drop_m;  // z_knee - z_hip
+  const T u_hip = r_Nm(0) * hip_sign;
+  const T u_knee = r_Nm(1) * knee_sign;
   // A knee level with the hip (within 2 cm) cannot separate force and lever.
   if (abs_value(knee_drop_m) < T(0.02)) return e;
   const T force_x = (u_hip - u_knee) / knee_drop_m;
   if (!(travel_sign * force_x < -kContactMinForceN<T>)) return e;  // not a push against travel
   e.force_N = abs_value(force_x);
-  const T shin_drop_m = toe.y() - knee.y();
   const T lever_m = u_knee / force_x;  // p_z - z_knee; |u_knee| <= 64 N m, |F| >= 2 N: within +-32 m
-  // Along the lower link, 0 at the knee and 1 at the toe (a shin within 2 cm
-  // of horizontal is placed at the knee: no height separates its points).
-  T share = T(0);
-  if (abs_value(shin_drop_m) >= T(0.02)) share = clamp_value(lever_m / shin_drop_m, T(0), T(1));
-  e.point_m = knee + (toe - knee) * share;
-  e.height_m = e.point_m.y();
-  e.along_lower_m = sqrt_value((e.point_m - knee).squaredNorm());
-  // Within 2 cm of the knee the two readings are one place.
-  e.site = e.along_lower_m > T(0.02) ? ContactSite::kLowerLink : ContactSite::kAtKneeOrAbove;
+  // A shin within 2 cm of horizontal is placed at the knee: no height
+  // separates its points.
+  if (abs_value(shin_drop_m) >= T(0.02)) e.share_of_lower = clamp_value(lever_m / shin_drop_m, T(0), T(1));
+  const T below_knee_m = e.share_of_lower * shin_drop_m;
+  e.height_m = leg.params().joints[0].origin_m.z() + knee_drop_m + below_knee_m;
+  // Within 2 cm (in height) of the knee the two readings are one place.
+  e.site = abs_value(below_knee_m) > T(0.02) ? ContactSite::kLowerLink : ContactSite::kAtKneeOrAbove;
   return e;
 }
 

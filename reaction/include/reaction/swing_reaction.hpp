@@ -301,7 +301,7 @@ template <typename T> class SwingReaction {
     // kPlusLocalise: the toe's height with both joints at their soft stops
     // (the most the retraction can lift it), and the clearance kept above a
     // placed contact (the toe's radius and 2 cm).
-    toe_height_at_stops_m_ = leg.foot_position(Vec2<T>(p.hip_soft_stop_rad, p.knee_soft_stop_rad)).y();
+    toe_height_at_stops_m_ = foot_at(Vec2<T>(p.hip_soft_stop_rad, p.knee_soft_stop_rad)).y();
     contact_clearance_m_ = leg.params().foot_radius_m + T(0.02);
   }
 
@@ -375,11 +375,14 @@ template <typename T> class SwingReaction {
         if (ours && in.stuck && !late && (dwelt || retract_again)) {
           note_contact(in);
           enter(ReactionState::kRetract);
-        } else if (abs_value(foot(in).x() - goal.x()) <= params_.over_foothold_m || ticks_in_state_ >= segment_ticks_) {
-          // Over the foothold, or the advance's share of the time is used up
-          // (a foot that lags or is held back): descend, so the leg is down by
-          // touchdown whatever happened.
-          enter_descend(in);
+        } else {
+          const Vec2<T> toe = foot(in);
+          if (abs_value(toe.x() - goal.x()) <= params_.over_foothold_m || ticks_in_state_ >= segment_ticks_) {
+            // Over the foothold, or the advance's share of the time is used
+            // up (a foot that lags or is held back): descend, so the leg is
+            // down by touchdown whatever happened.
+            enter_descend(in, toe);
+          }
         }
         break;
       case ReactionState::kExtendDescend: break;  // until the planner ends the swing
@@ -388,7 +391,8 @@ template <typename T> class SwingReaction {
 
   // foot() and reachable() are out of line: each had three inlined copies
   // in update() (about 1 KB of the float board image).
-  __attribute__((noinline)) Vec2<T> foot(const SwingInput<T>& in) const { return leg_->foot_position(in.q_rad); }
+  Vec2<T> foot(const SwingInput<T>& in) const { return foot_at(in.q_rad); }
+  __attribute__((noinline)) Vec2<T> foot_at(const Vec2<T>& q) const { return leg_->foot_position(q); }
   Vec2<T> hip() const {
     const auto& o = leg_->params().joints[0].origin_m;
     return Vec2<T>(o.x(), o.z());
@@ -412,7 +416,8 @@ template <typename T> class SwingReaction {
 
   /// kPlusLocalise: where the residual places the contact now (kept until
   /// the next swing that is not latched; an unplaced reading keeps the last).
-  void note_contact(const SwingInput<T>& in) {
+  /// Out of line: three callers.
+  __attribute__((noinline)) void note_contact(const SwingInput<T>& in) {
     if (!uses(kPlusLocalise)) return;
     const ContactEstimate<T> e = locate_contact(*leg_, in.q_rad, in.r_Nm, travel_sign_);
     if (e.site == ContactSite::kNone) return;
@@ -437,7 +442,8 @@ template <typename T> class SwingReaction {
     return foot(in).y() >= (goal_m < reachable_m ? goal_m : reachable_m);
   }
 
-  void enter_advance(const SwingInput<T>& in) {
+  // Out of line: two callers (about 0.2 KB of the float board image).
+  __attribute__((noinline)) void enter_advance(const SwingInput<T>& in) {
     enter(ReactionState::kExtendAdvance);
     have_q_des_ = false;  // the tracked path starts here: no speed from an older target
     segment_start_ = foot(in);
@@ -448,9 +454,10 @@ template <typename T> class SwingReaction {
     segment_ticks_ = truncated_count(params_.advance_share, left) + 1;
   }
 
-  void enter_descend(const SwingInput<T>& in) {
+  void enter_descend(const SwingInput<T>& in) { enter_descend(in, foot(in)); }
+  void enter_descend(const SwingInput<T>& in, const Vec2<T>& toe) {
     enter(ReactionState::kExtendDescend);
-    segment_start_ = foot(in);
+    segment_start_ = toe;
     segment_ticks_ = in.ticks_to_touchdown > 1 ? in.ticks_to_touchdown : 1;
   }
 
@@ -462,7 +469,15 @@ template <typename T> class SwingReaction {
 
   /// `goal` is foothold(in).
   void command(const SwingInput<T>& in, const Vec2<T>& goal, SwingOutput<T>& out) {
-    switch (state_) {
+    // A segment's first tick holds the leg where it is: its path starts at
+    // the foot, so that is the target's value there, and that tick has already
+    // formed the foot's position (the forward kinematics) to start the path;
+    // the inverse kinematics on top made it the costliest tick of the
+    // reaction (Q20 Cortex-M3: 6,139 instructions per leg against the 6,000
+    // budget, bench segment `extend`).
+    const bool extending = state_ == ReactionState::kExtendAdvance || state_ == ReactionState::kExtendDescend;
+    const bool first_tick = extending && ticks_in_state_ == 1;
+    switch (first_tick ? ReactionState::kNominal : state_) {
       case ReactionState::kRetract: retract(in, out); break;
       case ReactionState::kExtendAdvance: {
         // Horizontal at the height the foot had when the advance began (as
@@ -481,6 +496,7 @@ template <typename T> class SwingReaction {
       }
       case ReactionState::kNominal: break;
     }
+    if (first_tick) hold_where_it_is(in, out);
     if (!(goal == in.foothold_m)) out.faults |= kReactionFaultFoothold;
   }
 
@@ -529,6 +545,15 @@ template <typename T> class SwingReaction {
     }
     for (int j = 0; j < 2; ++j)
       out.joints[j] = {last_q_des_(j), qd_des(j), params_.extend_kp_Nm, params_.extend_kd_Nms, T(0)};
+  }
+
+  /// The extend law at the measured angles, no speed reference; they are
+  /// the path's start, so the next tick's speed reference is the path's first
+  /// step from them.
+  void hold_where_it_is(const SwingInput<T>& in, SwingOutput<T>& out) {
+    last_q_des_ = in.q_rad;
+    have_q_des_ = true;
+    for (int j = 0; j < 2; ++j) out.joints[j] = {in.q_rad(j), T(0), params_.extend_kp_Nm, params_.extend_kd_Nms, T(0)};
   }
 
   void damped_hold(const SwingInput<T>& in, SwingOutput<T>& out) const {
