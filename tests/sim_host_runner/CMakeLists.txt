@@ -15,6 +15,7 @@ untangle_add_suite(sim_runner_tests
     test_physical_limits.cpp
     test_robot_file.cpp
     test_published_method.cpp
+    test_mismatch_energy.cpp
   LIBS sim_runner sim_cli)
 target_compile_definitions(sim_runner_tests PRIVATE
   SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"

@@ -273,6 +273,7 @@ std::vector<TrialField> trial_fields(const TrialMetrics& m) {
                                {"P_o_W", optional(m.P_o_W)},
                                {"v_f_mps", optional(m.v_f_mps)},
                                {"v_o_mps", optional(m.v_o_mps)},
+                               {"energy_per_m_Jpm", optional(m.energy_per_m_Jpm)},
                                {"retractions", count(m.retractions)},
                                {"true_detections", count(m.true_detections)},
                                {"false_detections", count(m.false_detections)},
@@ -339,7 +340,7 @@ std::string fault_lines(const std::vector<TrialMetrics>& trials) {
 
 Aggregate aggregate_of(const std::vector<TrialMetrics>& trials) {
   Aggregate a;
-  std::vector<std::optional<double>> distance, duration, pf, po, vf, vo;
+  std::vector<std::optional<double>> distance, duration, pf, po, vf, vo, epm;
   double latency_sum = 0.0;
   std::size_t latency_n = 0;
   for (const TrialMetrics& m : trials) {
@@ -362,6 +363,7 @@ Aggregate aggregate_of(const std::vector<TrialMetrics>& trials) {
     po.push_back(m.P_o_W);
     vf.push_back(m.v_f_mps);
     vo.push_back(m.v_o_mps);
+    epm.push_back(m.energy_per_m_Jpm);
     for (double l : m.latencies_s) latency_sum += l;
     latency_n += m.latencies_s.size();
   }
@@ -371,6 +373,7 @@ Aggregate aggregate_of(const std::vector<TrialMetrics>& trials) {
   a.P_o_W = sim_runner::mean_of(po);
   a.v_f_mps = sim_runner::mean_of(vf);
   a.v_o_mps = sim_runner::mean_of(vo);
+  a.energy_per_m_Jpm = sim_runner::mean_of(epm);
   if (latency_n > 0) a.latency_s = latency_sum / static_cast<double>(latency_n);
   return a;
 }
@@ -456,6 +459,7 @@ std::string summary_json(const Scenario& s, uint64_t base_seed, const std::vecto
   w.key("P_o_W").value(a.P_o_W);
   w.key("v_f_mps").value(a.v_f_mps);
   w.key("v_o_mps").value(a.v_o_mps);
+  w.key("energy_per_m_Jpm").value(a.energy_per_m_Jpm);
   w.key("retractions").value(a.retractions);
   w.key("true_detections").value(a.true_detections);
   w.key("false_detections").value(a.false_detections);

@@ -23,10 +23,14 @@ LegKinematics kinematics_of(const Leg& leg, const SagittalState<double>& chain) 
 
 RobotModel robot_model_of(const Plant& plant) {
   RobotModel m;
-  for (int i = 0; i < kLegCount; ++i) m.legs[static_cast<size_t>(i)] = plant.leg(i);
-  m.total_mass_kg = plant.total_mass_kg();
+  // The model, not the true legs: a planner knows the robot as described.
+  for (int i = 0; i < kLegCount; ++i) m.legs[static_cast<size_t>(i)] = plant.model_leg(i);
+  m.total_mass_kg = plant.model_total_mass_kg();
   m.pitch_inertia_kgm2 = plant.body_pitch_inertia_kgm2();
-  for (int i = 0; i < kLegCount; ++i) m.pitch_inertia_kgm2 += plant.leg_mass_kg(i) * plant.hip_offset_m(i).squaredNorm();
+  for (int i = 0; i < kLegCount; ++i) {
+    const auto& links = plant.model_leg(i).params().links;
+    m.pitch_inertia_kgm2 += (links[0].mass_kg + links[1].mass_kg) * plant.hip_offset_m(i).squaredNorm();
+  }
   m.gravity_mps2 = plant.config().gravity_mps2;
   m.ground_height_m = plant.config().contact.ground_height_m;
   return m;

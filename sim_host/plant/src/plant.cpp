@@ -27,6 +27,23 @@ std::array<LegParams<double, 2>, kLegCount> knee_forward_legs(const std::array<L
   return out;
 }
 
+LegParams<double, 2> mismatched_leg(const LegParams<double, 2>& model, const PlantMismatch& mismatch) {
+  LegParams<double, 2> p = model;
+  const double mass = 1.0 + mismatch.leg_mass;
+  const double friction = 1.0 + mismatch.joint_friction;
+  const double torque = 1.0 + mismatch.torque_constant;
+  for (LinkParams<double>& link : p.links) {
+    link.mass_kg *= mass;
+    link.inertia_diag_kgm2 *= mass;
+  }
+  for (JointParams<double>& joint : p.joints) {
+    joint.coulomb_friction_Nm *= friction;
+    joint.viscous_friction_Nms *= friction;
+    joint.torque_constant_NmpA *= torque;
+  }
+  return p;
+}
+
 namespace {
 
 Vec2d xz(const Vec3<double>& v) { return Vec2d(v.x(), v.z()); }
@@ -155,8 +172,11 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
   for (int i = 0; i < kLegCount; ++i) {
     LegParams<double, 2> p = legs[static_cast<size_t>(i)];
     p.gravity_mps2 = Vec3<double>(0.0, 0.0, -config.gravity_mps2);
-    const ParamStatus s = legs_[static_cast<size_t>(i)].set_params(p);
-    if (s != ParamStatus::kOk) throw std::invalid_argument(std::string("leg params refused: ") + to_string(s));
+    const ParamStatus model_status = model_legs_[static_cast<size_t>(i)].set_params(p);
+    if (model_status != ParamStatus::kOk)
+      throw std::invalid_argument(std::string("leg params refused: ") + to_string(model_status));
+    const ParamStatus s = legs_[static_cast<size_t>(i)].set_params(mismatched_leg(p, config.mismatch));
+    if (s != ParamStatus::kOk) throw std::invalid_argument(std::string("mismatched leg params refused: ") + to_string(s));
     // The pod sits on the hip, rigid with the torso.
     const Vec2d hip = hip_offset_m(i);
     body_mass_kg_ += b.hip_pod_mass_kg;
@@ -164,8 +184,17 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
     body_mass_moment_ += b.hip_pod_mass_kg * hip;
     body_pitch_inertia_kgm2_ += b.hip_pod_mass_kg * hip.squaredNorm() + b.hip_pod_pitch_inertia_kgm2;
   }
+  const PlantMismatch& e = config.mismatch;
+  if (!(std::fabs(e.leg_mass) < 1.0) || !(std::fabs(e.joint_friction) < 1.0) || !(std::fabs(e.torque_constant) < 1.0))
+    throw std::invalid_argument("mismatch: every relative error must be in (-1, 1)");
+  torque_factor_ = 1.0 + e.torque_constant;
   total_mass_kg_ = body_mass_kg_;
-  for (int i = 0; i < kLegCount; ++i) total_mass_kg_ += leg_mass_kg(i);
+  model_total_mass_kg_ = body_mass_kg_;
+  for (int i = 0; i < kLegCount; ++i) {
+    total_mass_kg_ += leg_mass_kg(i);
+    const auto& m = model_leg(i).params();
+    model_total_mass_kg_ += m.links[0].mass_kg + m.links[1].mass_kg;
+  }
   for (int i = 0; i < kLegCount; ++i) refresh_kinematics(i);
   // Eigen's fixed-size members are not zeroed by {}: the first board sample
   // (before any step) reads the applied torque.
@@ -227,7 +256,7 @@ double Plant::motor_torque(int i, int joint, double command_Nm, double qd_radps)
     const double speed = std::fabs(qd_radps);
     if (speed > corner) limit *= std::max(0.0, (j.qd_max_radps - speed) / (j.qd_max_radps - corner));
   }
-  return std::clamp(command_Nm, -limit, limit);
+  return torque_factor_ * std::clamp(command_Nm, -limit, limit);
 }
 
 Vec2d Plant::contact_force(int i, const Vec2d& foot, const Vec2d& vel, FootContact& c) const {

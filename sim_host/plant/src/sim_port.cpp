@@ -121,10 +121,12 @@ SimPort::SimPort(const BoardSettings& settings, const Plant& plant, double contr
   core_config_.link_timeout_ticks = settings.link_timeout_ticks;
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
-    // The board knows the robot's legs as the plant has them (in float).
-    core_config_.legs[i] = cast_leg_params<float>(plant.leg(i).params());
+    // The board knows the robot's legs as the model has them (in float): the
+    // plant's own legs unless the scenario sets a mismatch.
+    const LegParams<double, 2>& model = plant.model_leg(i).params();
+    core_config_.legs[i] = cast_leg_params<float>(model);
     for (int j = 0; j < kLegJoints; ++j) {
-      const JointParams<double>& jp = plant.leg(i).params().joints[j];
+      const JointParams<double>& jp = model.joints[j];
       const double saturation_A = jp.tau_max_Nm / jp.torque_constant_NmpA;
       if (kCurrentAdcFullScaleCounts * settings.sensors.current_lsb_A < kCurrentAdcHeadroom * saturation_A)
         throw std::invalid_argument("sensors: a current ADC of " + std::to_string(settings.sensors.current_lsb_A) +
@@ -134,9 +136,9 @@ SimPort::SimPort(const BoardSettings& settings, const Plant& plant, double contr
       JointSensorConfig<float>& s = core_config_.sensors[i][j];
       s.counts_per_rev = 1 << settings.sensors.encoder_bits;
       s.current_lsb_A = static_cast<float>(settings.sensors.current_lsb_A);
-      s.torque_constant_NmpA = static_cast<float>(plant.leg(i).params().joints[j].torque_constant_NmpA);
+      s.torque_constant_NmpA = static_cast<float>(jp.torque_constant_NmpA);
       s.period_s = static_cast<float>(control_period_s);
-      s.max_speed_radps = 2.0f * static_cast<float>(plant.leg(i).params().joints[j].qd_max_radps);
+      s.max_speed_radps = 2.0f * static_cast<float>(jp.qd_max_radps);
       encoders_[k][static_cast<size_t>(j)].configure(s);
     }
   }
@@ -157,13 +159,13 @@ const SimBoardInput& SimPort::last_input() const { return board_->input(); }
 void SimPort::sample_joints(const Plant& plant, uint32_t tick) {
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
-    const Leg& leg = plant.leg(i);
+    const Leg& leg = plant.leg(i);  // the true motor: the current that flows
     for (int j = 0; j < kLegJoints; ++j) {
       RawJointSample& raw = raw_[i][j];
       previous_raw_[i][j] = raw;
       raw.encoder_counts = encoders_[k][static_cast<size_t>(j)].counts_at(static_cast<float>(plant.leg_state(i).q(j)));
       const double current_A = plant.applied_torque(i)(j) / leg.params().joints[j].torque_constant_NmpA +
-                               settings_.sensors.current_noise_A * noise_(rng_);
+                               settings_.sensors.current_noise_A * noise_(rng_) + settings_.sensors.current_bias_A;
       const double counts = std::round(current_A / settings_.sensors.current_lsb_A);
       raw.current_counts = static_cast<int16_t>(std::fmax(-32767.0, std::fmin(32767.0, counts)));
       raw.sample_tick = tick;

@@ -48,13 +48,19 @@ std::optional<double> MetricsRecorder::Figures::mean() const {
   return sum / static_cast<double>(count);
 }
 
-std::array<TrialFigure, 7> trial_figures_of(const TrialMetrics& m) {
+std::optional<double> energy_per_metre_Jpm(double energy_J, double distance_m) {
+  if (!(distance_m >= kEnergyMinDistance_m)) return std::nullopt;
+  return energy_J / distance_m;
+}
+
+std::array<TrialFigure, 8> trial_figures_of(const TrialMetrics& m) {
   return {{{"distance_m", m.distance_m},
            {"duration_s", m.duration_s},
            {"P_f_W", m.P_f_W},
            {"P_o_W", m.P_o_W},
            {"v_f_mps", m.v_f_mps},
            {"v_o_mps", m.v_o_mps},
+           {"energy_per_m_Jpm", m.energy_per_m_Jpm},
            {"detection_latency_s", m.detection_latency_s}}};
 }
 
@@ -125,6 +131,7 @@ void MetricsRecorder::add(const TickState& s, int obstacles_cleared, const LegRe
   last_x_m_ = s.body_position_m.x();
   last_time_s_ = s.time_s;
   const double v_along = settings_.travel_sign * s.body_velocity_mps.x();
+  energy_J_ += s.electrical_power_W * settings_.control_period_s;
   if (any_contact) {
     power_contact_.sum += s.electrical_power_W;
     ++power_contact_.count;
@@ -237,6 +244,8 @@ TrialMetrics MetricsRecorder::finish(const std::string& outcome) const {
   m.P_o_W = power_contact_.mean();
   m.v_f_mps = speed_free_.mean();
   m.v_o_mps = speed_contact_.mean();
+  m.energy_J = energy_J_;
+  if (outcome != "sim_fault") m.energy_per_m_Jpm = energy_per_metre_Jpm(energy_J_, m.distance_m);
   m.retractions = retractions_;
   for (int i = 0; i < kLegCount; ++i) score_leg(i, m);
   const std::size_t kept = std::min(episodes_.size(), kContactTimelineCap);

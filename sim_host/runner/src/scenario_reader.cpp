@@ -16,6 +16,7 @@
 #include "robots/robot_file.hpp"
 #include "sim_runner/board_limits.hpp"
 #include "sim_runner/scenario.hpp"
+#include "sim_runner/simulation_setup.hpp"
 
 namespace sim_runner {
 
@@ -319,6 +320,29 @@ void read_sensors(Reader& r, Scenario& s, const YAML::Node& n, const std::string
               {"current_noise", [&](const YAML::Node& v, const std::string& p) {
                  c.current_noise_A = r.number_in(v, p, {0.0, 10.0, "A", "must be in [0, 10] A"});
                }}});
+}
+
+/// The relative errors of the true robot against the model: at most half
+/// either way (a leg 50 % heavier, a motor half again as strong, is a wrong
+/// robot file, not a calibration error).
+const Range kRelativeError{-0.5, 0.5, "",
+                           "a relative error must be in [-0.5, 0.5] (the true robot's value is (1 + e) times the model's)"};
+
+void read_mismatch(Reader& r, Scenario& s, const YAML::Node& n, const std::string& path) {
+  MismatchSettings& m = s.mismatch;
+  auto in = [&r](double& target, Range range) {
+    return [&r, &target, range](const YAML::Node& v, const std::string& p) { target = r.number_in(v, p, range); };
+  };
+  // The bias may reach the phase-current ADC's rail either way, no further:
+  // beyond it no reading is a current at all.
+  const double span_A = untangle::sim::kCurrentAdcFullScaleCounts * current_lsb_A_for(planar_legs(s));
+  r.read_map(n, path,
+             {{"leg_mass", in(m.leg_mass, kRelativeError)},
+              {"joint_friction", in(m.joint_friction, kRelativeError)},
+              {"torque_constant", in(m.torque_constant, kRelativeError)},
+              {"current_bias", in(m.current_bias_A, {-span_A, span_A, "A",
+                                                     "a current bias must be within the phase-current ADC's range, [" +
+                                                         num(-span_A) + ", " + num(span_A) + "] A"})}});
 }
 
 /// A robot file named in a scenario is found beside the scenario (a relative
@@ -657,6 +681,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
                 {"controller", [&](const YAML::Node& v, const std::string& p) { read_controller(r, s, v, p); }},
                 {"gait", [&](const YAML::Node& v, const std::string& p) { read_gait(r, s, v, p); }},
                 {"sensors", [&](const YAML::Node& v, const std::string& p) { read_sensors(r, s, v, p); }},
+                {"mismatch", [&](const YAML::Node& v, const std::string& p) { read_mismatch(r, s, v, p); }},
                 {"sim", [&](const YAML::Node& v, const std::string& p) { read_sim(r, s, v, p); }},
                 {"obstacles", [&](const YAML::Node& v, const std::string& p) { read_obstacles(r, s, v, p); }},
                 {"faults", [&](const YAML::Node& v, const std::string& p) { read_faults(r, s, v, p); }}});

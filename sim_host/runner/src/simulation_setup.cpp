@@ -88,11 +88,9 @@ void set_gravity(const Scenario& s, untangle::sim::PlantConfig& plant) {
   plant.gravity_mps2 = -g.z();
 }
 
-/// The phase-current ADC's resolution for the robot's motors: 2 mA (Spirit-40's
-/// joints saturate at 38.5 A, inside the ADC's +-65.5 A), coarser where a
-/// motor's saturation current needs it (SimPort's rule, sim_port.hpp), in
-/// whole half-milliamps, a value a reader can write back.
-double current_lsb_for(const std::array<untangle::LegParams<double, 2>, untangle::sim::kLegCount>& legs) {
+}  // namespace
+
+double current_lsb_A_for(const std::array<untangle::LegParams<double, 2>, untangle::sim::kLegCount>& legs) {
   double largest_A = 0.0;
   for (const untangle::LegParams<double, 2>& p : legs)
     for (const untangle::JointParams<double>& j : p.joints) largest_A = std::max(largest_A, j.tau_max_Nm / j.torque_constant_NmpA);
@@ -100,8 +98,6 @@ double current_lsb_for(const std::array<untangle::LegParams<double, 2>, untangle
   const double step_A = 0.0005;
   return std::max(untangle::sim::SensorSettings{}.current_lsb_A, std::ceil(needed_A / step_A) * step_A);
 }
-
-}  // namespace
 
 int64_t initial_phase_shift_ticks(uint64_t seed, int64_t period_ticks) {
   const int64_t spread = period_ticks / 10;
@@ -134,6 +130,7 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   untangle::sim::BoardSettings& b = c.board;
   b.sensors.encoder_bits = s.sensors.encoder_bits;
   b.sensors.current_noise_A = s.sensors.current_noise_A;
+  b.sensors.current_bias_A = s.mismatch.current_bias_A;
   b.sensors.seed = seed;
   b.travel = s.gait.speed_mps < 0.0 ? untangle::TravelDirection::kBackward : untangle::TravelDirection::kForward;
   b.observer.period_s = static_cast<float>(kControlPeriod_s);
@@ -166,9 +163,10 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   c.plant.posture = backward != knees_toward_travel ? untangle::sim::LegPosture::kKneeForward
                                                     : untangle::sim::LegPosture::kKneeBackward;
   c.plant.legs = planar_legs(s);
+  c.plant.mismatch = {s.mismatch.leg_mass, s.mismatch.joint_friction, s.mismatch.torque_constant};
   c.plant.body = robot_body(s);
   set_gravity(s, c.plant);
-  b.sensors.current_lsb_A = current_lsb_for(c.plant.legs);
+  b.sensors.current_lsb_A = current_lsb_A_for(c.plant.legs);
   set_soft_stops(s, c.plant, b.reaction);
   return c;
 }

@@ -46,7 +46,7 @@ struct Aggregate {
   int missed = 0;
   int episodes = 0;
   int sim_faults = 0;  ///< trials that ended in a sim_fault: counted here and in `trials`, in nothing else
-  std::optional<double> distance_m, duration_s, P_f_W, P_o_W, v_f_mps, v_o_mps, latency_s;
+  std::optional<double> distance_m, duration_s, P_f_W, P_o_W, v_f_mps, v_o_mps, energy_per_m_Jpm, latency_s;
 };
 Aggregate aggregate_of(const std::vector<sim_runner::TrialMetrics>& trials);
 

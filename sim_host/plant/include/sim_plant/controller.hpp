@@ -94,7 +94,8 @@ class Controller {
   virtual bool escalation_accepted() const { return false; }
 };
 
-/// What the controller knows of the robot (here: the true model).
+/// What the controller knows of the robot: the model (Plant::model_leg), the
+/// true robot unless the scenario sets a mismatch.
 struct RobotModel {
   std::array<Leg, kLegCount> legs{};
   double total_mass_kg = 0.0;

@@ -122,6 +122,24 @@ struct EndStopParams {
   double damping_Nmsprad = 3.0;
 };
 
+/// How the true robot (the plant) differs from the robot the board and the
+/// planner know (the model, PlantConfig::legs): relative errors e, each
+/// factor (1 + e); 0 is the model exactly, and then every product is x * 1.0,
+/// so the plant is bit for bit the one without a mismatch.
+struct PlantMismatch {
+  double leg_mass = 0.0;         ///< thigh and shin (all four legs): masses and inertias about their COM
+  double joint_friction = 0.0;   ///< every joint's Coulomb and viscous friction
+  /// The motors' torque per ampere: the driver turns the board's torque into
+  /// current with the model's k_t, the motor makes (1 + e) k_t per ampere, so
+  /// the joint gets (1 + e) times the command (after the envelope, which is a
+  /// current limit in command units). The current the board reads back is the
+  /// true one, applied torque / ((1 + e) k_t).
+  double torque_constant = 0.0;
+};
+
+/// `model` with `mismatch` applied: the true leg the plant integrates.
+LegParams<double, 2> mismatched_leg(const LegParams<double, 2>& model, const PlantMismatch& mismatch);
+
 /// Knees pointing backward (Spirit's normal stance) or forward (mirrored).
 enum class LegPosture : uint8_t { kKneeBackward = 0, kKneeForward = 1 };
 
@@ -137,8 +155,10 @@ struct PlantConfig {
   LegPosture posture = LegPosture::kKneeBackward;
   /// The robot's legs, knees backward (its normal stance), Corner order; the
   /// knee-forward posture mirrors them (knee_forward_legs). Gravity is set by
-  /// the plant from gravity_mps2.
+  /// the plant from gravity_mps2. These are the model the board and the
+  /// planner know; the plant integrates them with `mismatch` applied.
   std::array<LegParams<double, 2>, kLegCount> legs = spirit40_planar_legs();
+  PlantMismatch mismatch{};
   double gravity_mps2 = 9.81;     ///< magnitude, along -z
   BodyParams body{};
   bool body_fixed = false;        ///< torso held in place (legs-in-the-air rigs)
@@ -243,8 +263,14 @@ class Plant {
   explicit Plant(const PlantConfig& config);
 
   const PlantConfig& config() const { return config_; }
+  /// The true leg the plant integrates (PlantConfig::mismatch applied).
   const Leg& leg(int i) const { return legs_[static_cast<size_t>(i)]; }
+  /// The leg as the board and the planner know it (PlantConfig::legs, in the
+  /// plant's posture): leg(i) when there is no mismatch.
+  const Leg& model_leg(int i) const { return model_legs_[static_cast<size_t>(i)]; }
   double total_mass_kg() const { return total_mass_kg_; }
+  /// The robot's mass with the model's legs (what the planner assumes).
+  double model_total_mass_kg() const { return model_total_mass_kg_; }
   double body_mass_kg() const { return body_mass_kg_; }
   /// Torso and hip pods about the torso centre (the legs' share depends on q).
   double body_pitch_inertia_kgm2() const { return body_pitch_inertia_kgm2_; }
@@ -334,7 +360,8 @@ class Plant {
   const EnergyLedger& energy_ledger() const { return ledger_; }
   const ExternalLoads* external_load_source() const { return load_source_; }
 
-  /// Motor torque the envelope lets through for `command` at joint speed qd.
+  /// Motor torque the envelope lets through for `command` at joint speed qd,
+  /// times the torque-constant factor (1 + mismatch.torque_constant).
   double motor_torque(int i, int joint, double command_Nm, double qd_radps) const;
 
  private:
@@ -346,8 +373,11 @@ class Plant {
 
   PlantConfig config_;
   std::array<Leg, kLegCount> legs_{};
+  std::array<Leg, kLegCount> model_legs_{};
+  double torque_factor_ = 1.0;  ///< 1 + mismatch.torque_constant
   double body_mass_kg_ = 0.0;
   double total_mass_kg_ = 0.0;
+  double model_total_mass_kg_ = 0.0;
   Vec2d gravity_ = Vec2d::Zero();
   Vec2d body_pos_ = Vec2d::Zero();
   Vec2d body_vel_ = Vec2d::Zero();

@@ -12,8 +12,11 @@
 //   - encoder: absolute joint-side count, 2^encoder_bits per joint turn,
 //     rounded to the nearest count;
 //   - current: the torque the motors held over the last tick divided by the
-//     torque constant, plus zero-mean Gaussian noise of current_noise_A RMS
-//     (seeded), quantised at current_lsb_A per count; the ADC's range must
+//     motors' true torque constant (Plant::leg, mismatch included), plus a
+//     constant bias current_bias_A and zero-mean Gaussian noise of
+//     current_noise_A RMS (seeded), quantised at current_lsb_A per count; the
+//     board converts it back with the model's torque constant
+//     (Plant::model_leg), and knows the model's legs; the ADC's range must
 //     cover 1.1 x each joint's saturation current (refused otherwise);
 //   - link: a frame the planner sends in tick k arrives before the board's
 //     tick k + 1; the board's status of tick k reaches the planner in tick k.
@@ -61,6 +64,9 @@ struct SensorSettings {
   /// 38.5 A). A range below it would put every saturated command at the rail,
   /// a sensor fault, and the board zeroes a faulted leg's torque.
   double current_lsb_A = 0.002;
+  /// A constant offset on every phase-current reading (A), same sign on all
+  /// eight joints: a mis-zeroed current sensor (scenario `mismatch.current_bias`).
+  double current_bias_A = 0.0;
   uint64_t seed = 1;
 };
 

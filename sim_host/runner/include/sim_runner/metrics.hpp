@@ -15,6 +15,13 @@
 //   P_o_W              the same mean over the contact ticks (any time).
 //   v_f_mps, v_o_mps   mean body speed along travel over the same two tick sets.
 //                      Each of the four is null when its tick set is empty.
+//   energy_per_m_Jpm   electrical energy per metre walked: the same electrical
+//                      power as P_f_W, summed over every tick of the trial
+//                      (free, contact and settling alike) times the control
+//                      period T, divided by distance_m. Null when distance_m
+//                      is under kEnergyMinDistance_m (5 cm, the stall rule's
+//                      progress: a robot walking in place has no energy per
+//                      metre) and for a sim_fault.
 //   distance_m         body x along travel at the end (the body starts at 0).
 //   duration_s         simulated time at which the trial ended (success, stall
 //                      or timeout).
@@ -135,6 +142,12 @@ struct MetricsSettings {
   std::vector<std::string> obstacle_type;  ///< type name per obstacle ("bungee", ...); may be empty
 };
 
+/// energy_per_m_Jpm is null below this distance (m): the stall rule's 5 cm of progress.
+constexpr double kEnergyMinDistance_m = 0.05;
+
+/// The definition of energy_per_m_Jpm above, on its two inputs.
+std::optional<double> energy_per_metre_Jpm(double energy_J, double distance_m);
+
 /// Episodes kept per trial in contact_timeline (the rest are counted).
 constexpr std::size_t kContactTimelineCap = 256;
 
@@ -201,6 +214,8 @@ struct TrialMetrics {
   double distance_m = 0.0;
   double duration_s = 0.0;
   std::optional<double> P_f_W, P_o_W, v_f_mps, v_o_mps;
+  double energy_J = 0.0;                     ///< electrical energy over the whole trial
+  std::optional<double> energy_per_m_Jpm;    ///< energy_J / distance_m (definition above)
   int retractions = 0;
   int true_detections = 0;
   int false_detections = 0;
@@ -283,6 +298,7 @@ class MetricsRecorder {
   std::vector<double> time_s_;
   std::array<std::vector<LegTick>, untangle::sim::kLegCount> legs_;
   Figures power_free_, power_contact_, speed_free_, speed_contact_;
+  double energy_J_ = 0.0;  ///< sum over every tick of electrical power x control period
   int retractions_ = 0;
   LegReaction last_reaction_{};
   int last_cleared_ = 0;
@@ -303,7 +319,7 @@ struct TrialFigure {
   const char* key;
   std::optional<double> value;
 };
-std::array<TrialFigure, 7> trial_figures_of(const TrialMetrics& m);
+std::array<TrialFigure, 8> trial_figures_of(const TrialMetrics& m);
 
 /// Mean over trials of the values that exist (nullopt if none).
 std::optional<double> mean_of(const std::vector<std::optional<double>>& values);

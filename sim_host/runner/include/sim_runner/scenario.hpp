@@ -75,6 +75,16 @@ struct SensorSettings {
   double current_noise_A = 0.05;   ///< standard deviation of each phase-current reading (A, assumed unit)
 };
 
+/// `mismatch:`: how the simulated robot differs from the one the board and the
+/// planner know (sim_plant's PlantMismatch, and the current sensor's offset).
+/// Every value 0 (the default) is the model exactly, bit for bit.
+struct MismatchSettings {
+  double leg_mass = 0.0;          ///< relative: thigh and shin masses and inertias x (1 + e)
+  double joint_friction = 0.0;    ///< relative: Coulomb and viscous joint friction x (1 + e)
+  double torque_constant = 0.0;   ///< relative: the motors make (1 + e) x the torque per ampere the board assumes
+  double current_bias_A = 0.0;    ///< added to every phase-current reading (A), all eight joints
+};
+
 /// `sim:`.
 struct SimSettings {
   double duration_s = 20.0;        ///< a trial times out after this
@@ -104,6 +114,7 @@ struct Scenario {
   ControllerSettings controller{};
   untangle::sim::GaitParams gait{};  ///< period, duty, speed, body_height, ground_clearance from the file
   SensorSettings sensors{};
+  MismatchSettings mismatch{};
   SimSettings sim{};
   std::vector<untangle::sim::ObstacleSpec> obstacles;  ///< unset values stay unset (obstacle_defaults fills them)
   std::vector<FaultSpec> faults;   ///< injected into the board's drivers, link and clock

@@ -3,6 +3,7 @@
 // the scenario can run with what is built today.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -38,6 +39,12 @@ uint64_t seeded_value(uint64_t seed, uint64_t stream);
 /// ticks (the trot pairing is kept). Up to a tenth of the period, so the legs
 /// that start in swing start early in it (a smooth first step).
 int64_t initial_phase_shift_ticks(uint64_t seed, int64_t period_ticks);
+
+/// The phase-current ADC's resolution for the robot's motors: 2 mA (Spirit-40's
+/// joints saturate at 38.5 A, inside the ADC's +-65.5 A), coarser where a
+/// motor's saturation current needs it (SimPort's rule, sim_port.hpp), in
+/// whole half-milliamps, a value a reader can write back.
+double current_lsb_A_for(const std::array<untangle::LegParams<double, 2>, untangle::sim::kLegCount>& legs);
 
 /// The simulator's configuration for one trial of the scenario.
 untangle::sim::SimulationConfig simulation_config(const Scenario& s, uint64_t seed);

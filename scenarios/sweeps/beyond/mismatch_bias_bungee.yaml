@@ -1,0 +1,15 @@
+# Model mismatch, mismatch.current_bias (a constant offset on every phase-current reading, A):
+# the paper's bungee at 0.15 m (success, missed detections), ours and
+# ours_plus, 3 trials a point.
+# The bias values: +-10, 20, 30 % of 3.66 A, the hip current whose torque
+# reading alone (k_t 0.546 N m/A) is the detector's 2 N m threshold.
+#   sim_host sweep scenarios/sweeps/beyond/mismatch_bias_bungee.yaml -j2
+# scripts/mismatch_table.py out/sweep prints the table of all eight.
+name: mismatch_bias_bungee
+scenario: ../one_bungee.yaml
+trials: 3
+seed: 1
+axes:
+  controller.strategy: [ours, ours_plus]
+  obstacles[0].height: [0.15]
+  mismatch.current_bias: [-1.098, -0.732, -0.366, 0, 0.366, 0.732, 1.098]
