@@ -289,7 +289,7 @@ TEST(TrialFields, AreSummaryJsonsPerTrialScalars) {
   const sim_cli_test::JsonValue doc = sim_cli_test::parse_json(sim_cli::summary_json(s, 9, {m}));
   const sim_cli_test::JsonValue& trial = doc.at("per_trial").items.at(0);
   const std::vector<sim_cli::TrialField> fields = sim_cli::trial_fields(m);
-  LONGS_EQUAL(17, fields.size());
+  LONGS_EQUAL(18, fields.size());
   for (const sim_cli::TrialField& f : fields) CHECK_TEXT(trial.has(f.key), f.key);
   DOUBLES_EQUAL(1.25, trial.at("distance_m").number, 0.0);
   CHECK(trial.at("P_o_W").type == sim_cli_test::JsonValue::Type::kNull);
