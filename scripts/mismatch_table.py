@@ -19,6 +19,7 @@ One Markdown row per error and value (to stdout, and to --table); each cell is
   bungee: successes        of the 3 trials
   bungee: missed           missed detections summed over the 3 trials
   bungee: false            false detections summed over the 3 trials
+  bungee: J/m              the mean energy per metre of the 3 trials
 A trial that ended in a sim_fault counts in none of these and is listed under
 the table."""
 import json
@@ -91,8 +92,8 @@ def successes(rs):
 
 def table(out):
     head = ("| error | value | free: false detections | free: J/m | free: walked 60 s | bungee: successes | "
-            "bungee: missed | bungee: false |")
-    lines = [head, "|" + "---|" * 8]
+            "bungee: missed | bungee: false | bungee: J/m |")
+    lines = [head, "|" + "---|" * 9]
     notes = []
     for stem, key, label, fmt in ERRORS:
         free, free_faults = group(load(out, stem, "free") + load_far(out, stem, "free"), key)
@@ -100,11 +101,12 @@ def table(out):
         for r in free_faults + bungee_faults:
             notes.append("sim_fault: %s = %s, %s, trial %d (%s)" % (key, r[key], r[STRATEGY], r["trial"], r["fault"]))
         for value in sorted({v for v, _ in free} | {v for v, _ in bungee}):
-            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 label, fmt.format(value),
                 pair(free, value, total("false_detections")), pair(free, value, mean_energy),
                 pair(free, value, walked), pair(bungee, value, successes),
-                pair(bungee, value, total("missed_detections")), pair(bungee, value, total("false_detections"))))
+                pair(bungee, value, total("missed_detections")), pair(bungee, value, total("false_detections")),
+                pair(bungee, value, mean_energy)))
     text = "Each cell: ours / ours_plus; 3 trials a point (free: 60 s walks; bungee: 0.15 m).\n\n" + "\n".join(lines) + "\n"
     if notes:
         text += "\n" + "\n".join("- " + n for n in notes) + "\n"
