@@ -109,8 +109,12 @@ TEST(MismatchKeys, ZeroIsTodaysTrialBitForBit) {
       0, 1, &zeros);
   CHECK(without.values.size() > 20000);
   CHECK(without.values == zeros.values);
-  STRCMP_EQUAL(a.outcome.c_str(), b.outcome.c_str());
-  CHECK(a.energy_per_m_Jpm == b.energy_per_m_Jpm);
+  // And every summary field of the trial.
+  const std::vector<sim_cli::TrialField> fa = sim_cli::trial_fields(a), fb = sim_cli::trial_fields(b);
+  LONGS_EQUAL(fa.size(), fb.size());
+  for (std::size_t k = 0; k < fa.size(); ++k) CHECK_TEXT(fa[k].value == fb[k].value, fa[k].key);
+  CHECK(a.latencies_s == b.latencies_s);
+  LONGS_EQUAL(a.contact_timeline.size(), b.contact_timeline.size());
   const std::string walk = "sim: {duration: 1.5, course_length: 3}\n";
   TickRecord plain;
   sim_runner::run_trial(parse_scenario(walk, "d.yaml"), 0, 1, &plain);
