@@ -34,7 +34,10 @@ std::string parse_error(const std::string& text) {
 /// Every number of every tick a trial logs that the mismatch could touch.
 class TickRecord : public sim_runner::TickSink {
  public:
+  void start(const sim_runner::Scenario&, const sim_runner::TrialSimulation& trial) override { sim = trial.sim.get(); }
   void tick(const TickState& s, const sim_runner::LegReaction&) override {
+    // The motors' work on the robot so far (the plant's energy ledger, up to the last step's start).
+    if (sim != nullptr) actuator_J = sim->plant().energy_ledger().actuator_J;
     values.push_back(s.body_position_m.x());
     values.push_back(s.body_position_m.y());
     values.push_back(s.body_pitch_rad);
@@ -53,6 +56,8 @@ class TickRecord : public sim_runner::TickSink {
     last_x_m = s.body_position_m.x();
   }
   std::vector<double> values;
+  const untangle::sim::Simulation* sim = nullptr;
+  double actuator_J = 0.0;
   double energy_J = 0.0;
   double last_x_m = 0.0;
 };
@@ -166,6 +171,13 @@ TEST(EnergyPerMetre, MatchesTheTicksPowerIntegratedByTheTest) {
               ticks.energy_J, ticks.last_x_m, expected, m.P_f_W.value(), m.v_f_mps.value(),
               m.P_f_W.value() / m.v_f_mps.value());
   DOUBLES_EQUAL(expected, m.energy_per_m_Jpm.value(), 1e-9 * expected);
+  // Physics, a third path: the electrical energy (each joint's tau qd + i^2 R,
+  // clamped at 0) is at least the motors' net mechanical work, which the
+  // plant's own ledger sums from the applied torques; and copper loss makes it
+  // strictly more.
+  std::printf("  motors' work (plant ledger) %.4f J <= electrical %.4f J\n", ticks.actuator_J, ticks.energy_J);
+  CHECK(ticks.actuator_J > 1.0);
+  CHECK(ticks.energy_J > 1.2 * ticks.actuator_J);
   bool written = false;
   for (const sim_cli::TrialField& f : sim_cli::trial_fields(m)) written = written || std::string(f.key) == "energy_per_m_Jpm";
   CHECK(written);
