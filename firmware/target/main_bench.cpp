@@ -17,7 +17,11 @@
 //   reaction  SwingReaction::update for one leg, nominal swing (the typical path)
 //   retract   the same in RETRACT (stuck; hip driven back, knee pushed)
 //   extend    the same in EXTEND-ADVANCE (foot target tracked through the
-//             inverse kinematics): the worst path
+//             inverse kinematics)
+//   catch     the same on the tick a swing begins stuck: the switch to
+//             RETRACT and ours_plus placing the contact
+// The reactions run ours_plus with every addition (whose ticks cost at
+// least ours's); the worst path is the costliest of retract, extend, catch.
 //   telemetry BoardSupervisor::status + encoding the BoardStatus frame (the
 //             loop does this every 10th tick)
 //   empty     nothing (the markers' own cost, subtracted by the script)
@@ -140,7 +144,11 @@ int main() {
     Model::Vector q0, qd0;
     q0 << S(0.7), S(1.4);
     qd0 << S(0), S(0);
-    for (int32_t k = 0; k < kExtendLead; ++k) leg.extend.update(reaction_input(leg, k, true, q0, qd0));
+    for (int32_t k = 0; k < kExtendLead; ++k) {
+      SwingInput<S> in = reaction_input(leg, k, true, q0, qd0);
+      in.r_Nm = Vec2<S>(S(0), S(0));
+      leg.extend.update(in);
+    }
   }
   leg.observer.start_swing();
   leg.detector.start_swing();
@@ -184,7 +192,8 @@ int main() {
     const int32_t ti = static_cast<int32_t>(t);
     const SwingInput<S> in_nominal = reaction_input(leg, ti, false, q, qd);
     const SwingInput<S> in_retract = reaction_input(leg, ti, true, q, qd);
-    const SwingInput<S> in_extend = reaction_input(leg, ti + kExtendLead, true, q, qd);
+    SwingInput<S> in_extend = reaction_input(leg, ti + kExtendLead, true, q, qd);
+    in_extend.r_Nm = Vec2<S>(S(0), S(0));  // nothing placed: it leaves RETRACT on the dwell, as ours does
     if (measure) bench_begin();
     const SwingOutput<S> ra = leg.nominal.update(in_nominal);
     if (measure) bench_end();

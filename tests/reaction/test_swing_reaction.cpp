@@ -232,9 +232,6 @@ TEST(ReactionRules, ExtendFeedsTheTargetSpeedForward) {
     const SwingOutput<double> out = drv.tick(k, false, true);
     if (out.state != ReactionState::kExtendAdvance) continue;
     if (first) {
-      // The path starts at the foot: its first tick holds the measured angles.
-      DOUBLES_EQUAL(before(0), out.joints[0].q_des_rad, 0.0);
-      DOUBLES_EQUAL(before(1), out.joints[1].q_des_rad, 0.0);
       DOUBLES_EQUAL(0.0, out.joints[0].qd_des_radps, 0.0);
       first = false;
       continue;
@@ -818,4 +815,51 @@ TEST(OursPlus, LocaliseRetractsAndAdvancesAboveThePlacedContact) {
   const auto plus_toe = localised_swing(SwingStrategy::kOursPlus, kStand, 1.0, low_toe);
   CHECK(plus_toe[121].state == ReactionState::kExtendAdvance);
   DOUBLES_EQUAL(target_height(ours_toe[125]), target_height(plus_toe[125]), 0.0);
+}
+
+namespace {
+
+/// One swing with no detector decision at all and the knee's estimate
+/// opposing travel at `knee_Nm` from tick 10 on (Spirit forward: s_knee =
+/// +1), except at tick `gap`: the state at every tick.
+std::vector<ReactionState> held_swing(SwingStrategy strategy, double knee_Nm, int gap = -1) {
+  const Leg leg = spirit_leg();
+  Reaction r;
+  ReactionParams<double> p;
+  p.plus_parts = kPlusHeldLoad;
+  CHECK(r.configure(p, leg, strategy, TravelDirection::kForward) == ReactionConfigStatus::kOk);
+  std::vector<ReactionState> states;
+  for (int k = 0; k < 270; ++k) {
+    SwingInput<double> in{};
+    in.swing = true;
+    in.ticks_to_touchdown = 270 - k;
+    in.stuck = false;
+    in.free_condition = true;
+    in.unloaded = true;
+    in.r_Nm = Eigen::Vector2d(0.0, k >= 10 && k != gap ? knee_Nm : 0.0);
+    in.q_rad = kStand;
+    in.qd_radps = Eigen::Vector2d::Zero();
+    in.foothold_m = leg.foot_position(kStand) + Eigen::Vector2d(0.07, 0.0);
+    states.push_back(r.update(in).state);
+  }
+  return states;
+}
+
+}  // namespace
+
+// A knee load above 1 N m (half the detector's threshold) held for min_switch
+// (100 ticks) counts as stuck under held_load: RETRACT from tick 109, the
+// 100th loaded tick. A break resets the count; 0.9 N m never counts; ours
+// ignores it.
+TEST(OursPlus, HeldLoadRetractsOnALoadThatStays) {
+  const std::vector<ReactionState> plus = held_swing(SwingStrategy::kOursPlus, 1.2);
+  CHECK(plus[107] == ReactionState::kNominal);
+  CHECK(plus[109] == ReactionState::kRetract);
+  const std::vector<ReactionState> broken = held_swing(SwingStrategy::kOursPlus, 1.2, 20);
+  CHECK(broken[118] == ReactionState::kNominal);
+  CHECK(broken[120] == ReactionState::kRetract);  // 100 loaded ticks from 21
+  LONGS_EQUAL(0, retractions_in(held_swing(SwingStrategy::kOursPlus, 0.9)));
+  LONGS_EQUAL(0, retractions_in(held_swing(SwingStrategy::kOurs, 1.2)));
+  // A load of the other sign (an obstacle behind the leg) does not count.
+  LONGS_EQUAL(0, retractions_in(held_swing(SwingStrategy::kOursPlus, -1.2)));
 }

@@ -20,12 +20,12 @@ extern "C" {
 
 /* Storage for one board: at least this many bytes, aligned to this. The
  * object holds pointers, so its size depends on the pointer width (6840 B on
- * x86-64, 6712 B on the Cortex-M4F; rounded up to 64 B, checked at compile
+ * x86-64, 6728 B on the Cortex-M4F; rounded up to 64 B, checked at compile
  * time in capi/src/untangle_c.cpp). */
 #if UINTPTR_MAX > 0xFFFFFFFFu
 #define UNTANGLE_BOARD_STORAGE_SIZE 6848
 #else
-#define UNTANGLE_BOARD_STORAGE_SIZE 6720
+#define UNTANGLE_BOARD_STORAGE_SIZE 6784
 #endif
 #define UNTANGLE_BOARD_STORAGE_ALIGN 8
 

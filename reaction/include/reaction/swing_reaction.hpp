@@ -65,8 +65,15 @@ enum PlusPart : uint8_t {
   /// the joint limit was measured first: on Spirit-40 it raises the toe by
   /// 6 mm, the folded shin hanging back under the raised knee.)
   kPlusLocalise = 1u << 2,
+  /// A load the detector's threshold does not reach but that stays: the
+  /// knee's estimate opposing travel above kHeldLoadNm (half the published
+  /// 2 N m) for min_switch without a break counts as stuck. A cord low on the
+  /// shin, caught in stance, pulls back and down along a line near both
+  /// joints: 32 N on the shin and 1.3 N m at the knee
+  /// (scenarios/sweeps/beyond/low_bungee.yaml).
+  kPlusHeldLoad = 1u << 4,
 };
-constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain | kPlusLocalise;
+constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain | kPlusLocalise | kPlusHeldLoad;
 /// Each part's name (logs, the ablation tables) and its scenario key.
 struct PlusPartName {
   PlusPart part;
@@ -75,7 +82,8 @@ struct PlusPartName {
 };
 constexpr PlusPartName kPlusPartNames[] = {{kPlusFreeByLoad, "free_by_load", "plus_free_by_load"},
                                            {kPlusRetractAgain, "retract_again", "plus_retract_again"},
-                                           {kPlusLocalise, "localise", "plus_localise"}};
+                                           {kPlusLocalise, "localise", "plus_localise"},
+                                           {kPlusHeldLoad, "held_load", "plus_held_load"}};
 
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
 /// leaves implicit, stated.
@@ -176,15 +184,27 @@ template <typename T> class SwingReaction {
     return ReactionConfigStatus::kOk;
   }
 
+  /// Each parameter's accepted range (a table: the chain of comparisons it
+  /// replaced was 0.5 KB of the float board image).
+  struct ParamRange {
+    T ReactionParams<T>::*field;
+    T lo;
+    T hi;
+  };
+  static constexpr ParamRange kParamRanges[] = {
+      {&ReactionParams<T>::retract_vel_radps, T(0), T(100)}, {&ReactionParams<T>::tau_push_Nm, T(0), T(100)},
+      {&ReactionParams<T>::min_switch_s, T(0), T(2)},        {&ReactionParams<T>::t_down_s, T(0), T(2)},
+      {&ReactionParams<T>::retract_kd_Nms, T(0), T(100)},    {&ReactionParams<T>::extend_kp_Nm, T(0), T(1000)},
+      {&ReactionParams<T>::extend_kd_Nms, T(0), T(100)},     {&ReactionParams<T>::soft_stop_kp_Nm, T(0), T(1000)},
+      {&ReactionParams<T>::hip_soft_stop_rad, T(-8), T(8)},  {&ReactionParams<T>::knee_soft_stop_rad, T(-8), T(8)},
+      {&ReactionParams<T>::advance_share, T(0.05), T(0.95)}, {&ReactionParams<T>::over_foothold_m, T(1e-4), T(0.2)},
+      {&ReactionParams<T>::reach_margin, T(0.5), T(1)},      {&ReactionParams<T>::period_s, T(1e-5), T(0.1)}};
+
   static ReactionConfigStatus check(const ReactionParams<T>& p) {
-    const bool ok = in_range(p.retract_vel_radps, T(0), T(100)) && in_range(p.tau_push_Nm, T(0), T(100)) &&
-                    in_range(p.min_switch_s, T(0), T(2)) && in_range(p.t_down_s, T(0), T(2)) &&
-                    in_range(p.retract_kd_Nms, T(0), T(100)) && in_range(p.extend_kp_Nm, T(0), T(1000)) &&
-                    in_range(p.extend_kd_Nms, T(0), T(100)) && in_range(p.soft_stop_kp_Nm, T(0), T(1000)) &&
-                    in_range(p.hip_soft_stop_rad, T(-8), T(8)) && in_range(p.knee_soft_stop_rad, T(-8), T(8)) &&
-                    in_range(p.advance_share, T(0.05), T(0.95)) && in_range(p.over_foothold_m, T(1e-4), T(0.2)) &&
-                    in_range(p.reach_margin, T(0.5), T(1)) && in_range(p.period_s, T(1e-5), T(0.1)) &&
-                    reciprocal_representable(p.period_s) && (p.plus_parts & ~kPlusPartsAll) == 0;
+#pragma GCC unroll 1  // unrolled, the loop is the chain of comparisons again
+    for (const ParamRange& range : kParamRanges)
+      if (!in_range(p.*range.field, range.lo, range.hi)) return ReactionConfigStatus::kBadParam;
+    const bool ok = reciprocal_representable(p.period_s) && (p.plus_parts & ~kPlusPartsAll) == 0;
     return ok ? ReactionConfigStatus::kOk : ReactionConfigStatus::kBadParam;
   }
 
@@ -213,6 +233,7 @@ template <typename T> class SwingReaction {
     consecutive_stuck_ = 0;
     ticks_in_state_ = 0;
     have_contact_ = false;
+    held_ticks_ = 0;
   }
 
   SwingOutput<T> update(const SwingInput<T>& in) {
@@ -243,7 +264,8 @@ template <typename T> class SwingReaction {
       return finish(out, true);
     }
     const bool late = in.ticks_to_touchdown < t_down_ticks_;
-    if (detects() && in.stuck) {
+    const bool stuck = in.stuck || held_by_load(in);
+    if (detects() && stuck) {
       // Any stuck decision makes this a stuck swing (escalation counts it);
       // within the last t_down it also latches the next swing into RETRACT
       // (which then retracts to where this contact was placed).
@@ -257,7 +279,7 @@ template <typename T> class SwingReaction {
     // EXTEND-ADVANCE's exit test and every overriding command use it.
     const bool have_goal = state_ != ReactionState::kNominal;
     Vec2<T> goal = have_goal ? foothold(in) : in.foothold_m;
-    step_state(in, late, goal);
+    step_state(in, stuck, late, goal);
     ++ticks_in_state_;
     const bool overrides = state_ != ReactionState::kNominal;
     if (overrides) {
@@ -318,6 +340,7 @@ template <typename T> class SwingReaction {
   void begin_swing(const SwingInput<T>& in, SwingOutput<T>& out) {
     in_swing_ = true;
     stuck_this_swing_ = false;
+    held_ticks_ = 0;
     const bool retract_first = strategy_ == SwingStrategy::kAlwaysRetract || (detects() && latched_);
     if (!(detects() && latched_)) have_contact_ = false;  // a latched swing keeps the late contact's place
     latched_ = false;
@@ -343,6 +366,15 @@ template <typename T> class SwingReaction {
     ticks_in_state_ = 0;
   }
 
+  /// kPlusHeldLoad: the knee's opposing estimate (s_knee = -knee_forward_sign)
+  /// has stayed above kHeldLoadNm for min_switch.
+  __attribute__((noinline)) bool held_by_load(const SwingInput<T>& in) {
+    if (!uses(kPlusHeldLoad)) return false;
+    const bool loaded = -knee_forward_sign_ * in.r_Nm(1) > kHeldLoadNm;
+    held_ticks_ = loaded ? (held_ticks_ < min_switch_ticks_ ? held_ticks_ + 1 : held_ticks_) : 0;
+    return held_ticks_ >= min_switch_ticks_;
+  }
+
   /// The strategies whose detector decisions move the state machine.
   bool detects() const { return strategy_ == SwingStrategy::kOurs || strategy_ == SwingStrategy::kOursPlus; }
   /// An ours_plus addition that is switched on (never under ours).
@@ -350,29 +382,37 @@ template <typename T> class SwingReaction {
 
   /// `goal` is foothold(in), formed by the caller whenever the state is not
   /// NOMINAL.
-  void step_state(const SwingInput<T>& in, bool late, const Vec2<T>& goal) {
+  /// `stuck`: the detector's decision, or kPlusHeldLoad's.
+  void step_state(const SwingInput<T>& in, bool stuck, bool late, const Vec2<T>& goal) {
     const bool ours = detects();
     const bool dwelt = ticks_in_state_ >= min_switch_ticks_;
     const bool retract_again = uses(kPlusRetractAgain);
     switch (state_) {
       case ReactionState::kNominal:
-        if (ours && in.stuck && !late) {
+        if (ours && stuck && !late) {
           note_contact(in);
           enter(ReactionState::kRetract);
         }
         break;
       case ReactionState::kRetract: {
         const bool free_now = uses(kPlusFreeByLoad) ? in.unloaded : in.free_condition;
+        const bool may_leave = late || (dwelt && (free_now || strategy_ == SwingStrategy::kAlwaysRetract));
+        if (!may_leave) break;
+        // The toe's position, formed once: the clearance test and the
+        // advance's start (a second forward kinematics in this tick, with the
+        // advance's inverse kinematics, was 6,139 Q20 instructions per leg
+        // against the 6,000 budget).
+        const Vec2<T> toe = foot(in);
         if (late) {
           if (ours && !free_now) latched_ = true;
-          enter_advance(in);
-        } else if (dwelt && (free_now || strategy_ == SwingStrategy::kAlwaysRetract) && toe_cleared(in)) {
-          enter_advance(in);
+          enter_advance(in, toe);
+        } else if (toe_cleared(toe)) {
+          enter_advance(in, toe);
         }
         break;
       }
       case ReactionState::kExtendAdvance:
-        if (ours && in.stuck && !late && (dwelt || retract_again)) {
+        if (ours && stuck && !late && (dwelt || retract_again)) {
           note_contact(in);
           enter(ReactionState::kRetract);
         } else {
@@ -435,18 +475,18 @@ template <typename T> class SwingReaction {
   /// RETRACT may end: without a placed contact always; with one, once the
   /// toe is above its goal height, or within 1 cm of the highest the soft
   /// stops let it go.
-  bool toe_cleared(const SwingInput<T>& in) const {
+  bool toe_cleared(const Vec2<T>& toe) const {
     T goal_m = T(0);
     if (!contact_goal(goal_m)) return true;
     const T reachable_m = toe_height_at_stops_m_ - T(0.01);
-    return foot(in).y() >= (goal_m < reachable_m ? goal_m : reachable_m);
+    return toe.y() >= (goal_m < reachable_m ? goal_m : reachable_m);
   }
 
   // Out of line: two callers (about 0.2 KB of the float board image).
-  __attribute__((noinline)) void enter_advance(const SwingInput<T>& in) {
+  __attribute__((noinline)) void enter_advance(const SwingInput<T>& in, const Vec2<T>& toe) {
     enter(ReactionState::kExtendAdvance);
     have_q_des_ = false;  // the tracked path starts here: no speed from an older target
-    segment_start_ = foot(in);
+    segment_start_ = toe;
     advance_height_m_ = segment_start_.y();
     T goal_m = T(0);
     if (contact_goal(goal_m) && goal_m > advance_height_m_) advance_height_m_ = goal_m;
@@ -469,15 +509,7 @@ template <typename T> class SwingReaction {
 
   /// `goal` is foothold(in).
   void command(const SwingInput<T>& in, const Vec2<T>& goal, SwingOutput<T>& out) {
-    // A segment's first tick holds the leg where it is: its path starts at
-    // the foot, so that is the target's value there, and that tick has already
-    // formed the foot's position (the forward kinematics) to start the path;
-    // the inverse kinematics on top made it the costliest tick of the
-    // reaction (Q20 Cortex-M3: 6,139 instructions per leg against the 6,000
-    // budget, bench segment `extend`).
-    const bool extending = state_ == ReactionState::kExtendAdvance || state_ == ReactionState::kExtendDescend;
-    const bool first_tick = extending && ticks_in_state_ == 1;
-    switch (first_tick ? ReactionState::kNominal : state_) {
+    switch (state_) {
       case ReactionState::kRetract: retract(in, out); break;
       case ReactionState::kExtendAdvance: {
         // Horizontal at the height the foot had when the advance began (as
@@ -496,7 +528,6 @@ template <typename T> class SwingReaction {
       }
       case ReactionState::kNominal: break;
     }
-    if (first_tick) hold_where_it_is(in, out);
     if (!(goal == in.foothold_m)) out.faults |= kReactionFaultFoothold;
   }
 
@@ -547,15 +578,6 @@ template <typename T> class SwingReaction {
       out.joints[j] = {last_q_des_(j), qd_des(j), params_.extend_kp_Nm, params_.extend_kd_Nms, T(0)};
   }
 
-  /// The extend law at the measured angles, no speed reference; they are
-  /// the path's start, so the next tick's speed reference is the path's first
-  /// step from them.
-  void hold_where_it_is(const SwingInput<T>& in, SwingOutput<T>& out) {
-    last_q_des_ = in.q_rad;
-    have_q_des_ = true;
-    for (int j = 0; j < 2; ++j) out.joints[j] = {in.q_rad(j), T(0), params_.extend_kp_Nm, params_.extend_kd_Nms, T(0)};
-  }
-
   void damped_hold(const SwingInput<T>& in, SwingOutput<T>& out) const {
     (void)in;
     for (int j = 0; j < 2; ++j) out.joints[j] = {T(0), T(0), T(0), params_.extend_kd_Nms, T(0)};
@@ -578,6 +600,8 @@ template <typename T> class SwingReaction {
   T travel_sign_ = T(1);
   /// Larger changes of the IK target in one tick are jumps, not motion.
   static constexpr T kMaxTargetStepRad = T(0.2);
+  /// kPlusHeldLoad's level: half the published 2 N m detection threshold.
+  static constexpr T kHeldLoadNm = T(1);
   int32_t min_switch_ticks_ = 100;
   T inverse_period_ = T(1000);
   int32_t t_down_ticks_ = 135;
@@ -604,6 +628,7 @@ template <typename T> class SwingReaction {
   T contact_clearance_m_ = T(0);
   T contact_height_m_ = T(0);  ///< the last placed contact's height, base frame
   bool have_contact_ = false;
+  int32_t held_ticks_ = 0;  ///< kPlusHeldLoad: ticks in a row with the knee loaded
   Vec2<T> last_q_des_ = Vec2<T>::Zero();
   bool have_q_des_ = false;
 };
