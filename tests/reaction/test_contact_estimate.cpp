@@ -141,6 +141,7 @@ TEST(ContactEstimate, HeightErrorGrowsWithTheForceAngle) {
   const Leg leg = spirit_leg(Corner::kFrontLeft);
   const double shin_m = leg.params().foot_m.norm();
   std::printf("\n  contact height error against the force's tilt from the horizontal (median / worst, cm):");
+  double previous_median = -1.0;
   for (double deg : {0.0, 2.0, 5.0, 10.0, 20.0}) {
     const double a = deg * M_PI / 180.0;
     std::vector<double> errors_cm;
@@ -161,6 +162,8 @@ TEST(ContactEstimate, HeightErrorGrowsWithTheForceAngle) {
     std::printf(" %.0f deg %.1f / %.1f;", deg, median, worst);
     CHECK(worst <= 100.0 * shin_m + 1e-9);
     if (deg == 0.0) CHECK(worst < 1e-6);
+    if (deg > 0.0) CHECK(median > previous_median);  // the tilt matters, more with more tilt
+    previous_median = median;
   }
   std::printf("\n");
 }

@@ -1,5 +1,5 @@
 // Where a swing leg is touched, from the observer's residual over hip and knee
-// (ours_plus's `localise` part, docs/METHOD.md section 6).
+// (ours_plus's `localise` part, docs/METHOD.md section 9).
 //
 // A cord, a rope or a branch across the path pushes the leg against travel.
 // Taking that force as horizontal, F = (F_x, 0) at a point p of the leg, the
@@ -20,8 +20,9 @@
 // down as the leg lifts into it) biases the height: test
 // ContactEstimate.HeightErrorGrowsWithTheForceAngle reports by how much.
 //
-// Core code: no heap, no libm, two divisions, any scalar (Q20: every quotient
-// is guarded so its magnitude stays within the leg's size or the torque range).
+// Core code: no heap, no libm, three divisions, any scalar. Q20: each divisor
+// is kept away from zero (2 cm, 2 N); a quotient beyond the format's +-2048
+// saturates (Fixed), which places the contact at the knee, never elsewhere.
 #pragma once
 
 #include <cstdint>
@@ -46,6 +47,9 @@ template <typename T> struct ContactEstimate {
 /// Smallest force placed: below it the torques are the observer's noise and
 /// model error (0.1 N m over a 0.2 m link is 0.5 N).
 template <typename T> constexpr T kContactMinForceN = T(2);
+/// Heights closer than this cannot tell points apart: a knee level with the
+/// hip, a shin level with the knee, a point this close below the knee.
+template <typename T> constexpr T kContactHeightResolutionM = T(0.02);
 
 /// The contact of the horizontal force against travel `travel_sign` (+1
 /// forward, -1 backward) that turns the residual r (hip, knee) at q.
@@ -65,19 +69,19 @@ ContactEstimate<T> locate_contact(const PlanarLeg<T>& leg, const Vec2<T>& q, con
   const T knee_drop_m = hip_sign * jac(0, 0) - shin_drop_m;  // z_knee - z_hip
   const T u_hip = r_Nm(0) * hip_sign;
   const T u_knee = r_Nm(1) * knee_sign;
-  // A knee level with the hip (within 2 cm) cannot separate force and lever.
-  if (abs_value(knee_drop_m) < T(0.02)) return e;
+  // A knee level with the hip cannot separate force and lever.
+  if (abs_value(knee_drop_m) < kContactHeightResolutionM<T>) return e;
   const T force_x = (u_hip - u_knee) / knee_drop_m;
   if (!(travel_sign * force_x < -kContactMinForceN<T>)) return e;  // not a push against travel
   e.force_N = abs_value(force_x);
-  const T lever_m = u_knee / force_x;  // p_z - z_knee; |u_knee| <= 64 N m, |F| >= 2 N: within +-32 m
-  // A shin within 2 cm of horizontal is placed at the knee: no height
-  // separates its points.
-  if (abs_value(shin_drop_m) >= T(0.02)) e.share_of_lower = clamp_value(lever_m / shin_drop_m, T(0), T(1));
+  const T lever_m = u_knee / force_x;  // p_z - z_knee
+  // A shin near horizontal is placed at the knee: no height separates its points.
+  if (abs_value(shin_drop_m) >= kContactHeightResolutionM<T>)
+    e.share_of_lower = clamp_value(lever_m / shin_drop_m, T(0), T(1));
   const T below_knee_m = e.share_of_lower * shin_drop_m;
   e.height_m = leg.params().joints[0].origin_m.z() + knee_drop_m + below_knee_m;
-  // Within 2 cm (in height) of the knee the two readings are one place.
-  e.site = abs_value(below_knee_m) > T(0.02) ? ContactSite::kLowerLink : ContactSite::kAtKneeOrAbove;
+  // Just below the knee the two readings are one place.
+  e.site = abs_value(below_knee_m) > kContactHeightResolutionM<T> ? ContactSite::kLowerLink : ContactSite::kAtKneeOrAbove;
   return e;
 }
 
