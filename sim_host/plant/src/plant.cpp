@@ -164,6 +164,9 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
   if (!(b.torso_mass_kg > 0.0) || !(b.torso_pitch_inertia_kgm2 > 0.0) || !(b.hip_pod_mass_kg >= 0.0) ||
       !(b.hip_pod_pitch_inertia_kgm2 >= 0.0) || !(b.torso_length_m > 0.0) || !(b.torso_height_m > 0.0))
     throw std::invalid_argument("body: masses and inertias must be >= 0 (torso > 0), torso size > 0");
+  const PlantMismatch& e = config.mismatch;
+  if (!(std::fabs(e.leg_mass) < 1.0) || !(std::fabs(e.joint_friction) < 1.0) || !(std::fabs(e.torque_constant) < 1.0))
+    throw std::invalid_argument("mismatch: every relative error must be in (-1, 1)");
   gravity_ = Vec2d(0.0, -config.gravity_mps2);
   body_mass_kg_ = b.torso_mass_kg;
   body_pitch_inertia_kgm2_ = b.torso_pitch_inertia_kgm2;
@@ -184,9 +187,6 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
     body_mass_moment_ += b.hip_pod_mass_kg * hip;
     body_pitch_inertia_kgm2_ += b.hip_pod_mass_kg * hip.squaredNorm() + b.hip_pod_pitch_inertia_kgm2;
   }
-  const PlantMismatch& e = config.mismatch;
-  if (!(std::fabs(e.leg_mass) < 1.0) || !(std::fabs(e.joint_friction) < 1.0) || !(std::fabs(e.torque_constant) < 1.0))
-    throw std::invalid_argument("mismatch: every relative error must be in (-1, 1)");
   torque_factor_ = 1.0 + e.torque_constant;
   total_mass_kg_ = body_mass_kg_;
   model_total_mass_kg_ = body_mass_kg_;

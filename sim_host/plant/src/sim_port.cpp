@@ -111,6 +111,9 @@ SimPort::SimPort(const BoardSettings& settings, const Plant& plant, double contr
     throw std::invalid_argument("sensors.encoder_bits must be in [8, 24]");
   if (!(settings.sensors.current_noise_A >= 0.0 && settings.sensors.current_noise_A <= 10.0))
     throw std::invalid_argument("sensors.current_noise must be in [0, 10] A");
+  // The reader holds the bias within the ADC's range; here only what the port itself needs.
+  if (!std::isfinite(settings.sensors.current_bias_A))
+    throw std::invalid_argument("sensors' current bias must be finite");
   core_config_.observer = settings.observer;
   core_config_.observer.period_s = static_cast<float>(control_period_s);
   core_config_.detector = settings.detector;
