@@ -212,11 +212,11 @@ TEST(ReplayCodec, PlusPartsAreByte27UnderOursPlusOnly) {
   std::size_t n = 0, used = 0;
   CHECK(encode_header(bad, buf, sizeof buf, n) == ReplayStatus::kBadField);
   bad.strategy = SwingStrategy::kOursPlus;
-  bad.reaction.plus_parts = 4;  // no such addition
+  bad.reaction.plus_parts = 0x80;  // no such addition
   CHECK(encode_header(bad, buf, sizeof buf, n) == ReplayStatus::kBadField);
   bad.reaction.plus_parts = 3;
   CHECK(encode_header(bad, buf, sizeof buf, n) == ReplayStatus::kOk);
-  buf[27] = 4;
+  buf[27] = 0x80;
   refresh_crc(buf, n);
   ReplayHeader d;
   CHECK(decode_header(buf, n, d, used) == ReplayStatus::kBadField);
