@@ -1,5 +1,5 @@
 add_library(untangle_observer STATIC src/observer.cpp)
 add_library(untangle::observer ALIAS untangle_observer)
 target_include_directories(untangle_observer PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(untangle_observer PUBLIC untangle::leg_model)
+target_link_libraries(untangle_observer PUBLIC untangle::leg_model untangle::hal)
 untangle_core_flags(untangle_observer)

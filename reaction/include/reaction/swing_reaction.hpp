@@ -56,8 +56,16 @@ enum PlusPart : uint8_t {
   /// earlier version, cut the grid's successes from 184 to 48 of 264 bungee
   /// trials: scenarios/sweeps/beyond/ablation_bungee.yaml).
   kPlusRetractAgain = 1u << 1,
+  // Bit 2 is reserved for an addition being built beside this one.
+  /// The planner's part, not the board's: the board ignores this bit. With
+  /// it, the planner (which owns the body IMU) estimates the external force
+  /// on the body from the whole robot's momentum balance
+  /// (observer/body_force_estimator.hpp), and when the body is held raises it
+  /// within the legs' reach at level 3 and backs up and retries at level 4
+  /// (sim_host's NominalController; README, "Beyond the paper").
+  kPlusBodyHold = 1u << 3,
 };
-constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain;
+constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain | kPlusBodyHold;
 /// Each part's name (logs, the ablation tables) and its scenario key.
 struct PlusPartName {
   PlusPart part;
@@ -65,7 +73,8 @@ struct PlusPartName {
   const char* key;  ///< "plus_" + name
 };
 constexpr PlusPartName kPlusPartNames[] = {{kPlusFreeByLoad, "free_by_load", "plus_free_by_load"},
-                                           {kPlusRetractAgain, "retract_again", "plus_retract_again"}};
+                                           {kPlusRetractAgain, "retract_again", "plus_retract_again"},
+                                           {kPlusBodyHold, "body_hold", "plus_body_hold"}};
 
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference
 /// leaves implicit, stated.

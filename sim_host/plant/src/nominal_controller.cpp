@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <Eigen/LU>
 
@@ -77,11 +78,41 @@ NominalController::NominalController(const NominalControllerConfig& config, cons
       model_(model),
       reach_m_(reach_along_ground(model, config.gait.body_height_m, config.stride_reach_fraction,
                                    config.support_margin_m)),
-      half_stride_m_(std::min(reach_m_[0], reach_m_[1])) {}
+      half_stride_m_(std::min(reach_m_[0], reach_m_[1])) {
+  if (config_.body_hold_enabled) set_up_body_raise();
+}
+
+void NominalController::set_up_body_raise() {
+  // The highest body (5 mm steps, up to body_raise_m and the controller's
+  // height range) at which the legs still reach the stride the level-3 speed
+  // needs (v duty T / 2 either side of the hip, with a 25 % margin for the
+  // Raibert foothold's speed term), and the level-3 apex stays
+  // kMinApexBelowHip_m below the hips. The reach there is kept for the
+  // stride limit and the reach guard while the body is raised.
+  constexpr double kStep_m = 0.005;
+  const double speed =
+      std::max(std::fabs(config_.gait.speed_mps) * config_.level3_speed_factor, config_.level4_backup_speed_mps);
+  const double needed_m = 1.25 * 0.5 * speed * config_.gait.duty * config_.gait.period_s;
+  double best = 0.0;
+  std::array<double, 2> best_reach = reach_m_;
+  for (double raise = kStep_m; raise <= config_.body_raise_m + 1e-9; raise += kStep_m) {
+    const double h = config_.gait.body_height_m + raise;
+    if (h > kMaxBodyHeight_m + 1e-9) break;
+    const std::array<double, 2> reach =
+        reach_along_ground(model_, h, config_.stride_reach_fraction, config_.support_margin_m);
+    if (std::min(reach[0], reach[1]) < needed_m) break;
+    best = raise;
+    best_reach = reach;
+  }
+  raise_limit_m_ = best;
+  for (int side = 0; side < 2; ++side)
+    raised_reach_m_[static_cast<size_t>(side)] = std::min(reach_m_[static_cast<size_t>(side)], best_reach[static_cast<size_t>(side)]);
+  raised_half_stride_m_ = std::min(raised_reach_m_[0], raised_reach_m_[1]);
+}
 
 double NominalController::stride_speed_limit_mps() const {
   if (!config_.stride_limit_enabled) return std::numeric_limits<double>::infinity();
-  return 2.0 * half_stride_m_ / (config_.gait.duty * config_.gait.period_s);
+  return 2.0 * half_stride_now_m() / (config_.gait.duty * config_.gait.period_s);
 }
 
 Vec2d NominalController::torso_to_world(const BodyEstimate& b, const Vec2d& p_torso) const {
@@ -103,6 +134,75 @@ void NominalController::update_level3(const ControllerInput& in) {
   } else if (level3_ticks_left_ > 0) {
     --level3_ticks_left_;
   }
+}
+
+void NominalController::update_body_hold(const ControllerInput& in) {
+  if (!config_.body_hold_enabled) return;
+  const double dt = in.control_period_s;
+  if (!body_force_configured_) {
+    BodyForceConfig<double> c = config_.body_force;
+    c.total_mass_kg = model_.total_mass_kg;
+    c.period_s = dt;
+    if (body_force_.configure(c) != BodyForceConfigStatus::kOk)
+      throw std::invalid_argument("body_hold: the body-force estimator refused its configuration");
+    body_force_configured_ = true;
+  }
+  BodyForceLegInput<double> legs[kLegCount];
+  for (int i = 0; i < kLegCount; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const Leg& leg = model_.legs[k];
+    legs[i].residual_Nm = in.residual_Nm[k];
+    legs[i].foot_jacobian_m = LegKinematics(leg, in.legs[k].q).jacobian(1, leg.params().foot_m);
+    legs[i].valid = in.residuals_valid;
+  }
+  const double course = config_.gait.speed_mps < 0.0 ? -1.0 : 1.0;
+  const BodyForceOutput<double>& out = body_force_.step(in.imu, legs, course);
+  const int64_t hold_ticks =
+      static_cast<int64_t>(std::llround(config_.level3_hold_periods * config_.gait.period_s / dt));
+  const int64_t level4_ticks =
+      static_cast<int64_t>(std::llround(config_.level4_after_periods * config_.gait.period_s / dt));
+  if (body_phase_ == BodyHoldPhase::kBackingUp) {
+    body_level3_ticks_left_ = hold_ticks;  // the retry keeps level 3's clearance and speed
+    if (course * (backup_start_x_m_ - in.body.position_m.x()) >= config_.level4_backup_m)
+      body_phase_ = BodyHoldPhase::kNone;  // walk on: the retry
+  } else if (out.held) {
+    body_level3_ticks_left_ = hold_ticks;
+    raise_target_m_ = raise_limit_m_;
+    ++held_at_level3_ticks_;
+    if (config_.level4_enabled && held_at_level3_ticks_ >= level4_ticks && backups_ < config_.level4_max_backups) {
+      body_phase_ = BodyHoldPhase::kBackingUp;
+      backup_start_x_m_ = in.body.position_m.x();
+      held_at_level3_ticks_ = 0;
+      ++backups_;
+    }
+  } else {
+    held_at_level3_ticks_ = 0;
+    if (body_level3_ticks_left_ > 0) --body_level3_ticks_left_;
+    if (body_level3_ticks_left_ == 0) raise_target_m_ = 0.0;
+  }
+  // The raise, slowly, toward its target.
+  const double step_m = config_.body_raise_rate_mps * dt;
+  raise_m_ = raise_m_ < raise_target_m_ ? std::min(raise_target_m_, raise_m_ + step_m)
+                                        : std::max(raise_target_m_, raise_m_ - step_m);
+}
+
+void NominalController::body_hold_speed(double dt, double& v_ref, double& a_ref) {
+  if (!config_.body_hold_enabled) return;
+  const bool responding = body_phase_ != BodyHoldPhase::kNone || body_level3_ticks_left_ > 0 || raise_m_ > 0.0;
+  if (body_phase_ == BodyHoldPhase::kBackingUp) {
+    const double course = config_.gait.speed_mps < 0.0 ? -1.0 : 1.0;
+    v_ref = -course * config_.level4_backup_speed_mps;
+    a_ref = 0.0;
+  }
+  if (responding || slewing_) {
+    // From the last tick's reference toward this one's at the start-up acceleration.
+    const double dv_max = config_.start_acceleration_mps2 * dt;
+    const double dv = std::clamp(v_ref - last_v_ref_mps_, -dv_max, dv_max);
+    slewing_ = responding || std::fabs(v_ref - (last_v_ref_mps_ + dv)) > 0.0;
+    v_ref = last_v_ref_mps_ + dv;
+    a_ref = dv / dt;
+  }
+  last_v_ref_mps_ = v_ref;
 }
 
 void NominalController::speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const {
@@ -148,13 +248,15 @@ ControllerOutput NominalController::compute(const ControllerInput& raw) {
   double v_ref = 0.0;
   double a_ref = 0.0;
   update_level3(in);
+  update_body_hold(in);
   speed_reference(in.tick, dt, v_ref, a_ref);
+  body_hold_speed(dt, v_ref, a_ref);
 
   // Body force the stance feet must put on the robot: weight, a PD on height,
   // and the velocity law. Shared equally by the legs the schedule has in stance.
   const BodyEstimate& b = in.body;
   const double m = model_.total_mass_kg;
-  const double z_ref = model_.ground_height_m + config_.gait.body_height_m;
+  const double z_ref = model_.ground_height_m + body_height_m();
   const double f_z = m * (model_.gravity_mps2 + config_.height_kp_per_s2 * (z_ref - b.position_m.y()) -
                           config_.height_kd_per_s * b.velocity_mps.y());
   // Once per tick: the torso's rotation, gravity in the pitched torso frame
@@ -201,7 +303,7 @@ void NominalController::stance_reach_guard(const ControllerInput& in, double& v_
   // The stance feet move against the travel relative to their hips: toward -x
   // walking forward, +x backward. Each must last to its lift-off.
   const double travel = v_ref > 0.0 ? 1.0 : -1.0;
-  const double reach = travel > 0.0 ? reach_m_[0] : reach_m_[1];
+  const double reach = travel > 0.0 ? reach_now_m()[0] : reach_now_m()[1];
   double cap = std::fabs(v_ref);
   for (int i = 0; i < kLegCount; ++i) {
     const size_t k = static_cast<size_t>(i);
@@ -301,7 +403,7 @@ void NominalController::stance_leg(int i, const ControllerInput& in, const Vec2d
   // other way, with nothing in the velocity-only law to stop the drift.
   const double toe_z = model_.ground_height_m + leg.params().foot_radius_m;
   const Vec2d target_world(foot_world.x(), toe_z);
-  const Vec2d body_ref(b.position_m.x(), model_.ground_height_m + config_.gait.body_height_m);
+  const Vec2d body_ref(b.position_m.x(), model_.ground_height_m + body_height_m());
   out.foot_target_m = target_world;
   out.foothold_m = target_world;
   const IkResult ik = leg_inverse_kinematics(leg, target_world - body_ref);
@@ -351,7 +453,7 @@ void NominalController::swing_leg(int i, const ControllerInput& in, LegCommand& 
   const double remaining_s = static_cast<double>(g.mode_ticks - g.ticks_into_mode) * dt;
   const double hip_x =
       torso_to_world(b, Vec2d(leg.params().joints[0].origin_m.x(), leg.params().joints[0].origin_m.z())).x();
-  const double half = config_.stride_limit_enabled ? half_stride_m_ : std::numeric_limits<double>::infinity();
+  const double half = config_.stride_limit_enabled ? half_stride_now_m() : std::numeric_limits<double>::infinity();
   const double foothold_x =
       hip_x + b.velocity_mps.x() * remaining_s + std::clamp(b.velocity_mps.x() * 0.5 * stance_s, -half, half);
 

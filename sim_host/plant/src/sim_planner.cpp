@@ -52,7 +52,7 @@ void SimPlanner::note_acknowledged() {
 
 std::vector<uint8_t> SimPlanner::step(int64_t tick, const std::vector<uint8_t>& status_bytes, const BodyEstimate& body,
                                       const GaitScheduler& gait, const std::array<Vec2d, kLegCount>& hip_world_m,
-                                      const SinCos<double>& body_pitch) {
+                                      const SinCos<double>& body_pitch, const BodyImuSample<double>& imu) {
   status_rx_.feed(status_bytes.data(), status_bytes.size());
   status_rx_.tick();
   if (!status_rx_.has_message()) return {};
@@ -68,12 +68,15 @@ std::vector<uint8_t> SimPlanner::step(int64_t tick, const std::vector<uint8_t>& 
       measured_[k].q(j) = static_cast<double>(js.q_rad);
       measured_[k].qd(j) = static_cast<double>(js.qd_radps);
       measured_[k].tau(j) = static_cast<double>(js.tau_Nm);
+      in.residual_Nm[k](j) = static_cast<double>(st.joint_torque_est_Nm[i][kWireFirst + j]);
     }
     in.legs[k] = measured_[k];
     in.entrapped[k] = st.legs[i].entrapped;
     in.gait[k] = gait.phase(i, tick);
   }
   in.body = body;
+  in.residuals_valid = (st.faults & (link::kFaultEncoder | link::kFaultCurrentSensor)) == 0;
+  in.imu = imu;
   output_ = controller_->compute(in);
   const link::PlannerCommand cmd = command_for(tick, in, gait, hip_world_m, body_pitch);
   if (!pending_.empty() && !pending_in_flight_) {
@@ -93,7 +96,10 @@ link::PlannerCommand SimPlanner::command_for(int64_t tick, const ControllerInput
   link::PlannerCommand cmd{};
   cmd.mode = link::BoardMode::kWalk;
   cmd.strategy = static_cast<uint8_t>(settings_.strategy);
-  cmd.walk_backward = settings_.travel == TravelDirection::kBackward;
+  // Level 4's back-up walks against the scenario's travel: the board then
+  // takes the other direction's detector signs and reaction (at each leg's
+  // next lift-off), as for any walk that way.
+  cmd.walk_backward = (settings_.travel == TravelDirection::kBackward) != controller_->travel_reversed();
   cmd.level3_accepted = controller_->escalation_accepted();
   const double period_s = gait.control_period_s();
   for (int i = 0; i < kLegCount; ++i) {

@@ -42,6 +42,7 @@ Simulation::Simulation(const SimulationConfig& config, std::unique_ptr<Controlle
     : config_(checked(config)),
       plant_(config.plant),
       gait_(config.controller.gait, config.control_period_s),
+      imu_(config.imu),
       substeps_(static_cast<int64_t>(std::llround(config.control_period_s / config.plant.step_s))),
       monitor_(limits_for(config)) {
   if (!controller) controller = std::make_unique<NominalController>(config_.controller, robot_model_of(plant_));
@@ -81,7 +82,8 @@ void Simulation::run_board_and_planner() {
   body.pitch_rad = plant_.body_pitch_rad();
   body.pitch_rate_radps = plant_.body_pitch_rate_radps();
   const std::vector<uint8_t> frame =
-      planner_->step(tick_, port_->take_status_bytes(), body, gait_, hips, sin_cos(body.pitch_rad));
+      planner_->step(tick_, port_->take_status_bytes(), body, gait_, hips, sin_cos(body.pitch_rad),
+                     imu_.sample(plant_, tick_));
   if (!frame.empty()) port_->send_to_board(frame.data(), frame.size(), tick_);
 }
 
@@ -156,6 +158,8 @@ void Simulation::record(double energy_J) {
     l.toe_world_m = plant_.foot_world(i);
   }
   state_.torso_contact = plant_.external_loads().torso_force_N.squaredNorm() > 0.0;
+  state_.torso_force_N = plant_.external_loads().torso_force_N;
+  state_.body_held = planner_->controller().body_held();
   const SimBoardTick& board = port_->last();
   state_.tick_faults = board.tick_faults;
   state_.board_faults = board.board_faults;

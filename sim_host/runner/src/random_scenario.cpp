@@ -414,8 +414,13 @@ RandomScenario random_scenario(uint64_t seed, const RandomScenarioOptions& optio
     controller.push_back({"entrapped_after", std::to_string(n)});
   }
   if (rng.chance(40)) controller.push_back({"free_on_knee_only", rng.chance(50) ? "true" : "false"});
-  for (const untangle::PlusPartName& part : untangle::kPlusPartNames)
+  for (const untangle::PlusPartName& part : untangle::kPlusPartNames) {
+    // body_hold (the planner's part) is not drawn: it stays on, the default,
+    // in every ours_plus scenario, so the soak runs it, and the generator's
+    // output for a seed (pinned in test_property) is what it was before it.
+    if (part.part == untangle::kPlusBodyHold) continue;
     if (ours_plus && later_keys.chance(30)) controller.push_back({part.key, later_keys.chance(50) ? "true" : "false"});
+  }
   if (board_given) controller.push_back({"board", q20 ? "q20" : "float"});
   if (rng.chance(40)) controller.push_back({"level3", rng.chance(50) ? "true" : "false"});
   if (rng.chance(40)) controller.push_back({"level3_clearance", draw_number(rng, {0.01, 0.3, false, false, -3, 0.05, 0.2, -2, -1})});

@@ -318,6 +318,15 @@ void read_sensors(Reader& r, Scenario& s, const YAML::Node& n, const std::string
                }},
               {"current_noise", [&](const YAML::Node& v, const std::string& p) {
                  c.current_noise_A = r.number_in(v, p, {0.0, 10.0, "A", "must be in [0, 10] A"});
+               }},
+              {"imu_accel_noise", [&](const YAML::Node& v, const std::string& p) {
+                 c.imu_accel_noise_mps2 = r.number_in(v, p, {0.0, 10.0, "m/s^2", "must be in [0, 10] m/s^2"});
+               }},
+              {"imu_gyro_noise", [&](const YAML::Node& v, const std::string& p) {
+                 c.imu_gyro_noise_radps = r.number_in(v, p, {0.0, 1.0, "rad/s", "must be in [0, 1] rad/s"});
+               }},
+              {"imu_pitch_noise", [&](const YAML::Node& v, const std::string& p) {
+                 c.imu_pitch_noise_rad = r.number_in(v, p, {0.0, 0.1, "rad", "must be in [0, 0.1] rad"});
                }}});
 }
 

@@ -39,6 +39,7 @@ uint64_t seeded_value(uint64_t seed, uint64_t stream) {
 namespace {
 
 constexpr uint64_t kPhaseStream = 1;  ///< seeded_value stream of the initial gait phase
+constexpr uint64_t kImuStream = 2;    ///< ... of the planner's IMU noise (its own: no other draw moves)
 
 std::string num(double v) {
   char buf[32];
@@ -157,6 +158,13 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   c.controller.level3_enabled = s.controller.level3;
   c.controller.level3_clearance_m = s.controller.level3_clearance_m;
   c.controller.level3_speed_factor = s.controller.level3_speed_factor;
+  // body_hold is the planner's part of ours_plus (the board ignores its bit).
+  c.controller.body_hold_enabled =
+      s.controller.strategy == Strategy::kOursPlus && (s.controller.plus_parts & untangle::kPlusBodyHold) != 0;
+  c.imu.accel_noise_mps2 = s.sensors.imu_accel_noise_mps2;
+  c.imu.gyro_noise_radps = s.sensors.imu_gyro_noise_radps;
+  c.imu.pitch_noise_rad = s.sensors.imu_pitch_noise_rad;
+  c.imu.seed = seeded_value(seed, kImuStream);
   if (s.controller.strategy == Strategy::kHighStep) c.controller.gait.ground_clearance_m = kHighStepClearance_m;
   // Knees point away from the travel direction (docs/METHOD.md section 3: walking
   // backward uses the mirrored posture), except in the knee-forward baseline,

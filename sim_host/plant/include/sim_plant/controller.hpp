@@ -36,6 +36,8 @@
 #include <cstdint>
 
 #include "hal/actuator.hpp"
+#include "hal/body_imu.hpp"
+#include "observer/body_force_estimator.hpp"
 #include "sim_plant/gait.hpp"
 #include "sim_plant/leg_ik.hpp"
 #include "sim_plant/plant.hpp"
@@ -66,6 +68,10 @@ struct ControllerInput {
   std::array<GaitPhase, kLegCount> gait{};
   BodyEstimate body{};
   std::array<bool, kLegCount> entrapped{};  ///< the board's ENTRAPPED per leg (escalation)
+  /// The board's residual r per leg (hip, knee), from its status frame.
+  std::array<Vec2d, kLegCount> residual_Nm{};
+  bool residuals_valid = true;  ///< no sensor fault in the status (a faulted joint's r is held, not measured)
+  BodyImuSample<double> imu{};  ///< the planner's body IMU (sim_imu.hpp)
 };
 
 /// One joint's impedance targets as the planner forms them: the board's own
@@ -92,6 +98,11 @@ class Controller {
   /// True while the controller runs the escalation response the board offers
   /// (ENTRAPPED -> level 3): the planner acknowledges it in its frames.
   virtual bool escalation_accepted() const { return false; }
+  /// True while the controller walks against the scenario's travel (level 4's
+  /// back-up): the planner then flips the frames' walk-backward flag.
+  virtual bool travel_reversed() const { return false; }
+  /// The body-held decision (ours_plus body_hold), false when it does not run.
+  virtual bool body_held() const { return false; }
 };
 
 /// What the controller knows of the robot (here: the true model).
@@ -171,13 +182,41 @@ struct NominalControllerConfig {
   double level3_clearance_m = 0.12;
   double level3_speed_factor = 0.6;
   double level3_hold_periods = 4.0;
+  /// ours_plus's body_hold (PlusPart kPlusBodyHold, the planner's part): the
+  /// planner estimates the external force on the body from the whole robot's
+  /// momentum balance (observer/body_force_estimator.hpp: its IMU, the board's
+  /// residuals) and, while the body is held, runs level 3 (level3_clearance_m,
+  /// level3_speed_factor; whatever level3_enabled says, which is the ENTRAPPED
+  /// trigger's switch) with the body raised toward body_raise_m at
+  /// body_raise_rate_mps. Still held after level4_after_periods gait periods of
+  /// it: level 4, back up level4_backup_m at level4_backup_speed_mps, then walk
+  /// on (retry) with the body raised and the level-3 clearance, at most
+  /// level4_max_backups times. Off: nothing of it runs (every output as before).
+  bool body_hold_enabled = false;
+  BodyForceConfig<double> body_force{};  ///< its mass and period are the robot's and the tick's
+  /// The most the body is raised; kept within the legs' reach (the stride the
+  /// level-3 speed needs, the joint limits, stride_reach_fraction) and the
+  /// body-height range: body_raise_limit_m() says what is used.
+  double body_raise_m = 0.08;
+  /// 0.05 m/s: 8 cm in 1.6 s, three gait periods; a tenth of the height law's
+  /// 10 rad/s bandwidth times the raise, so the stance legs track it (assumed).
+  double body_raise_rate_mps = 0.05;
+  bool level4_enabled = true;
+  double level4_after_periods = 1.0;
+  double level4_backup_m = 0.15;
+  double level4_backup_speed_mps = 0.3;
+  int level4_max_backups = 2;
 };
 
 class NominalController : public Controller {
  public:
   NominalController(const NominalControllerConfig& config, const RobotModel& model);
   ControllerOutput compute(const ControllerInput& in) override;
-  bool escalation_accepted() const override { return level3_active(); }
+  /// The acknowledgement answers the board's ENTRAPPED only (the body-held
+  /// level 3 is the planner's own: acknowledging it would hide a rising edge).
+  bool escalation_accepted() const override { return level3_ticks_left_ > 0; }
+  bool travel_reversed() const override { return body_phase_ == BodyHoldPhase::kBackingUp; }
+  bool body_held() const override { return config_.body_hold_enabled && body_force_.output().held; }
 
   /// The ramped speed and acceleration reference at a tick.
   void speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const;
@@ -187,7 +226,21 @@ class NominalController : public Controller {
   /// The fastest the gait's stride allows: 2 half_stride / (duty T).
   double stride_speed_limit_mps() const;
   /// True while the level-3 response (higher clearance, slower body) runs.
-  bool level3_active() const { return level3_ticks_left_ > 0; }
+  bool level3_active() const { return level3_ticks_left_ > 0 || body_level3_ticks_left_ > 0; }
+
+  /// body_hold's state (body_hold_enabled).
+  enum class BodyHoldPhase : uint8_t {
+    kNone = 0,       ///< walking (level 3 may run: the body is or was held)
+    kBackingUp = 1,  ///< level 4: walking back level4_backup_m before the retry
+  };
+  BodyHoldPhase body_hold_phase() const { return body_phase_; }
+  const BodyForceEstimator<double, kLegCount>& body_force() const { return body_force_; }
+  /// The body's raise now, and the most it is raised (within the legs' reach).
+  double body_raise_now_m() const { return raise_m_; }
+  double body_raise_limit_m() const { return raise_limit_m_; }
+  int level4_backups() const { return backups_; }
+  /// The body height the controller holds: the gait's plus the raise.
+  double body_height_m() const { return config_.gait.body_height_m + raise_m_; }
 
  private:
   struct LegMemory {
@@ -218,6 +271,16 @@ class NominalController : public Controller {
   void swing_leg(int i, const ControllerInput& in, LegCommand& out);
 
   void update_level3(const ControllerInput& in);
+  /// body_hold: the highest raise the legs' reach allows, and the reach there.
+  void set_up_body_raise();
+  /// body_hold: the estimator, the level-3 raise and level 4 (no-op when off).
+  void update_body_hold(const ControllerInput& in);
+  /// body_hold's speed: the back-up, and a slew at start_acceleration_mps2
+  /// whenever its response runs (its speed steps would jerk the trot).
+  void body_hold_speed(double dt, double& v_ref, double& a_ref);
+  /// The legs' reach toward -x, +x and the half stride at the height held now.
+  const std::array<double, 2>& reach_now_m() const { return raise_m_ > 0.0 ? raised_reach_m_ : reach_m_; }
+  double half_stride_now_m() const { return raise_m_ > 0.0 ? raised_half_stride_m_ : half_stride_m_; }
   /// By this tick's estimated pose (pitch_).
   Vec2d torso_to_world(const BodyEstimate& b, const Vec2d& p_torso) const;
   Vec2d world_to_torso(const Vec2d& v_world) const;
@@ -225,6 +288,21 @@ class NominalController : public Controller {
   NominalControllerConfig config_;
   RobotModel model_;
   int64_t level3_ticks_left_ = 0;
+  // body_hold
+  BodyForceEstimator<double, kLegCount> body_force_{};
+  bool body_force_configured_ = false;
+  BodyHoldPhase body_phase_ = BodyHoldPhase::kNone;
+  int64_t body_level3_ticks_left_ = 0;
+  int64_t held_at_level3_ticks_ = 0;
+  double raise_m_ = 0.0;
+  double raise_target_m_ = 0.0;
+  double raise_limit_m_ = 0.0;
+  std::array<double, 2> raised_reach_m_{};
+  double raised_half_stride_m_ = 0.0;
+  double backup_start_x_m_ = 0.0;
+  int backups_ = 0;
+  bool slewing_ = false;
+  double last_v_ref_mps_ = 0.0;
   std::array<double, 2> reach_m_{};  ///< toe offset from the hip the legs reach toward -x, +x
   double half_stride_m_ = 0.0;
   std::array<LegMemory, kLegCount> memory_{};

@@ -37,11 +37,12 @@ class SimPlanner {
   SimPlanner(const PlannerSettings& settings, std::unique_ptr<Controller> controller);
 
   /// One tick: takes the status bytes that reached the planner, runs the
-  /// controller on the latest status and `body`, and returns this tick's
-  /// command frame as wire bytes. Before the first status it sends nothing.
+  /// controller on the latest status, `body` and the planner's own IMU
+  /// sample, and returns this tick's command frame as wire bytes. Before the
+  /// first status it sends nothing.
   std::vector<uint8_t> step(int64_t tick, const std::vector<uint8_t>& status_bytes, const BodyEstimate& body,
                             const GaitScheduler& gait, const std::array<Vec2d, kLegCount>& hip_world_m,
-                            const SinCos<double>& body_pitch);
+                            const SinCos<double>& body_pitch, const BodyImuSample<double>& imu = {});
 
   /// Queue a parameter change for the board (sent until acknowledged).
   /// False when the slots are full.

@@ -21,6 +21,7 @@
 #include "sim_plant/invariants.hpp"
 #include "sim_plant/plant.hpp"
 #include "sim_plant/fault_injection.hpp"
+#include "sim_plant/sim_imu.hpp"
 #include "sim_plant/sim_planner.hpp"
 #include "sim_plant/sim_port.hpp"
 
@@ -43,6 +44,7 @@ struct SimulationConfig {
   double control_period_s = 1e-3;  ///< must be a whole number of plant steps
   BoardSettings board{};           ///< sensors, observer, detector, reaction: the board in the loop
   FaultSchedule faults{};          ///< what the scenario injects into the board's drivers, link and clock
+  ImuSettings imu{};               ///< the planner's body IMU (read only by ours_plus's body_hold)
   /// Checked after every plant step (invariants.hpp). body_speed_mps <= 0:
   /// derived from the gait (body_speed_limit_mps).
   InvariantLimits invariants{true, 2.0, 0.0};
@@ -87,6 +89,8 @@ struct TickState {
   double body_pitch_rad = 0.0;           ///< about +y, nose down positive (Plant::body_pitch_rad)
   std::array<LegTickState, kLegCount> legs{};
   bool torso_contact = false;            ///< ground truth: an obstacle presses on the torso
+  Vec2d torso_force_N = Vec2d::Zero();   ///< ground truth: the obstacles' and scripted forces on the body (world x, z)
+  bool body_held = false;                ///< the planner's body-held decision (ours_plus body_hold; else false)
   uint8_t tick_faults = 0;               ///< the supervisor's TickFault bits this tick
   uint32_t board_faults = 0;             ///< link::FaultBit this tick
   bool safe_mode = false;                ///< the board holds every joint damped (link timed out)
@@ -139,6 +143,7 @@ class Simulation {
   GaitScheduler gait_;
   std::unique_ptr<SimPort> port_;
   std::unique_ptr<SimPlanner> planner_;
+  SimBodyImu imu_;
   int64_t substeps_ = 10;
   int64_t tick_ = 0;
   InvariantMonitor monitor_;

@@ -73,6 +73,11 @@ struct ControllerSettings {
 struct SensorSettings {
   int encoder_bits = 16;           ///< counts per joint-side turn = 2^bits
   double current_noise_A = 0.05;   ///< standard deviation of each phase-current reading (A, assumed unit)
+  /// The planner's body IMU (read by ours_plus's body_hold only; its own
+  /// random stream): RMS per 1 kHz sample, assumed (sim_plant/sim_imu.hpp).
+  double imu_accel_noise_mps2 = 0.05;
+  double imu_gyro_noise_radps = 0.005;
+  double imu_pitch_noise_rad = 0.002;
 };
 
 /// `sim:`.
