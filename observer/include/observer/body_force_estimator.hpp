@@ -36,15 +36,27 @@
 //   - The IMU's offset from the torso centre (taken at the centre) and its
 //     bias (0.05 m/s^2 of bias is 0.7 N on Spirit-40).
 //
-// Filtering: the residual is tau_ext through the observer's first-order
-// low-pass (time constant 1/K_O, 40 ms by default); the IMU term goes through
-// the same filter (input_time_constant_s), so both terms lag alike and their
-// difference is the body force through that one filter, not a transient at
-// every touchdown. Then a first-order output filter (output_time_constant_s,
-// 0.15 s by default) takes out the trot's periodic terms: the neglected leg
-// inertia and the body's sway at the step frequency (3.7 Hz at the 0.54 s
-// period: attenuated to 0.28 of its amplitude), while a hold, which lasts
-// seconds, passes whole within half a second.
+// Filtering, so that both terms of the balance pass one and the same filter:
+//   - the residual is tau_ext = J^T F through the observer's first-order
+//     low-pass (time constant 1/K_O, 40 ms by default); the IMU term goes
+//     through the same filter (input_time_constant_s), and so does each
+//     leg's Jacobian before it is inverted: in a stance the leg turns under a
+//     nearly constant load (the hip 0.07 rad in 40 ms at 0.5 m/s), and the
+//     unfiltered J would map the lagging r to a force 5 N off per stance leg
+//     (measured before this: 9 N forward on the body in free walking);
+//   - at the swing start the board re-initialises the leg's observer (r := 0)
+//     while the stance force still sits in the filtered IMU term: the
+//     estimator carries the leg's last force and lets it decay as the filter
+//     would (measured before this: 20 N of vertical error in free walking);
+//   - then a first-order output filter (output_time_constant_s, 0.15 s) takes
+//     out the trot's periodic terms, the neglected leg inertia and the body's
+//     sway at the step frequency (3.7 Hz at the 0.54 s period: down to 0.28
+//     of its amplitude), while a hold, which lasts seconds, passes whole
+//     within half a second.
+// Measured in the closed loop (sim_plant_tests -g BodyForce, default sensor
+// and IMU noise): 60 s of free walking at +-0.5 m/s, at most 0.73 N against
+// travel; a scripted 20 N on the torso, estimated within 0.2 N on average
+// (1.5 N at worst) of the true force through the same filters.
 //
 // "Body held": the horizontal world component against the travel direction
 // (the direction the robot is trying to make progress in, given per step)
@@ -107,6 +119,12 @@ template <typename T> struct BodyForceLegInput {
   Vec2<T> residual_Nm = Vec2<T>::Zero();     ///< the board's r (hip, knee)
   Mat2<T> foot_jacobian_m = Mat2<T>::Zero(); ///< d(toe)/dq at the measured q, torso frame (rows x, z)
   bool valid = false;                        ///< the residual is a good estimate (no fault this tick)
+  /// The leg is in swing. At the swing start the board re-initialises its
+  /// observer (r := 0 for the reset window), while a filter that had not
+  /// been reset would let the stance force decay over 1/K_O: the estimator
+  /// carries the leg's last stance force and decays it so (input_time_constant_s),
+  /// which is what keeps the balance's two terms in the same filter.
+  bool swing = false;
 };
 
 template <typename T> struct BodyForceOutput {
@@ -156,6 +174,12 @@ template <typename T, int Legs> class BodyForceEstimator {
     imu_filtered_ = Vec2<T>::Zero();
     output_ = BodyForceOutput<T>{};
     above_steps_ = 0;
+    for (int i = 0; i < Legs; ++i) {
+      was_swing_[i] = false;
+      carry_N_[i] = Vec2<T>::Zero();
+      last_foot_N_[i] = Vec2<T>::Zero();
+      jacobian_primed_[i] = false;
+    }
   }
 
   /// One period. `travel_sign` is +1 forward, -1 backward (the direction the
@@ -166,23 +190,36 @@ template <typename T, int Legs> class BodyForceEstimator {
     if (!configured_) return output_;
     if (!usable(imu)) output_.faults |= kBodyForceImuUnusable;
     Vec2<T> legs_N = Vec2<T>::Zero();
+    Vec2<T> foot_N[Legs];
     for (int i = 0; i < Legs; ++i) {
       const BodyForceLegInput<T>& leg = legs[i];
       if (!leg.valid) {
         output_.faults |= kBodyForceLegUnusable;
         continue;
       }
-      // Solve J^T F = r: (J^T)^-1 = adj(J^T) / det J.
-      const Mat2<T>& J = leg.foot_jacobian_m;
-      const T det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
-      if (abs_value(det) < config_.min_jacobian_det_m2) {
+      // The residual is J^T F through the observer's low-pass, with J
+      // turning as the leg does (the hip turns 0.07 rad in 40 ms of a 0.5 m/s
+      // trot's stance: 5 N of a foot's 65 N would come out sideways). So the
+      // Jacobian goes through the same filter, and F = Jf^-T r.
+      const Mat2<T> J = filtered_jacobian(i, leg.foot_jacobian_m);
+      const T det = determinant(J);
+      if (abs_value(det) < config_.min_jacobian_det_m2 || abs_value(determinant(leg.foot_jacobian_m)) < config_.min_jacobian_det_m2) {
         output_.faults |= kBodyForceLegSingular;
         continue;
       }
       const Vec2<T>& r = leg.residual_Nm;
-      legs_N += Vec2<T>(J(1, 1) * r(0) - J(1, 0) * r(1), -J(0, 1) * r(0) + J(0, 0) * r(1)) / det;
+      foot_N[i] = Vec2<T>(J(1, 1) * r(0) - J(1, 0) * r(1), -J(0, 1) * r(0) + J(0, 0) * r(1)) / det;
     }
     if (output_.faults != kBodyForceOk) return output_;
+    for (int i = 0; i < Legs; ++i) {
+      // The stance force left at the swing start decays as the observer's filter would let it.
+      if (legs[i].swing && !was_swing_[i]) carry_N_[i] = last_foot_N_[i];
+      else if (!legs[i].swing) carry_N_[i] = Vec2<T>::Zero();
+      else carry_N_[i] *= input_keep_;
+      was_swing_[i] = legs[i].swing;
+      last_foot_N_[i] = foot_N[i] + carry_N_[i];
+      legs_N += last_foot_N_[i];
+    }
 
     const Vec2<T> imu_N = Vec2<T>(imu.specific_force_x_mps2, imu.specific_force_z_mps2) * config_.total_mass_kg;
     if (!primed_) {
@@ -210,6 +247,21 @@ template <typename T, int Legs> class BodyForceEstimator {
   const BodyForceConfig<T>& config() const { return config_; }
 
  private:
+  static T determinant(const Mat2<T>& J) { return J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0); }
+
+  /// Leg i's Jacobian through the input filter (Tustin, as the IMU term).
+  Mat2<T> filtered_jacobian(int i, const Mat2<T>& J) {
+    if (!jacobian_primed_[i]) {
+      jacobian_filtered_[i] = J;
+      jacobian_prev_[i] = J;
+      jacobian_primed_[i] = true;
+    } else {
+      jacobian_filtered_[i] = jacobian_filtered_[i] * input_keep_ + (J + jacobian_prev_[i]) * input_gain_;
+      jacobian_prev_[i] = J;
+    }
+    return jacobian_filtered_[i];
+  }
+
   void update_held() {
     const T against = output_.against_travel_N;
     if (output_.held) {
@@ -234,6 +286,12 @@ template <typename T, int Legs> class BodyForceEstimator {
   Vec2<T> imu_in_prev_ = Vec2<T>::Zero();
   Vec2<T> imu_filtered_ = Vec2<T>::Zero();
   BodyForceOutput<T> output_{};
+  bool was_swing_[Legs] = {};
+  Vec2<T> carry_N_[Legs];
+  Vec2<T> last_foot_N_[Legs];
+  bool jacobian_primed_[Legs] = {};
+  Mat2<T> jacobian_filtered_[Legs];
+  Mat2<T> jacobian_prev_[Legs];
 };
 
 }  // namespace untangle

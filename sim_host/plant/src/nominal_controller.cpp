@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
 
 #include <Eigen/LU>
 
@@ -154,9 +156,14 @@ void NominalController::update_body_hold(const ControllerInput& in) {
     legs[i].residual_Nm = in.residual_Nm[k];
     legs[i].foot_jacobian_m = LegKinematics(leg, in.legs[k].q).jacobian(1, leg.params().foot_m);
     legs[i].valid = in.residuals_valid;
+    legs[i].swing = !in.gait[k].stance;
   }
   const double course = config_.gait.speed_mps < 0.0 ? -1.0 : 1.0;
   const BodyForceOutput<double>& out = body_force_.step(in.imu, legs, course);
+  if (std::getenv("BH_DEBUG") && in.tick % 50 == 0)
+    std::fprintf(stderr, "t %.3f F %.2f %.2f held %d phase %d raise %.3f x %.3f faults %d\n", static_cast<double>(in.tick) * dt,
+                 out.force_world_N.x(), out.force_world_N.y(), out.held, static_cast<int>(body_phase_), raise_m_,
+                 in.body.position_m.x(), out.faults);
   const int64_t hold_ticks =
       static_cast<int64_t>(std::llround(config_.level3_hold_periods * config_.gait.period_s / dt));
   const int64_t level4_ticks =
