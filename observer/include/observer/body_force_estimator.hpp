@@ -138,6 +138,7 @@ template <typename T> struct BodyForceOutput {
 template <typename T, int Legs> class BodyForceEstimator {
  public:
   static_assert(Legs >= 1 && Legs <= 8, "a legged robot");
+  static constexpr std::size_t kLegs = static_cast<std::size_t>(Legs);
 
   UNTANGLE_SETUP static BodyForceConfigStatus check(const BodyForceConfig<T>& c) {
     if (!(c.total_mass_kg > T(0) && c.total_mass_kg <= T(1000))) return BodyForceConfigStatus::kBadMass;
@@ -174,7 +175,7 @@ template <typename T, int Legs> class BodyForceEstimator {
     imu_filtered_ = Vec2<T>::Zero();
     output_ = BodyForceOutput<T>{};
     above_steps_ = 0;
-    for (int i = 0; i < Legs; ++i) {
+    for (std::size_t i = 0; i < kLegs; ++i) {
       was_swing_[i] = false;
       carry_N_[i] = Vec2<T>::Zero();
       last_foot_N_[i] = Vec2<T>::Zero();
@@ -185,13 +186,13 @@ template <typename T, int Legs> class BodyForceEstimator {
   /// One period. `travel_sign` is +1 forward, -1 backward (the direction the
   /// robot is trying to make progress in). A step with an unusable input
   /// holds the last estimate and decision and reports why.
-  const BodyForceOutput<T>& step(const BodyImuSample<T>& imu, const BodyForceLegInput<T> (&legs)[static_cast<std::size_t>(Legs)], T travel_sign) {
+  const BodyForceOutput<T>& step(const BodyImuSample<T>& imu, const BodyForceLegInput<T> (&legs)[kLegs], T travel_sign) {
     output_.faults = kBodyForceOk;
     if (!configured_) return output_;
     if (!usable(imu)) output_.faults |= kBodyForceImuUnusable;
     Vec2<T> legs_N = Vec2<T>::Zero();
-    Vec2<T> foot_N[Legs];
-    for (int i = 0; i < Legs; ++i) {
+    Vec2<T> foot_N[kLegs];
+    for (std::size_t i = 0; i < kLegs; ++i) {
       const BodyForceLegInput<T>& leg = legs[i];
       if (!leg.valid) {
         output_.faults |= kBodyForceLegUnusable;
@@ -211,7 +212,7 @@ template <typename T, int Legs> class BodyForceEstimator {
       foot_N[i] = Vec2<T>(J(1, 1) * r(0) - J(1, 0) * r(1), -J(0, 1) * r(0) + J(0, 0) * r(1)) / det;
     }
     if (output_.faults != kBodyForceOk) return output_;
-    for (int i = 0; i < Legs; ++i) {
+    for (std::size_t i = 0; i < kLegs; ++i) {
       // The stance force left at the swing start decays as the observer's filter would let it.
       if (legs[i].swing && !was_swing_[i]) carry_N_[i] = last_foot_N_[i];
       else if (!legs[i].swing) carry_N_[i] = Vec2<T>::Zero();
@@ -250,7 +251,7 @@ template <typename T, int Legs> class BodyForceEstimator {
   static T determinant(const Mat2<T>& J) { return J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0); }
 
   /// Leg i's Jacobian through the input filter (Tustin, as the IMU term).
-  Mat2<T> filtered_jacobian(int i, const Mat2<T>& J) {
+  Mat2<T> filtered_jacobian(std::size_t i, const Mat2<T>& J) {
     if (!jacobian_primed_[i]) {
       jacobian_filtered_[i] = J;
       jacobian_prev_[i] = J;
@@ -286,12 +287,12 @@ template <typename T, int Legs> class BodyForceEstimator {
   Vec2<T> imu_in_prev_ = Vec2<T>::Zero();
   Vec2<T> imu_filtered_ = Vec2<T>::Zero();
   BodyForceOutput<T> output_{};
-  bool was_swing_[Legs] = {};
-  Vec2<T> carry_N_[Legs];
-  Vec2<T> last_foot_N_[Legs];
-  bool jacobian_primed_[Legs] = {};
-  Mat2<T> jacobian_filtered_[Legs];
-  Mat2<T> jacobian_prev_[Legs];
+  bool was_swing_[kLegs] = {};
+  Vec2<T> carry_N_[kLegs];
+  Vec2<T> last_foot_N_[kLegs];
+  bool jacobian_primed_[kLegs] = {};
+  Mat2<T> jacobian_filtered_[kLegs];
+  Mat2<T> jacobian_prev_[kLegs];
 };
 
 }  // namespace untangle
