@@ -38,6 +38,8 @@ void write_contact_episode(JsonWriter& w, const ContactEpisode& e) {
 
 void write_trial_contacts(JsonWriter& w, const TrialMetrics& m) {
   w.key("missed_detections_raw").value(m.missed_detections_raw);
+  w.key("body_held_flags").value(m.body_held_flags);
+  w.key("level4_backups").value(m.level4_backups);
   w.key("contact_timeline").begin_array();
   for (const ContactEpisode& e : m.contact_timeline) write_contact_episode(w, e);
   w.end_array();

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/LU>
 
@@ -160,10 +158,6 @@ void NominalController::update_body_hold(const ControllerInput& in) {
   }
   const double course = config_.gait.speed_mps < 0.0 ? -1.0 : 1.0;
   const BodyForceOutput<double>& out = body_force_.step(in.imu, legs, course);
-  if (std::getenv("BH_DEBUG") && in.tick % 50 == 0)
-    std::fprintf(stderr, "t %.3f F %.2f %.2f held %d phase %d raise %.3f x %.3f faults %d\n", static_cast<double>(in.tick) * dt,
-                 out.force_world_N.x(), out.force_world_N.y(), out.held, static_cast<int>(body_phase_), raise_m_,
-                 in.body.position_m.x(), out.faults);
   const int64_t hold_ticks =
       static_cast<int64_t>(std::llround(config_.level3_hold_periods * config_.gait.period_s / dt));
   const int64_t level4_ticks =
@@ -171,8 +165,13 @@ void NominalController::update_body_hold(const ControllerInput& in) {
   if (body_phase_ == BodyHoldPhase::kBackingUp) {
     body_level3_ticks_left_ = hold_ticks;  // the retry keeps level 3's clearance and speed
     if (course * (backup_start_x_m_ - in.body.position_m.x()) >= config_.level4_backup_m)
-      body_phase_ = BodyHoldPhase::kNone;  // walk on: the retry
-  } else if (out.held) {
+      body_phase_ = BodyHoldPhase::kRetrying;  // walk on: the retry
+    return_raise(dt);
+    return;
+  }
+  if (body_phase_ == BodyHoldPhase::kRetrying && course * (in.body.position_m.x() - backup_start_x_m_) >= 0.0)
+    body_phase_ = BodyHoldPhase::kNone;  // back where it was held: the retry's progress counts again
+  if (out.held) {
     body_level3_ticks_left_ = hold_ticks;
     raise_target_m_ = raise_limit_m_;
     ++held_at_level3_ticks_;
@@ -187,6 +186,10 @@ void NominalController::update_body_hold(const ControllerInput& in) {
     if (body_level3_ticks_left_ > 0) --body_level3_ticks_left_;
     if (body_level3_ticks_left_ == 0) raise_target_m_ = 0.0;
   }
+  return_raise(dt);
+}
+
+void NominalController::return_raise(double dt) {
   // The raise, slowly, toward its target.
   const double step_m = config_.body_raise_rate_mps * dt;
   raise_m_ = raise_m_ < raise_target_m_ ? std::min(raise_target_m_, raise_m_ + step_m)

@@ -118,6 +118,8 @@ void MetricsRecorder::add(const TickState& s, int obstacles_cleared, const LegRe
     // Every entry into RETRACT, from NOMINAL or from EXTEND-ADVANCE (stuck again).
     if (last_reaction_[k] != ReactionState::kRetract && reaction[k] == ReactionState::kRetract) ++retractions_;
   }
+  if (s.body_held && !last_body_held_) ++body_held_flags_;
+  last_body_held_ = s.body_held;
   // An obstacle on the torso is contact too (it is not walking free).
   any_contact = any_contact || s.torso_contact;
   last_reaction_ = reaction;
@@ -238,6 +240,7 @@ TrialMetrics MetricsRecorder::finish(const std::string& outcome) const {
   m.v_f_mps = speed_free_.mean();
   m.v_o_mps = speed_contact_.mean();
   m.retractions = retractions_;
+  m.body_held_flags = body_held_flags_;
   for (int i = 0; i < kLegCount; ++i) score_leg(i, m);
   const std::size_t kept = std::min(episodes_.size(), kContactTimelineCap);
   m.contact_timeline.assign(episodes_.begin(), episodes_.begin() + static_cast<std::ptrdiff_t>(kept));

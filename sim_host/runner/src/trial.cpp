@@ -169,12 +169,16 @@ TrialMetrics run_trial(const Scenario& s, int trial, uint64_t seed, TickSink* si
       best_progress_m = progress_m;
       best_tick = sim.tick();
     }
+    // Level 4 (ours_plus body_hold) gives up progress on purpose: while it
+    // backs up and walks back to where it began, the stall window restarts.
+    if (sim.controller().recovering()) best_tick = sim.tick();
     if (sim.tick() - best_tick >= stall_ticks) {
       outcome = "stall";
       break;
     }
   }
   TrialMetrics m = recorder.finish(outcome);
+  m.level4_backups = sim.controller().level4_backups();
   m.fault = sim.fault();
   if (!s.faults.empty()) m.faults = fault_report(sim, outcome, d, fault_end_progress_m);
   m.trial = trial;

@@ -103,6 +103,11 @@ class Controller {
   virtual bool travel_reversed() const { return false; }
   /// The body-held decision (ours_plus body_hold), false when it does not run.
   virtual bool body_held() const { return false; }
+  /// True while level 4 backs up and walks back to where the back-up began:
+  /// progress lost on purpose (the trial's stall window restarts meanwhile).
+  virtual bool recovering() const { return false; }
+  /// Level 4's back-ups so far.
+  virtual int level4_backups() const { return 0; }
 };
 
 /// What the controller knows of the robot (here: the true model).
@@ -216,6 +221,7 @@ class NominalController : public Controller {
   /// level 3 is the planner's own: acknowledging it would hide a rising edge).
   bool escalation_accepted() const override { return level3_ticks_left_ > 0; }
   bool travel_reversed() const override { return body_phase_ == BodyHoldPhase::kBackingUp; }
+  bool recovering() const override { return body_phase_ != BodyHoldPhase::kNone; }
   bool body_held() const override { return config_.body_hold_enabled && body_force_.output().held; }
 
   /// The ramped speed and acceleration reference at a tick.
@@ -232,13 +238,14 @@ class NominalController : public Controller {
   enum class BodyHoldPhase : uint8_t {
     kNone = 0,       ///< walking (level 3 may run: the body is or was held)
     kBackingUp = 1,  ///< level 4: walking back level4_backup_m before the retry
+    kRetrying = 2,   ///< level 4: walking on again, until back where the back-up began
   };
   BodyHoldPhase body_hold_phase() const { return body_phase_; }
   const BodyForceEstimator<double, kLegCount>& body_force() const { return body_force_; }
   /// The body's raise now, and the most it is raised (within the legs' reach).
   double body_raise_now_m() const { return raise_m_; }
   double body_raise_limit_m() const { return raise_limit_m_; }
-  int level4_backups() const { return backups_; }
+  int level4_backups() const override { return backups_; }
   /// The body height the controller holds: the gait's plus the raise.
   double body_height_m() const { return config_.gait.body_height_m + raise_m_; }
 
@@ -273,6 +280,8 @@ class NominalController : public Controller {
   void update_level3(const ControllerInput& in);
   /// body_hold: the highest raise the legs' reach allows, and the reach there.
   void set_up_body_raise();
+  /// The raise one tick closer to its target, at body_raise_rate_mps.
+  void return_raise(double dt);
   /// body_hold: the estimator, the level-3 raise and level 4 (no-op when off).
   void update_body_hold(const ControllerInput& in);
   /// body_hold's speed: the back-up, and a slew at start_acceleration_mps2

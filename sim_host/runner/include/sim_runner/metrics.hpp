@@ -25,6 +25,8 @@
 //                      along travel for net and vines) behind every leg's hip,
 //                      knee and toe, less the toe radius.
 //   retractions        entries into RETRACT (reaction state 0 -> 1), all legs.
+//   body_held_flags    rising edges of the planner's body-held decision (ours_plus
+//                      body_hold; 0 otherwise), level4_backups its level-4 back-ups.
 //   detection          a rising edge of the detector's `stuck` on a leg, at t_d.
 //                      It is true when that leg had obstacle contact at some tick
 //                      in [t_d - 0.1 s, t_d] (0.1 s = 2.5 observer time
@@ -202,6 +204,8 @@ struct TrialMetrics {
   double duration_s = 0.0;
   std::optional<double> P_f_W, P_o_W, v_f_mps, v_o_mps;
   int retractions = 0;
+  int body_held_flags = 0;  ///< rising edges of the planner's body-held decision (ours_plus body_hold)
+  int level4_backups = 0;   ///< level 4's back-ups (ours_plus body_hold)
   int true_detections = 0;
   int false_detections = 0;
   int missed_detections = 0;      ///< against the observed (filtered) torque
@@ -284,6 +288,8 @@ class MetricsRecorder {
   std::array<std::vector<LegTick>, untangle::sim::kLegCount> legs_;
   Figures power_free_, power_contact_, speed_free_, speed_contact_;
   int retractions_ = 0;
+  int body_held_flags_ = 0;
+  bool last_body_held_ = false;
   LegReaction last_reaction_{};
   int last_cleared_ = 0;
   double last_x_m_ = 0.0;
