@@ -35,6 +35,19 @@ class TorsoForce : public ExternalLoads {
   Vec2d force_;
 };
 
+/// A wall at torso height: a spring (k N/m) on the torso's front face beyond world x `wall_m`.
+class TorsoWall : public ExternalLoads {
+ public:
+  TorsoWall(double wall_m, double k_Npm) : wall_m_(wall_m), k_(k_Npm) {}
+  void apply(const Plant& plant, int64_t, ExternalLoadSet& out) override {
+    const Vec2d face = plant.body_to_world(Vec2d(0.1675, 0.0));
+    if (face.x() > wall_m_) out.add_body_force(plant, Vec2d(-k_ * (face.x() - wall_m_), 0.0), face);
+  }
+
+ private:
+  double wall_m_, k_;
+};
+
 SimulationConfig body_hold_config(double speed_mps) {
   SimulationConfig c;
   c.controller.gait.speed_mps = speed_mps;
@@ -123,13 +136,14 @@ TEST(BodyForce, FreeWalkingNeverFlagsTheBody) {
   }
 }
 
-// Held for good (the force never goes): level 3 raises the body, then level 4
-// backs up level4_backup_m with the walk-backward flag in the planner's
-// frames, walks on, and does it at most level4_max_backups times.
+// A wall at torso height that no raise clears: level 3 raises the body, then
+// level 4 backs up level4_backup_m (off the wall) with the walk-backward flag
+// in the planner's frames, walks on into the wall again, and does it at most
+// level4_max_backups times.
 TEST(BodyForce, Level4BacksUpWithTheBackwardFlagThenRetries) {
   SimulationConfig c = body_hold_config(0.5);
   Simulation sim(c);
-  TorsoForce load(sim.plant_steps_per_tick(), 2000, Vec2d(-60.0, 0.0));
+  TorsoWall load(0.8, 1000.0);
   sim.plant().set_external_loads(&load);
   bool backed = false, flagged = false;
   double farthest = 0.0, lowest_after = 1e9;
@@ -152,5 +166,6 @@ TEST(BodyForce, Level4BacksUpWithTheBackwardFlagThenRetries) {
   CHECK_TRUE(backed && flagged);
   CHECK_TRUE(max_raise > 0.02);
   CHECK_TRUE(farthest - lowest_after >= c.controller.level4_backup_m - 0.02);
+  CHECK_TRUE(farthest - lowest_after <= c.controller.level4_backup_m + 0.08);  // the back-up's stopping distance
   LONGS_EQUAL(c.controller.level4_max_backups, nc.level4_backups());
 }

@@ -164,13 +164,25 @@ void NominalController::update_body_hold(const ControllerInput& in) {
       static_cast<int64_t>(std::llround(config_.level4_after_periods * config_.gait.period_s / dt));
   if (body_phase_ == BodyHoldPhase::kBackingUp) {
     body_level3_ticks_left_ = hold_ticks;  // the retry keeps level 3's clearance and speed
-    if (course * (backup_start_x_m_ - in.body.position_m.x()) >= config_.level4_backup_m)
+    if (course * (backup_start_x_m_ - in.body.position_m.x()) >= config_.level4_backup_m) {
       body_phase_ = BodyHoldPhase::kRetrying;  // walk on: the retry
+      retry_ticks_ = 0;
+    }
     return_raise(dt);
     return;
   }
-  if (body_phase_ == BodyHoldPhase::kRetrying && course * (in.body.position_m.x() - backup_start_x_m_) >= 0.0)
-    body_phase_ = BodyHoldPhase::kNone;  // back where it was held: the retry's progress counts again
+  if (body_phase_ == BodyHoldPhase::kRetrying) {
+    // Back where it was held, or out of the time the walk back takes (twice
+    // the back-up at the level-3 speed, and two periods): the retry's
+    // progress counts again (and a trial held there can stall).
+    const double back_s = 2.0 * config_.level4_backup_m /
+                              std::max(1e-3, std::fabs(config_.gait.speed_mps) * config_.level3_speed_factor) +
+                          2.0 * config_.gait.period_s;
+    ++retry_ticks_;
+    if (course * (in.body.position_m.x() - backup_start_x_m_) >= 0.0 ||
+        static_cast<double>(retry_ticks_) * dt >= back_s)
+      body_phase_ = BodyHoldPhase::kNone;
+  }
   if (out.held) {
     body_level3_ticks_left_ = hold_ticks;
     raise_target_m_ = raise_limit_m_;

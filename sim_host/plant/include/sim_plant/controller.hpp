@@ -203,11 +203,16 @@ struct NominalControllerConfig {
   /// level-3 speed needs, the joint limits, stride_reach_fraction) and the
   /// body-height range: body_raise_limit_m() says what is used.
   double body_raise_m = 0.08;
-  /// 0.05 m/s: 8 cm in 1.6 s, three gait periods; a tenth of the height law's
-  /// 10 rad/s bandwidth times the raise, so the stance legs track it (assumed).
-  double body_raise_rate_mps = 0.05;
+  /// 0.1 m/s: 8 cm in 0.8 s, 1.5 gait periods, inside the 2 s a held trial
+  /// has before it stalls; the height law (10 rad/s) follows the ramp 1 cm
+  /// behind (v / w), and the stance knees turn about 0.5 rad/s more. Half of
+  /// it (0.05 m/s) freed fewer bodies in time: README, "The body held".
+  double body_raise_rate_mps = 0.1;
   bool level4_enabled = true;
-  double level4_after_periods = 1.0;
+  /// Level 4 only for a body still held after this long at level 3 (with the
+  /// raise done): backing up sooner, after 1 period, dragged the front legs'
+  /// thighs back into stiff cords and lost trials (README, "The body held").
+  double level4_after_periods = 2.0;
   double level4_backup_m = 0.15;
   double level4_backup_speed_mps = 0.3;
   int level4_max_backups = 2;
@@ -309,6 +314,7 @@ class NominalController : public Controller {
   std::array<double, 2> raised_reach_m_{};
   double raised_half_stride_m_ = 0.0;
   double backup_start_x_m_ = 0.0;
+  int64_t retry_ticks_ = 0;
   int backups_ = 0;
   bool slewing_ = false;
   double last_v_ref_mps_ = 0.0;
