@@ -9,4 +9,6 @@ axes:
   controller.strategy: [ours_plus]
   controller.plus_free_by_load: [true, false]
   controller.plus_retract_again: [true, false]
+  # the planner's body_hold stays off: this ablation is of the board's two parts
+  controller.plus_body_hold: [false]
   obstacles[0].height: {from: 0.05, to: 0.26, step: 0.01}

@@ -183,7 +183,17 @@ void NominalController::update_body_hold(const ControllerInput& in) {
         static_cast<double>(retry_ticks_) * dt >= back_s)
       body_phase_ = BodyHoldPhase::kNone;
   }
-  if (out.held) {
+  // A leg busy with an obstacle (stuck, or its reaction running) within the
+  // last body_hold_leg_quiet_periods: the force is
+  // likely on that leg, off its foot, where J_foot^-T r maps it wrongly and
+  // part of it lands in the body force; the legs' own reaction has it.
+  bool busy = false;
+  for (bool b : in.leg_busy) busy = busy || b;
+  legs_quiet_ticks_ = busy ? 0 : legs_quiet_ticks_ + 1;
+  const int64_t quiet_ticks =
+      static_cast<int64_t>(std::llround(config_.body_hold_leg_quiet_periods * config_.gait.period_s / dt));
+  body_held_now_ = out.held && legs_quiet_ticks_ >= quiet_ticks;
+  if (body_held_now_) {
     body_level3_ticks_left_ = hold_ticks;
     raise_target_m_ = raise_limit_m_;
     ++held_at_level3_ticks_;

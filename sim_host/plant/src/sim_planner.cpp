@@ -72,6 +72,7 @@ std::vector<uint8_t> SimPlanner::step(int64_t tick, const std::vector<uint8_t>& 
     }
     in.legs[k] = measured_[k];
     in.entrapped[k] = st.legs[i].entrapped;
+    in.leg_busy[k] = st.legs[i].stuck || st.legs[i].reaction != static_cast<uint8_t>(ReactionState::kNominal);
     in.gait[k] = gait.phase(i, tick);
   }
   in.body = body;

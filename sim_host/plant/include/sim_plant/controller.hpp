@@ -68,6 +68,8 @@ struct ControllerInput {
   std::array<GaitPhase, kLegCount> gait{};
   BodyEstimate body{};
   std::array<bool, kLegCount> entrapped{};  ///< the board's ENTRAPPED per leg (escalation)
+  /// The board's stuck or a reaction running, per leg: a leg busy with an obstacle.
+  std::array<bool, kLegCount> leg_busy{};
   /// The board's residual r per leg (hip, knee), from its status frame.
   std::array<Vec2d, kLegCount> residual_Nm{};
   bool residuals_valid = true;  ///< no sensor fault in the status (a faulted joint's r is held, not measured)
@@ -208,6 +210,14 @@ struct NominalControllerConfig {
   /// behind (v / w), and the stance knees turn about 0.5 rad/s more. Half of
   /// it (0.05 m/s) freed fewer bodies in time: README, "The body held".
   double body_raise_rate_mps = 0.1;
+  /// The body counts as held only when no leg has been busy (the board's
+  /// stuck, or its reaction running) for this many gait periods: a cord on a
+  /// shin in stance maps through the foot's Jacobian into a body force
+  /// (measured without it: the bungee at 0.14-0.17 m on the back shins
+  /// flagged the body, and the raised body kept the cord there). 0.25 (0.135
+  /// s) was chosen on the grid, the development set: 0.5 and 1 period lost
+  /// torso holds whose legs were busy too (README, "The body held").
+  double body_hold_leg_quiet_periods = 0.25;
   bool level4_enabled = true;
   /// Level 4 only for a body still held after this long at level 3 (with the
   /// raise done): backing up sooner, after 1 period, dragged the front legs'
@@ -227,7 +237,7 @@ class NominalController : public Controller {
   bool escalation_accepted() const override { return level3_ticks_left_ > 0; }
   bool travel_reversed() const override { return body_phase_ == BodyHoldPhase::kBackingUp; }
   bool recovering() const override { return body_phase_ != BodyHoldPhase::kNone; }
-  bool body_held() const override { return config_.body_hold_enabled && body_force_.output().held; }
+  bool body_held() const override { return body_held_now_; }
 
   /// The ramped speed and acceleration reference at a tick.
   void speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const;
@@ -315,6 +325,8 @@ class NominalController : public Controller {
   double raised_half_stride_m_ = 0.0;
   double backup_start_x_m_ = 0.0;
   int64_t retry_ticks_ = 0;
+  int64_t legs_quiet_ticks_ = 0;
+  bool body_held_now_ = false;
   int backups_ = 0;
   bool slewing_ = false;
   double last_v_ref_mps_ = 0.0;
