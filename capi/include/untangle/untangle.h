@@ -106,7 +106,7 @@ typedef struct untangle_reaction_params {
   float over_foothold_m;
   float reach_margin;
   uint8_t entrapped_after;
-  uint8_t plus_parts; /* ours_plus's additions (PlusPart): bit 0 free by load, bit 1 retract again */
+  uint8_t plus_parts; /* ours_plus's additions (PlusPart): bit 0 free by load, bit 1 retract again, bit 3 body hold (the planner's; the board ignores it) */
 } untangle_reaction_params;
 
 typedef struct untangle_sensor_config {
