@@ -162,13 +162,23 @@ void NominalController::update_body_hold(const ControllerInput& in) {
       static_cast<int64_t>(std::llround(config_.level3_hold_periods * config_.gait.period_s / dt));
   const int64_t level4_ticks =
       static_cast<int64_t>(std::llround(config_.level4_after_periods * config_.gait.period_s / dt));
+  // A leg busy with an obstacle (stuck, or its reaction running) within the
+  // last body_hold_leg_quiet_periods: the force is likely on that leg, off
+  // its foot, where J_foot^-T r maps it wrongly and part of it lands in the
+  // body force; the legs' own reaction has it.
+  bool busy = false;
+  for (bool b : in.leg_busy) busy = busy || b;
+  legs_quiet_ticks_ = busy ? 0 : legs_quiet_ticks_ + 1;
+  const int64_t quiet_ticks =
+      static_cast<int64_t>(std::llround(config_.body_hold_leg_quiet_periods * config_.gait.period_s / dt));
+  body_held_now_ = out.held && legs_quiet_ticks_ >= quiet_ticks;
   if (body_phase_ == BodyHoldPhase::kBackingUp) {
     body_level3_ticks_left_ = hold_ticks;  // the retry keeps level 3's clearance and speed
     if (course * (backup_start_x_m_ - in.body.position_m.x()) >= config_.level4_backup_m) {
       body_phase_ = BodyHoldPhase::kRetrying;  // walk on: the retry
       retry_ticks_ = 0;
     }
-    return_raise(dt);
+    step_raise(dt);
     return;
   }
   if (body_phase_ == BodyHoldPhase::kRetrying) {
@@ -183,16 +193,6 @@ void NominalController::update_body_hold(const ControllerInput& in) {
         static_cast<double>(retry_ticks_) * dt >= back_s)
       body_phase_ = BodyHoldPhase::kNone;
   }
-  // A leg busy with an obstacle (stuck, or its reaction running) within the
-  // last body_hold_leg_quiet_periods: the force is
-  // likely on that leg, off its foot, where J_foot^-T r maps it wrongly and
-  // part of it lands in the body force; the legs' own reaction has it.
-  bool busy = false;
-  for (bool b : in.leg_busy) busy = busy || b;
-  legs_quiet_ticks_ = busy ? 0 : legs_quiet_ticks_ + 1;
-  const int64_t quiet_ticks =
-      static_cast<int64_t>(std::llround(config_.body_hold_leg_quiet_periods * config_.gait.period_s / dt));
-  body_held_now_ = out.held && legs_quiet_ticks_ >= quiet_ticks;
   if (body_held_now_) {
     body_level3_ticks_left_ = hold_ticks;
     raise_target_m_ = raise_limit_m_;
@@ -208,10 +208,10 @@ void NominalController::update_body_hold(const ControllerInput& in) {
     if (body_level3_ticks_left_ > 0) --body_level3_ticks_left_;
     if (body_level3_ticks_left_ == 0) raise_target_m_ = 0.0;
   }
-  return_raise(dt);
+  step_raise(dt);
 }
 
-void NominalController::return_raise(double dt) {
+void NominalController::step_raise(double dt) {
   // The raise, slowly, toward its target.
   const double step_m = config_.body_raise_rate_mps * dt;
   raise_m_ = raise_m_ < raise_target_m_ ? std::min(raise_target_m_, raise_m_ + step_m)

@@ -208,7 +208,8 @@ struct NominalControllerConfig {
   /// 0.1 m/s: 8 cm in 0.8 s, 1.5 gait periods, inside the 2 s a held trial
   /// has before it stalls; the height law (10 rad/s) follows the ramp 1 cm
   /// behind (v / w), and the stance knees turn about 0.5 rad/s more. Half of
-  /// it (0.05 m/s) freed fewer bodies in time: README, "The body held".
+  /// it (0.05 m/s) freed 4 fewer of the 21 rigid-bar torso trials: README,
+  /// "The body held".
   double body_raise_rate_mps = 0.1;
   /// The body counts as held only when no leg has been busy (the board's
   /// stuck, or its reaction running) for this many gait periods: a cord on a
@@ -296,7 +297,7 @@ class NominalController : public Controller {
   /// body_hold: the highest raise the legs' reach allows, and the reach there.
   void set_up_body_raise();
   /// The raise one tick closer to its target, at body_raise_rate_mps.
-  void return_raise(double dt);
+  void step_raise(double dt);
   /// body_hold: the estimator, the level-3 raise and level 4 (no-op when off).
   void update_body_hold(const ControllerInput& in);
   /// body_hold's speed: the back-up, and a slew at start_acceleration_mps2
