@@ -65,6 +65,13 @@ enum PlusPart : uint8_t {
   /// the joint limit was measured first: on Spirit-40 it raises the toe by
   /// 6 mm, the folded shin hanging back under the raised knee.)
   kPlusLocalise = 1u << 2,
+  /// The planner's part, not the board's: the board ignores this bit. With
+  /// it, the planner (which owns the body IMU) estimates the external force
+  /// on the body from the whole robot's momentum balance
+  /// (observer/body_force_estimator.hpp), and when the body is held raises it
+  /// within the legs' reach at level 3 and backs up and retries at level 4
+  /// (sim_host's NominalController; README, "Beyond the paper").
+  kPlusBodyHold = 1u << 3,
   /// A load the detector's threshold does not reach but that stays: the
   /// knee's estimate opposing travel above kHeldLoadNm (half the published
   /// 2 N m) for min_switch without a break counts as stuck. A cord low on the
@@ -73,7 +80,7 @@ enum PlusPart : uint8_t {
   /// (scenarios/sweeps/beyond/low_bungee.yaml).
   kPlusHeldLoad = 1u << 4,
 };
-constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain | kPlusLocalise | kPlusHeldLoad;
+constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain | kPlusLocalise | kPlusBodyHold | kPlusHeldLoad;
 /// Each part's name (logs, the ablation tables) and its scenario key.
 struct PlusPartName {
   PlusPart part;
@@ -83,6 +90,7 @@ struct PlusPartName {
 constexpr PlusPartName kPlusPartNames[] = {{kPlusFreeByLoad, "free_by_load", "plus_free_by_load"},
                                            {kPlusRetractAgain, "retract_again", "plus_retract_again"},
                                            {kPlusLocalise, "localise", "plus_localise"},
+                                           {kPlusBodyHold, "body_hold", "plus_body_hold"},
                                            {kPlusHeldLoad, "held_load", "plus_held_load"}};
 
 /// Quad-SDK names and defaults (robot_driver.yaml), plus what the reference

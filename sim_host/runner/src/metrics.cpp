@@ -124,6 +124,8 @@ void MetricsRecorder::add(const TickState& s, int obstacles_cleared, const LegRe
     // Every entry into RETRACT, from NOMINAL or from EXTEND-ADVANCE (stuck again).
     if (last_reaction_[k] != ReactionState::kRetract && reaction[k] == ReactionState::kRetract) ++retractions_;
   }
+  if (s.body_held && !last_body_held_) ++body_held_flags_;
+  last_body_held_ = s.body_held;
   // An obstacle on the torso is contact too (it is not walking free).
   any_contact = any_contact || s.torso_contact;
   last_reaction_ = reaction;
@@ -247,6 +249,7 @@ TrialMetrics MetricsRecorder::finish(const std::string& outcome) const {
   m.energy_J = energy_J_;
   if (outcome != "sim_fault") m.energy_per_m_Jpm = energy_per_metre_Jpm(energy_J_, m.distance_m);
   m.retractions = retractions_;
+  m.body_held_flags = body_held_flags_;
   for (int i = 0; i < kLegCount; ++i) score_leg(i, m);
   const std::size_t kept = std::min(episodes_.size(), kContactTimelineCap);
   m.contact_timeline.assign(episodes_.begin(), episodes_.begin() + static_cast<std::ptrdiff_t>(kept));

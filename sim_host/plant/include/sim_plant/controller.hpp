@@ -36,6 +36,8 @@
 #include <cstdint>
 
 #include "hal/actuator.hpp"
+#include "hal/body_imu.hpp"
+#include "observer/body_force_estimator.hpp"
 #include "sim_plant/gait.hpp"
 #include "sim_plant/leg_ik.hpp"
 #include "sim_plant/plant.hpp"
@@ -66,6 +68,12 @@ struct ControllerInput {
   std::array<GaitPhase, kLegCount> gait{};
   BodyEstimate body{};
   std::array<bool, kLegCount> entrapped{};  ///< the board's ENTRAPPED per leg (escalation)
+  /// The board's stuck or a reaction running, per leg: a leg busy with an obstacle.
+  std::array<bool, kLegCount> leg_busy{};
+  /// The board's residual r per leg (hip, knee), from its status frame.
+  std::array<Vec2d, kLegCount> residual_Nm{};
+  bool residuals_valid = true;  ///< no sensor fault in the status (a faulted joint's r is held, not measured)
+  BodyImuSample<double> imu{};  ///< the planner's body IMU (sim_imu.hpp)
 };
 
 /// One joint's impedance targets as the planner forms them: the board's own
@@ -92,6 +100,16 @@ class Controller {
   /// True while the controller runs the escalation response the board offers
   /// (ENTRAPPED -> level 3): the planner acknowledges it in its frames.
   virtual bool escalation_accepted() const { return false; }
+  /// True while the controller walks against the scenario's travel (level 4's
+  /// back-up): the planner then flips the frames' walk-backward flag.
+  virtual bool travel_reversed() const { return false; }
+  /// The body-held decision (ours_plus body_hold), false when it does not run.
+  virtual bool body_held() const { return false; }
+  /// True while level 4 backs up and walks back to where the back-up began:
+  /// progress lost on purpose (the trial's stall window restarts meanwhile).
+  virtual bool recovering() const { return false; }
+  /// Level 4's back-ups so far.
+  virtual int level4_backups() const { return 0; }
 };
 
 /// What the controller knows of the robot: the model (Plant::model_leg), the
@@ -172,13 +190,56 @@ struct NominalControllerConfig {
   double level3_clearance_m = 0.12;
   double level3_speed_factor = 0.6;
   double level3_hold_periods = 4.0;
+  /// ours_plus's body_hold (PlusPart kPlusBodyHold, the planner's part): the
+  /// planner estimates the external force on the body from the whole robot's
+  /// momentum balance (observer/body_force_estimator.hpp: its IMU, the board's
+  /// residuals) and, while the body is held, runs level 3 (level3_clearance_m,
+  /// level3_speed_factor; whatever level3_enabled says, which is the ENTRAPPED
+  /// trigger's switch) with the body raised toward body_raise_m at
+  /// body_raise_rate_mps. Still held after level4_after_periods gait periods of
+  /// it: level 4, back up level4_backup_m at level4_backup_speed_mps, then walk
+  /// on (retry) with the body raised and the level-3 clearance, at most
+  /// level4_max_backups times. Off: nothing of it runs (every output as before).
+  bool body_hold_enabled = false;
+  BodyForceConfig<double> body_force{};  ///< its mass and period are the robot's and the tick's
+  /// The most the body is raised; kept within the legs' reach (the stride the
+  /// level-3 speed needs, the joint limits, stride_reach_fraction) and the
+  /// body-height range: body_raise_limit_m() says what is used.
+  double body_raise_m = 0.08;
+  /// 0.1 m/s: 8 cm in 0.8 s, 1.5 gait periods, inside the 2 s a held trial
+  /// has before it stalls; the height law (10 rad/s) follows the ramp 1 cm
+  /// behind (v / w), and the stance knees turn about 0.5 rad/s more. Half of
+  /// it (0.05 m/s) freed 4 fewer of the 21 rigid-bar torso trials: README,
+  /// "The body held".
+  double body_raise_rate_mps = 0.1;
+  /// The body counts as held only when no leg has been busy (the board's
+  /// stuck, or its reaction running) for this many gait periods: a cord on a
+  /// shin in stance maps through the foot's Jacobian into a body force
+  /// (measured without it: the bungee at 0.14-0.17 m on the back shins
+  /// flagged the body, and the raised body kept the cord there). 0.25 (0.135
+  /// s) was chosen on the grid, the development set: 0.5 and 1 period lost
+  /// torso holds whose legs were busy too (README, "The body held").
+  double body_hold_leg_quiet_periods = 0.25;
+  bool level4_enabled = true;
+  /// Level 4 only for a body still held after this long at level 3 (with the
+  /// raise done): backing up sooner, after 1 period, dragged the front legs'
+  /// thighs back into stiff cords and lost trials (README, "The body held").
+  double level4_after_periods = 2.0;
+  double level4_backup_m = 0.15;
+  double level4_backup_speed_mps = 0.3;
+  int level4_max_backups = 2;
 };
 
 class NominalController : public Controller {
  public:
   NominalController(const NominalControllerConfig& config, const RobotModel& model);
   ControllerOutput compute(const ControllerInput& in) override;
-  bool escalation_accepted() const override { return level3_active(); }
+  /// The acknowledgement answers the board's ENTRAPPED only (the body-held
+  /// level 3 is the planner's own: acknowledging it would hide a rising edge).
+  bool escalation_accepted() const override { return level3_ticks_left_ > 0; }
+  bool travel_reversed() const override { return body_phase_ == BodyHoldPhase::kBackingUp; }
+  bool recovering() const override { return body_phase_ != BodyHoldPhase::kNone; }
+  bool body_held() const override { return body_held_now_; }
 
   /// The ramped speed and acceleration reference at a tick.
   void speed_reference(int64_t tick, double dt, double& v_ref, double& a_ref) const;
@@ -188,7 +249,22 @@ class NominalController : public Controller {
   /// The fastest the gait's stride allows: 2 half_stride / (duty T).
   double stride_speed_limit_mps() const;
   /// True while the level-3 response (higher clearance, slower body) runs.
-  bool level3_active() const { return level3_ticks_left_ > 0; }
+  bool level3_active() const { return level3_ticks_left_ > 0 || body_level3_ticks_left_ > 0; }
+
+  /// body_hold's state (body_hold_enabled).
+  enum class BodyHoldPhase : uint8_t {
+    kNone = 0,       ///< walking (level 3 may run: the body is or was held)
+    kBackingUp = 1,  ///< level 4: walking back level4_backup_m before the retry
+    kRetrying = 2,   ///< level 4: walking on again, until back where the back-up began
+  };
+  BodyHoldPhase body_hold_phase() const { return body_phase_; }
+  const BodyForceEstimator<double, kLegCount>& body_force() const { return body_force_; }
+  /// The body's raise now, and the most it is raised (within the legs' reach).
+  double body_raise_now_m() const { return raise_m_; }
+  double body_raise_limit_m() const { return raise_limit_m_; }
+  int level4_backups() const override { return backups_; }
+  /// The body height the controller holds: the gait's plus the raise.
+  double body_height_m() const { return config_.gait.body_height_m + raise_m_; }
 
  private:
   struct LegMemory {
@@ -219,6 +295,18 @@ class NominalController : public Controller {
   void swing_leg(int i, const ControllerInput& in, LegCommand& out);
 
   void update_level3(const ControllerInput& in);
+  /// body_hold: the highest raise the legs' reach allows, and the reach there.
+  void set_up_body_raise();
+  /// The raise one tick closer to its target, at body_raise_rate_mps.
+  void step_raise(double dt);
+  /// body_hold: the estimator, the level-3 raise and level 4 (no-op when off).
+  void update_body_hold(const ControllerInput& in);
+  /// body_hold's speed: the back-up, and a slew at start_acceleration_mps2
+  /// whenever its response runs (its speed steps would jerk the trot).
+  void body_hold_speed(double dt, double& v_ref, double& a_ref);
+  /// The legs' reach toward -x, +x and the half stride at the height held now.
+  const std::array<double, 2>& reach_now_m() const { return raise_m_ > 0.0 ? raised_reach_m_ : reach_m_; }
+  double half_stride_now_m() const { return raise_m_ > 0.0 ? raised_half_stride_m_ : half_stride_m_; }
   /// By this tick's estimated pose (pitch_).
   Vec2d torso_to_world(const BodyEstimate& b, const Vec2d& p_torso) const;
   Vec2d world_to_torso(const Vec2d& v_world) const;
@@ -226,6 +314,24 @@ class NominalController : public Controller {
   NominalControllerConfig config_;
   RobotModel model_;
   int64_t level3_ticks_left_ = 0;
+  // body_hold
+  BodyForceEstimator<double, kLegCount> body_force_{};
+  bool body_force_configured_ = false;
+  BodyHoldPhase body_phase_ = BodyHoldPhase::kNone;
+  int64_t body_level3_ticks_left_ = 0;
+  int64_t held_at_level3_ticks_ = 0;
+  double raise_m_ = 0.0;
+  double raise_target_m_ = 0.0;
+  double raise_limit_m_ = 0.0;
+  std::array<double, 2> raised_reach_m_{};
+  double raised_half_stride_m_ = 0.0;
+  double backup_start_x_m_ = 0.0;
+  int64_t retry_ticks_ = 0;
+  int64_t legs_quiet_ticks_ = 0;
+  bool body_held_now_ = false;
+  int backups_ = 0;
+  bool slewing_ = false;
+  double last_v_ref_mps_ = 0.0;
   std::array<double, 2> reach_m_{};  ///< toe offset from the hip the legs reach toward -x, +x
   double half_stride_m_ = 0.0;
   std::array<LegMemory, kLegCount> memory_{};

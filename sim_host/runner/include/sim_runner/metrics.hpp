@@ -32,6 +32,8 @@
 //                      along travel for net and vines) behind every leg's hip,
 //                      knee and toe, less the toe radius.
 //   retractions        entries into RETRACT (reaction state 0 -> 1), all legs.
+//   body_held_flags    rising edges of the planner's body-held decision (ours_plus
+//                      body_hold; 0 otherwise), level4_backups its level-4 back-ups.
 //   detection          a rising edge of the detector's `stuck` on a leg, at t_d.
 //                      It is true when that leg had obstacle contact at some tick
 //                      in [t_d - 0.1 s, t_d] (0.1 s = 2.5 observer time
@@ -217,6 +219,8 @@ struct TrialMetrics {
   double energy_J = 0.0;                     ///< electrical energy over the whole trial
   std::optional<double> energy_per_m_Jpm;    ///< energy_J / distance_m (definition above)
   int retractions = 0;
+  int body_held_flags = 0;  ///< rising edges of the planner's body-held decision (ours_plus body_hold)
+  int level4_backups = 0;   ///< level 4's back-ups (ours_plus body_hold)
   int true_detections = 0;
   int false_detections = 0;
   int missed_detections = 0;      ///< against the observed (filtered) torque
@@ -300,6 +304,8 @@ class MetricsRecorder {
   Figures power_free_, power_contact_, speed_free_, speed_contact_;
   double energy_J_ = 0.0;  ///< sum over every tick of electrical power x control period
   int retractions_ = 0;
+  int body_held_flags_ = 0;
+  bool last_body_held_ = false;
   LegReaction last_reaction_{};
   int last_cleared_ = 0;
   double last_x_m_ = 0.0;
