@@ -9,6 +9,10 @@
 #   make soak       10,000 random scenarios on every core (sim_host soak): no sim_fault, every figure
 #                   finite and plausible; the ones that broke a rule land in out/soak/
 #   make demo       the main job: the paper reproduction (sim_host paper -> out/paper)
+#   make beyond     the beyond-the-paper measurements: the sweeps of scenarios/sweeps/beyond/ (grid,
+#                   ablation, free walks, model mismatch, every validation_*.yaml there) into
+#                   out/beyond/sweeps, then the maps (docs/images/beyond_*.png) and the tables
+#                   (out/beyond/*.md); prints its wall time. make beyond-tables: the scripts only
 #   make cross      the core libraries for Cortex-M4F (build/cortex-m4f) and for the FPU-less
 #                   Cortex-M3 (build/cortex-m3, soft-float)
 #   make firmware   the Cortex-M4F images (build/cortex-m4f/firmware/target/*.elf) with their
@@ -35,7 +39,7 @@ DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libcpputest-dev \
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi \
   qemu-system-arm clang libclang-rt-14-dev parallel chromium doxygen
 
-.PHONY: all deps build test sanitize clang-test bench soak demo cross firmware firmware-bench fixed-check board-soak fuzz lint docs clean
+.PHONY: all deps build test sanitize clang-test bench soak demo beyond beyond-tables cross firmware firmware-bench fixed-check board-soak fuzz lint docs clean
 
 all: build
 
@@ -76,6 +80,37 @@ soak: build
 
 demo: build
 	./build/host-release/bin/sim_host paper --out out/paper
+
+# Beyond the paper (README "Beyond the paper"). Every sweep runs (a failed one,
+# exit 3 on a sim_fault, does not stop the others; the target fails at the
+# end), its stdout table into out/beyond/logs/<sweep>.txt; then the scripts.
+BEYOND := scenarios/sweeps/beyond
+BEYOND_OUT := out/beyond
+BEYOND_SWEEPS := grid_bungee grid_rope grid_rigid ablation_bungee ablation_rope ablation_rigid \
+  free_walk_forward free_walk_backward \
+  $(sort $(notdir $(basename $(wildcard $(BEYOND)/mismatch_*.yaml)))) \
+  $(sort $(notdir $(basename $(wildcard $(BEYOND)/validation_*.yaml))))
+
+beyond: build
+	@mkdir -p $(BEYOND_OUT)/sweeps $(BEYOND_OUT)/logs
+	@start=$$(date +%s); status=0; n=0; \
+	for s in $(BEYOND_SWEEPS); do \
+	  n=$$((n + 1)); t0=$$(date +%s); \
+	  ./build/host-release/bin/sim_host sweep $(BEYOND)/$$s.yaml -j $(JOBS) --out $(BEYOND_OUT)/sweeps/$$s \
+	    > $(BEYOND_OUT)/logs/$$s.txt 2> $(BEYOND_OUT)/logs/$$s.err || { rc=$$?; status=1; echo "beyond: sweep $$s FAILED (exit $$rc; $(BEYOND_OUT)/logs/$$s.*)"; }; \
+	  echo "beyond: $$n/$(words $(BEYOND_SWEEPS)) $$s: $$(( $$(date +%s) - t0 )) s"; \
+	done; \
+	$(MAKE) --no-print-directory beyond-tables || status=1; \
+	echo "beyond: $$(( $$(date +%s) - start )) s wall time for $(words $(BEYOND_SWEEPS)) sweeps and the tables, $$([ $$status -eq 0 ] && echo ok || echo FAILED)"; \
+	exit $$status
+
+beyond-tables:
+	scripts/beyond_maps.py $(BEYOND_OUT)/sweeps --image docs/images/beyond_maps.png \
+	  --energy-image docs/images/beyond_energy.png --table $(BEYOND_OUT)/grid.md > /dev/null
+	scripts/mismatch_table.py $(BEYOND_OUT)/sweeps --table $(BEYOND_OUT)/mismatch.md > /dev/null
+	scripts/beyond_tables.py $(BEYOND_OUT)/sweeps --ablation $(BEYOND_OUT)/ablation.md \
+	  --free-walk $(BEYOND_OUT)/free_walk.md --validation $(BEYOND_OUT)/validation.md
+	@echo "beyond: tables in $(BEYOND_OUT)/{grid,ablation,free_walk,mismatch}.md (validation.md with validation sweeps), maps in docs/images/beyond_{maps,energy}.png"
 
 cross:
 	cmake --preset cortex-m4f

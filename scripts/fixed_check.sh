@@ -29,7 +29,7 @@ for f in "$OUT"/paper/scenarios/*.yaml; do
   # per strategy is enough for the comparison.
   case "$name" in
     free_*) trials=1 ;;
-    table2_net) trials=4 ;;
+    table2_net*) trials=4 ;;
     *) trials=3 ;;
   esac
   "$SIM" run "$f" --trials "$trials" --record --log none --out "$OUT/replays/$name" > /dev/null

@@ -1,11 +1,13 @@
 # sim_host tests: the JSON writer, the dynamics command line, and the dynamics
-# output (in-process through sim_cli, and once through the real binary).
+# output (in-process through sim_cli, and once through the real binary); the
+# paper command's ablation of ours_plus (its scenarios, all off = ours).
 untangle_add_suite(sim_host_tests
   SOURCES
     test_json_writer.cpp
     test_dynamics_args.cpp
     test_dynamics_command.cpp
     test_sweep.cpp
+    test_paper_ablation.cpp
   LIBS sim_cli)
 # The robot files (robots/) --robot is tested with.
 target_compile_definitions(sim_host_tests PRIVATE UNTANGLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

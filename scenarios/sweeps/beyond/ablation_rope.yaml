@@ -1,6 +1,11 @@
-# The ablation of ours_plus on the grid_rope.yaml cells: each addition switched
-# off in turn (both off is ours again: the rows must equal ours's).
-#   sim_host sweep scenarios/sweeps/beyond/ablation_rope.yaml -j2
+# The ablation of ours_plus on the grid_rope.yaml cells. The sweep format has no
+# "one switch off at a time" (its axes form a grid), so this is the factorial
+# over every plus_ key (one per entry of kPlusPartNames,
+# reaction/swing_reaction.hpp: add an axis here when an addition is added);
+# scripts/beyond_tables.py picks out the rows that matter: all on, each
+# addition off in turn, all off (= ours: those rows must equal the grid's ours
+# rows, trial for trial).
+#   sim_host sweep scenarios/sweeps/beyond/ablation_rope.yaml -j2    (or make beyond)
 name: ablation_rope
 scenario: one_rope.yaml
 trials: 3
@@ -9,5 +14,6 @@ axes:
   controller.strategy: [ours_plus]
   controller.plus_free_by_load: [true, false]
   controller.plus_retract_again: [true, false]
+  controller.plus_localise: [true, false]
   obstacles[0].slack: [0.02, 0.05, 0.1]
   obstacles[0].height: {from: 0.05, to: 0.26, step: 0.01}
