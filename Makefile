@@ -91,6 +91,15 @@ BEYOND_SWEEPS := grid_bungee grid_rope grid_rigid ablation_bungee ablation_rope 
   $(sort $(notdir $(basename $(wildcard $(BEYOND)/mismatch_*.yaml)))) \
   $(sort $(notdir $(basename $(wildcard $(BEYOND)/validation_*.yaml))))
 
+# The scripts, one shell command (the beyond recipe runs it too: no
+# recursive make, so make -n beyond runs nothing).
+BEYOND_TABLES = scripts/beyond_maps.py $(BEYOND_OUT)/sweeps --image docs/images/beyond_maps.png \
+    --energy-image docs/images/beyond_energy.png --table $(BEYOND_OUT)/grid.md > /dev/null && \
+  scripts/mismatch_table.py $(BEYOND_OUT)/sweeps --table $(BEYOND_OUT)/mismatch.md > /dev/null && \
+  scripts/beyond_tables.py $(BEYOND_OUT)/sweeps --ablation $(BEYOND_OUT)/ablation.md \
+    --free-walk $(BEYOND_OUT)/free_walk.md --validation $(BEYOND_OUT)/validation.md && \
+  echo "beyond: tables in $(BEYOND_OUT)/{grid,ablation,free_walk,mismatch}.md (validation.md with validation sweeps), maps in docs/images/beyond_{maps,energy}.png"
+
 beyond: build
 	@mkdir -p $(BEYOND_OUT)/sweeps $(BEYOND_OUT)/logs
 	@start=$$(date +%s); status=0; n=0; \
@@ -100,17 +109,12 @@ beyond: build
 	    > $(BEYOND_OUT)/logs/$$s.txt 2> $(BEYOND_OUT)/logs/$$s.err || { rc=$$?; status=1; echo "beyond: sweep $$s FAILED (exit $$rc; $(BEYOND_OUT)/logs/$$s.*)"; }; \
 	  echo "beyond: $$n/$(words $(BEYOND_SWEEPS)) $$s: $$(( $$(date +%s) - t0 )) s"; \
 	done; \
-	$(MAKE) --no-print-directory beyond-tables || status=1; \
+	$(BEYOND_TABLES) || status=1; \
 	echo "beyond: $$(( $$(date +%s) - start )) s wall time for $(words $(BEYOND_SWEEPS)) sweeps and the tables, $$([ $$status -eq 0 ] && echo ok || echo FAILED)"; \
 	exit $$status
 
 beyond-tables:
-	scripts/beyond_maps.py $(BEYOND_OUT)/sweeps --image docs/images/beyond_maps.png \
-	  --energy-image docs/images/beyond_energy.png --table $(BEYOND_OUT)/grid.md > /dev/null
-	scripts/mismatch_table.py $(BEYOND_OUT)/sweeps --table $(BEYOND_OUT)/mismatch.md > /dev/null
-	scripts/beyond_tables.py $(BEYOND_OUT)/sweeps --ablation $(BEYOND_OUT)/ablation.md \
-	  --free-walk $(BEYOND_OUT)/free_walk.md --validation $(BEYOND_OUT)/validation.md
-	@echo "beyond: tables in $(BEYOND_OUT)/{grid,ablation,free_walk,mismatch}.md (validation.md with validation sweeps), maps in docs/images/beyond_{maps,energy}.png"
+	$(BEYOND_TABLES)
 
 cross:
 	cmake --preset cortex-m4f
