@@ -36,6 +36,11 @@ add_test(NAME sim_host.plot_cli
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_trial_views.py plot $<TARGET_FILE:sim_host>
           ${PROJECT_SOURCE_DIR}/scenarios/replay_bungee.yaml)
 set_tests_properties(sim_host.view_cli sim_host.plot_cli PROPERTIES TIMEOUT 120)
+# scripts/beyond_tables.py on synthetic sweeps of known outcomes: the ablation
+# rows picked out of the factorial by kPlusPartNames, the all-off check, the
+# free walks, the validation table (and none without validation sweeps).
+add_test(NAME sim_host.beyond_tables
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_beyond_tables.py ${PROJECT_SOURCE_DIR})
 # scripts/plot_sweep.py's success rates on a synthetic trials.json of known rates.
 add_test(NAME sim_host.plot_sweep
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_plot_sweep.py ${PROJECT_SOURCE_DIR})
