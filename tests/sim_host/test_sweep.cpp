@@ -183,6 +183,32 @@ TEST(SweepAxes, SamplesTimesGrid) {
   STRCMP_EQUAL("default", s.points[3].values[0].c_str());
 }
 
+// Linked keys are one dimension: point i of it sets every linked key to its
+// i-th value (three variants, not the 2 x 2 product), after the axes, before
+// the samples; each reaches the point's scenario.
+TEST(SweepAxes, LinkedKeysVaryTogether) {
+  const Sweep s = sweep_of(
+      "axes:\n  controller.strategy: [ours_plus]\n  obstacles[0].height: [0.1, 0.2]\n"
+      "linked:\n  controller.plus_localise: [true, false, true]\n"
+      "  controller.plus_held_load: [true, true, false]\n");
+  LONGS_EQUAL(6, s.points.size());
+  const char* localise[] = {"true", "false", "true"};
+  const char* held[] = {"true", "true", "false"};
+  for (std::size_t p = 0; p < 6; ++p) {
+    STRCMP_EQUAL(p < 3 ? "0.1" : "0.2", s.points[p].values[1].c_str());
+    STRCMP_EQUAL(localise[p % 3], s.points[p].values[2].c_str());
+    STRCMP_EQUAL(held[p % 3], s.points[p].values[3].c_str());
+    const uint8_t parts = s.scenario(p).controller.plus_parts;
+    CHECK(((parts & untangle::kPlusLocalise) != 0) == (p % 3 != 1));
+    CHECK(((parts & untangle::kPlusHeldLoad) != 0) == (p % 3 != 2));
+  }
+  CHECK(contains(refusal(kBase + "linked:\n  controller.strategy: [ours, default]\n  gait.speed: [0.3]\n"),
+                 "tests/s.yaml:9: linked.gait.speed: 1 values where the first linked key has 2: every linked list must be as long"));
+  CHECK(contains(refusal(kBase + "axes:\n  gait.speed: [0.3]\nlinked:\n  gait.speed: [0.4]\n"),
+                 "linked.gait.speed: also an axis"));
+  CHECK(contains(refusal(kBase + "linked:\n  gait.speed: {from: 0.1, to: 0.3, step: 0.1}\n"), "linked.gait.speed: expected a list"));
+}
+
 TEST(SweepAxes, IdentityFollowsTrialsAndSeed) {
   const std::string body = "axes:\n  gait.speed: [0.3, 0.4]\n";
   const Sweep a = sweep_of(body);

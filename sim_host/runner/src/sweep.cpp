@@ -248,12 +248,13 @@ std::string read_text(const std::string& path, const std::string& what) {
   return text.str();
 }
 
-/// A grid axis: a list of plain values, or a range {from, to, step}.
-SweepAxis read_axis(const SweepReader& r, const YAML::Node& key, const YAML::Node& value) {
+/// A grid axis: a list of plain values, or a range {from, to, step}
+/// (`section`: where the file names it, "axes" or "linked").
+SweepAxis read_axis(const SweepReader& r, const YAML::Node& key, const YAML::Node& value, const std::string& section = "axes") {
   SweepAxis axis;
   axis.key = key.Scalar();
   axis.line = line_of(key);
-  const std::string where = "axes." + axis.key;
+  const std::string where = section + "." + axis.key;
   if (value.IsSequence()) {
     if (value.size() == 0) r.fail(value, where, "an empty list: an axis needs at least one value");
     std::set<std::string> seen;
@@ -261,7 +262,7 @@ SweepAxis read_axis(const SweepReader& r, const YAML::Node& key, const YAML::Nod
       if (!v.IsScalar() || v.Scalar().empty()) r.fail(v, where, "expected a plain value (number, name, true/false), got " + SweepReader::describe(v));
       // Numbers in one form, so the CSV and the scenario agree on the text.
       const std::string text = (v.Tag() != "!" && is_plain_decimal(v.Scalar())) ? shortest_number(r.number(v, where)) : v.Scalar();
-      if (!seen.insert(text).second) r.fail(v, where, "the value " + shown_value(text) + " is listed twice");
+      if (section == "axes" && !seen.insert(text).second) r.fail(v, where, "the value " + shown_value(text) + " is listed twice");
       axis.values.push_back(text);
     }
     return axis;
@@ -427,11 +428,36 @@ double sample_unit(uint64_t seed, std::size_t j, std::size_t m, std::size_t keys
   return static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);  // 53 bits
 }
 
+/// `linked:` keys -> equally long lists: one grid dimension whose i-th point
+/// sets every linked key to its i-th value (variants that are not a product,
+/// as an ablation's "each part off in turn"). Appended after the axes.
+void read_linked(const SweepReader& r, const YAML::Node& n, Sweep& sweep) {
+  r.check_map(n, "linked", {});
+  if (n.size() == 0) r.fail(n, "linked", "no keys: give key: [values], every list as long");
+  std::size_t count = 0;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    SweepAxis axis = read_axis(r, it->first, it->second, "linked");
+    if (!it->second.IsSequence()) r.fail(it->second, "linked." + axis.key, "expected a list of values (a linked key has no range)");
+    axis.linked = true;
+    for (const SweepAxis& a : sweep.axes)
+      if (a.key == axis.key) r.fail(it->first, "linked." + axis.key, "also an axis: a key is either a grid axis or linked");
+    if (count != 0 && axis.values.size() != count)
+      r.fail(it->second, "linked." + axis.key,
+             std::to_string(axis.values.size()) + " values where the first linked key has " + std::to_string(count) +
+                 ": every linked list must be as long");
+    count = axis.values.size();
+    sweep.axes.push_back(axis);
+  }
+  if (sweep.grid_points > kMaxSweepPoints / count)
+    r.fail(n, "linked", "the grid has more than " + std::to_string(kMaxSweepPoints) + " points");
+  sweep.grid_points *= count;
+}
+
 /// A key the scenario has no such key for is the sweep file's error, on the axis' line.
 void check_key_exists(const SweepReader& r, const YAML::Node& base, const SweepAxis& axis, const std::string& value,
                       const std::string& scenario_file) {
   YAML::Node tree = YAML::Clone(base);
-  const std::string where = (axis.sampled ? "samples.keys." : "axes.") + axis.key;
+  const std::string where = (axis.sampled ? "samples.keys." : axis.linked ? "linked." : "axes.") + axis.key;
   const std::string file_line = shown_value(r.file(), 1024) + ":" + std::to_string(axis.line) + ": " + shown_value(where) + ": ";
   try {
     set_value(tree, axis.key, value);
@@ -462,7 +488,7 @@ Sweep parse_sweep(const std::string& text, const std::string& file, const SweepO
   sweep.name = detail::scenario_name_of(file);
   SweepReader r(file);
   const YAML::Node root = detail::load_yaml_document(text, file);
-  r.check_map(root, "", {"name", "scenario", "trials", "seed", "axes", "samples"});
+  r.check_map(root, "", {"name", "scenario", "trials", "seed", "axes", "linked", "samples"});
   if (const YAML::Node n = find_key(root, "name"); n.IsDefined()) {
     const bool ok = n.IsScalar() && !n.Scalar().empty() && n.Scalar().find_first_not_of(
         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") == std::string::npos && n.Scalar()[0] != '.';
@@ -478,8 +504,10 @@ Sweep parse_sweep(const std::string& text, const std::string& file, const SweepO
   if (overrides.seed) sweep.seed = overrides.seed;
 
   const YAML::Node axes = find_key(root, "axes");
+  const YAML::Node linked = find_key(root, "linked");
   const YAML::Node samples = find_key(root, "samples");
-  if (!axes.IsDefined() && !samples.IsDefined()) r.fail(root, "axes", "missing: a sweep needs axes, samples, or both");
+  if (!axes.IsDefined() && !linked.IsDefined() && !samples.IsDefined())
+    r.fail(root, "axes", "missing: a sweep needs axes, linked keys, samples, or some of them");
   if (axes.IsDefined()) {
     r.check_map(axes, "axes", {});
     if (axes.size() == 0) r.fail(axes, "axes", "no axes: give key: [values] or key: {from, to, step}");
@@ -491,6 +519,7 @@ Sweep parse_sweep(const std::string& text, const std::string& file, const SweepO
       sweep.grid_points *= n;
     }
   }
+  if (linked.IsDefined()) read_linked(r, linked, sweep);
   uint64_t sample_seed = 1;
   if (samples.IsDefined()) read_samples(r, samples, sweep, sample_seed);
   const std::size_t per_grid = sweep.samples == 0 ? 1 : sweep.samples;
@@ -521,7 +550,11 @@ Sweep parse_sweep(const std::string& text, const std::string& file, const SweepO
     for (std::size_t a = sweep.axes.size(); a-- > 0;) {
       const SweepAxis& axis = sweep.axes[a];
       if (axis.sampled) continue;
-      point.values[a] = axis.values[g % axis.values.size()];
+      // The linked keys are one dimension: the first of them takes the index for all.
+      if (axis.linked && a > 0 && sweep.axes[a - 1].linked) continue;
+      const std::size_t i = g % axis.values.size();
+      for (std::size_t b = a; b < sweep.axes.size() && (b == a || (axis.linked && sweep.axes[b].linked)); ++b)
+        point.values[b] = sweep.axes[b].values[i];
       g /= axis.values.size();
     }
     for (std::size_t m = 0; m < sampled.size(); ++m) {

@@ -38,6 +38,7 @@ struct SweepAxis {
   std::vector<std::string> values;  ///< grid axes: every value; sample keys: empty
   double lo = 0.0, hi = 0.0;        ///< sample keys: the interval drawn from
   bool sampled = false;
+  bool linked = false;              ///< a `linked:` key: its i-th value goes with every linked key's i-th
   int line = 0;                     ///< where the sweep file names it
 };
 
