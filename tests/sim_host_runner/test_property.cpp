@@ -42,8 +42,10 @@ using sim_runner::Scenario;
 
 constexpr uint64_t kFirstSeed = 1;
 constexpr int kScenariosPerGroup = 100;
-/// FNV-1a of the text of seeds 1..100 (TextIsPinned).
-constexpr const char* kPinnedChecksum = "fc74340b9403be44";
+/// FNV-1a of the text of seeds 1..100 (TextIsPinned). It changes with the
+/// table of ours_plus parts (a drawn key for each but body_hold): last with
+/// localise and held_load.
+constexpr const char* kPinnedChecksum = "944d7cd46682080a";
 
 /// Runs seeds [first, first + count) and returns one report per failing scenario.
 std::vector<std::string> run_seeds(uint64_t first, int count) {
