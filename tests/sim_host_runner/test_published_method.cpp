@@ -8,7 +8,10 @@
 #include "firmware/board_defaults.hpp"
 #include "observer/entanglement_detector.hpp"
 #include "observer/momentum_observer.hpp"
+#include "observer/body_force_estimator.hpp"
+#include "reaction/contact_estimate.hpp"
 #include "reaction/swing_reaction.hpp"
+#include "sim_plant/controller.hpp"
 #include "sim_runner/scenario.hpp"
 #include "sim_runner/simulation_setup.hpp"
 
@@ -56,4 +59,36 @@ TEST(PublishedMethod, TheSimulatorsBoardRunsThePublishedParameters) {
   DOUBLES_EQUAL(25.0, b.observer.gain_per_s[0], 0.0);
   DOUBLES_EQUAL(25.0, b.observer.gain_per_s[1], 0.0);
   DOUBLES_EQUAL(0.03f, b.observer.reset_window_s, 0.0);
+}
+
+// ours_plus frozen before its validation set was generated (README, "Beyond
+// the paper"): every part on by default, and each part's constants as
+// docs/METHOD.md sections 9 and 10 state them. A change to any of these after
+// the freeze fails here: the validation figures were measured with them.
+TEST_GROUP(OursPlusFrozen){};
+
+TEST(OursPlusFrozen, PartsAndConstantsArePinned) {
+  LONGS_EQUAL(0x1f, untangle::kPlusPartsAll);  // free_by_load, retract_again, localise, body_hold, held_load
+  LONGS_EQUAL(5, sizeof untangle::kPlusPartNames / sizeof untangle::kPlusPartNames[0]);
+  LONGS_EQUAL(untangle::kPlusPartsAll, untangle::ReactionParams<double>{}.plus_parts);
+  const sim_runner::Scenario s = sim_runner::parse_scenario("controller: {strategy: ours_plus}\n", "frozen.yaml");
+  LONGS_EQUAL(untangle::kPlusPartsAll, s.controller.plus_parts);
+  DOUBLES_EQUAL(1.0, untangle::kHeldLoadNm<double>, 0.0);
+  DOUBLES_EQUAL(2.0, untangle::kContactMinForceN<double>, 0.0);
+  DOUBLES_EQUAL(0.02, untangle::kContactHeightResolutionM<double>, 0.0);
+  const untangle::BodyForceConfig<double> f;
+  DOUBLES_EQUAL(0.04, f.input_time_constant_s, 0.0);
+  DOUBLES_EQUAL(0.15, f.output_time_constant_s, 0.0);
+  DOUBLES_EQUAL(15.0, f.held_threshold_N, 0.0);
+  DOUBLES_EQUAL(7.5, f.release_threshold_N, 0.0);
+  DOUBLES_EQUAL(0.3, f.held_dwell_s, 0.0);
+  const untangle::sim::NominalControllerConfig c;
+  DOUBLES_EQUAL(0.08, c.body_raise_m, 0.0);
+  DOUBLES_EQUAL(0.1, c.body_raise_rate_mps, 0.0);
+  DOUBLES_EQUAL(0.25, c.body_hold_leg_quiet_periods, 0.0);
+  CHECK_TRUE(c.level4_enabled);
+  DOUBLES_EQUAL(2.0, c.level4_after_periods, 0.0);
+  DOUBLES_EQUAL(0.15, c.level4_backup_m, 0.0);
+  DOUBLES_EQUAL(0.3, c.level4_backup_speed_mps, 0.0);
+  LONGS_EQUAL(2, c.level4_max_backups);
 }

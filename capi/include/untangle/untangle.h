@@ -106,7 +106,8 @@ typedef struct untangle_reaction_params {
   float over_foothold_m;
   float reach_margin;
   uint8_t entrapped_after;
-  uint8_t plus_parts; /* ours_plus's additions (PlusPart): bit 0 free by load, bit 1 retract again, bit 2 localise, bit 3 body hold (the planner's; the board ignores it), bit 4 held load */
+  uint8_t plus_parts; /* ours_plus's additions (PlusPart): bit 0 free by load, bit 1 retract again, bit 2 localise, bit
+                         3 body hold (the planner's; the board ignores it), bit 4 held load */
 } untangle_reaction_params;
 
 typedef struct untangle_sensor_config {

@@ -33,13 +33,13 @@
 namespace untangle {
 
 template <typename T> struct BodyImuSample {
-  uint32_t tick = 0;                 ///< control tick of the measurement (hal/clock.hpp's counter)
-  T specific_force_x_mps2 = T(0);    ///< accelerometer, body x (forward): a_x - g_x
-  T specific_force_z_mps2 = T(0);    ///< accelerometer, body z (up): a_z - g_z (+9.81 at rest, level)
-  T pitch_rate_radps = T(0);         ///< gyro about body +y
-  T pitch_rad = T(0);                ///< the unit's attitude estimate (meaningful only with has_pitch)
-  bool has_pitch = false;            ///< the unit gives an attitude estimate
-  bool valid = false;                ///< every field above is a real measurement
+  uint32_t tick = 0;               ///< control tick of the measurement (hal/clock.hpp's counter)
+  T specific_force_x_mps2 = T(0);  ///< accelerometer, body x (forward): a_x - g_x
+  T specific_force_z_mps2 = T(0);  ///< accelerometer, body z (up): a_z - g_z (+9.81 at rest, level)
+  T pitch_rate_radps = T(0);       ///< gyro about body +y
+  T pitch_rad = T(0);              ///< the unit's attitude estimate (meaningful only with has_pitch)
+  bool has_pitch = false;          ///< the unit gives an attitude estimate
+  bool valid = false;              ///< every field above is a real measurement
 };
 
 /// True when a sample can be used: valid, and each field it claims finite

@@ -87,12 +87,12 @@ namespace untangle {
 template <typename T> using Mat2 = Eigen::Matrix<T, 2, 2>;
 
 template <typename T> struct BodyForceConfig {
-  T total_mass_kg = T(13.3);         ///< the whole robot (Spirit-40: 13.3 kg)
-  T period_s = T(0.001);             ///< one step() per period
-  T input_time_constant_s = T(0.04); ///< the observers' 1/K_O: the IMU term is filtered alike
+  T total_mass_kg = T(13.3);          ///< the whole robot (Spirit-40: 13.3 kg)
+  T period_s = T(0.001);              ///< one step() per period
+  T input_time_constant_s = T(0.04);  ///< the observers' 1/K_O: the IMU term is filtered alike
   T output_time_constant_s = T(0.15);
-  T held_threshold_N = T(15);        ///< against travel, above this for the dwell: held
-  T release_threshold_N = T(7.5);    ///< ... and free again below this
+  T held_threshold_N = T(15);      ///< against travel, above this for the dwell: held
+  T release_threshold_N = T(7.5);  ///< ... and free again below this
   T held_dwell_s = T(0.3);
   T min_jacobian_det_m2 = T(0.002);  ///< a leg nearer singular than this (|det J|) gives no force: the step is held
 };
@@ -116,9 +116,9 @@ enum BodyForceFault : uint8_t {
 
 /// One leg's share of the balance.
 template <typename T> struct BodyForceLegInput {
-  Vec2<T> residual_Nm = Vec2<T>::Zero();     ///< the board's r (hip, knee)
-  Mat2<T> foot_jacobian_m = Mat2<T>::Zero(); ///< d(toe)/dq at the measured q, torso frame (rows x, z)
-  bool valid = false;                        ///< the residual is a good estimate (no fault this tick)
+  Vec2<T> residual_Nm = Vec2<T>::Zero();      ///< the board's r (hip, knee)
+  Mat2<T> foot_jacobian_m = Mat2<T>::Zero();  ///< d(toe)/dq at the measured q, torso frame (rows x, z)
+  bool valid = false;                         ///< the residual is a good estimate (no fault this tick)
   /// The leg is in swing. At the swing start the board re-initialises its
   /// observer (r := 0 for the reset window), while a filter that had not
   /// been reset would let the stance force decay over 1/K_O: the estimator
@@ -186,7 +186,8 @@ template <typename T, int Legs> class BodyForceEstimator {
   /// One period. `travel_sign` is +1 forward, -1 backward (the direction the
   /// robot is trying to make progress in). A step with an unusable input
   /// holds the last estimate and decision and reports why.
-  const BodyForceOutput<T>& step(const BodyImuSample<T>& imu, const BodyForceLegInput<T> (&legs)[kLegs], T travel_sign) {
+  const BodyForceOutput<T>& step(const BodyImuSample<T>& imu, const BodyForceLegInput<T> (&legs)[kLegs],
+                                 T travel_sign) {
     output_.faults = kBodyForceOk;
     if (!configured_) return output_;
     if (!usable(imu)) output_.faults |= kBodyForceImuUnusable;
@@ -204,7 +205,8 @@ template <typename T, int Legs> class BodyForceEstimator {
       // Jacobian goes through the same filter, and F = Jf^-T r.
       const Mat2<T> J = filtered_jacobian(i, leg.foot_jacobian_m);
       const T det = determinant(J);
-      if (abs_value(det) < config_.min_jacobian_det_m2 || abs_value(determinant(leg.foot_jacobian_m)) < config_.min_jacobian_det_m2) {
+      if (abs_value(det) < config_.min_jacobian_det_m2 ||
+          abs_value(determinant(leg.foot_jacobian_m)) < config_.min_jacobian_det_m2) {
         output_.faults |= kBodyForceLegSingular;
         continue;
       }
@@ -214,9 +216,12 @@ template <typename T, int Legs> class BodyForceEstimator {
     if (output_.faults != kBodyForceOk) return output_;
     for (std::size_t i = 0; i < kLegs; ++i) {
       // The stance force left at the swing start decays as the observer's filter would let it.
-      if (legs[i].swing && !was_swing_[i]) carry_N_[i] = last_foot_N_[i];
-      else if (!legs[i].swing) carry_N_[i] = Vec2<T>::Zero();
-      else carry_N_[i] *= input_keep_;
+      if (legs[i].swing && !was_swing_[i])
+        carry_N_[i] = last_foot_N_[i];
+      else if (!legs[i].swing)
+        carry_N_[i] = Vec2<T>::Zero();
+      else
+        carry_N_[i] *= input_keep_;
       was_swing_[i] = legs[i].swing;
       last_foot_N_[i] = foot_N[i] + carry_N_[i];
       legs_N += last_foot_N_[i];

@@ -39,7 +39,7 @@ enum class ContactSite : uint8_t {
 
 template <typename T> struct ContactEstimate {
   ContactSite site = ContactSite::kNone;
-  T force_N = T(0);                   ///< |F_x|, against travel
+  T force_N = T(0);         ///< |F_x|, against travel
   T share_of_lower = T(0);  ///< where on the lower link: 0 at the knee (or above), 1 at the toe
   T height_m = T(0);        ///< the point's z, base frame (the hip's frame, z up)
 };
@@ -81,7 +81,8 @@ ContactEstimate<T> locate_contact(const PlanarLeg<T>& leg, const Vec2<T>& q, con
   const T below_knee_m = e.share_of_lower * shin_drop_m;
   e.height_m = leg.params().joints[0].origin_m.z() + knee_drop_m + below_knee_m;
   // Just below the knee the two readings are one place.
-  e.site = abs_value(below_knee_m) > kContactHeightResolutionM<T> ? ContactSite::kLowerLink : ContactSite::kAtKneeOrAbove;
+  e.site =
+      abs_value(below_knee_m) > kContactHeightResolutionM<T> ? ContactSite::kLowerLink : ContactSite::kAtKneeOrAbove;
   return e;
 }
 

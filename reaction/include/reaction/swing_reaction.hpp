@@ -81,6 +81,9 @@ enum PlusPart : uint8_t {
   kPlusHeldLoad = 1u << 4,
 };
 constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain | kPlusLocalise | kPlusBodyHold | kPlusHeldLoad;
+/// kPlusHeldLoad's level: half the published 2 N m detection threshold.
+template <typename T> constexpr T kHeldLoadNm = T(1);
+
 /// Each part's name (logs, the ablation tables) and its scenario key.
 struct PlusPartName {
   PlusPart part;
@@ -378,7 +381,7 @@ template <typename T> class SwingReaction {
   /// has stayed above kHeldLoadNm for min_switch.
   __attribute__((noinline)) bool held_by_load(const SwingInput<T>& in) {
     if (!uses(kPlusHeldLoad)) return false;
-    const bool loaded = -knee_forward_sign_ * in.r_Nm(1) > kHeldLoadNm;
+    const bool loaded = -knee_forward_sign_ * in.r_Nm(1) > kHeldLoadNm<T>;
     held_ticks_ = loaded ? (held_ticks_ < min_switch_ticks_ ? held_ticks_ + 1 : held_ticks_) : 0;
     return held_ticks_ >= min_switch_ticks_;
   }
@@ -608,8 +611,6 @@ template <typename T> class SwingReaction {
   T travel_sign_ = T(1);
   /// Larger changes of the IK target in one tick are jumps, not motion.
   static constexpr T kMaxTargetStepRad = T(0.2);
-  /// kPlusHeldLoad's level: half the published 2 N m detection threshold.
-  static constexpr T kHeldLoadNm = T(1);
   int32_t min_switch_ticks_ = 100;
   T inverse_period_ = T(1000);
   int32_t t_down_ticks_ = 135;
