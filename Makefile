@@ -87,7 +87,7 @@ demo: build
 BEYOND := scenarios/sweeps/beyond
 BEYOND_OUT := out/beyond
 BEYOND_SWEEPS := grid_bungee grid_rope grid_rigid ablation_bungee ablation_rope ablation_rigid \
-  free_walk_forward free_walk_backward \
+  free_walk_forward free_walk_backward torso_bungee torso_rope torso_rigid torso_soft_bungee \
   $(sort $(notdir $(basename $(wildcard $(BEYOND)/mismatch_*.yaml)))) \
   $(sort $(notdir $(basename $(wildcard $(BEYOND)/validation_*.yaml))))
 
@@ -96,9 +96,10 @@ BEYOND_SWEEPS := grid_bungee grid_rope grid_rigid ablation_bungee ablation_rope 
 BEYOND_TABLES = scripts/beyond_maps.py $(BEYOND_OUT)/sweeps --image docs/images/beyond_maps.png \
     --energy-image docs/images/beyond_energy.png --table $(BEYOND_OUT)/grid.md > /dev/null && \
   scripts/mismatch_table.py $(BEYOND_OUT)/sweeps --table $(BEYOND_OUT)/mismatch.md > /dev/null && \
+  scripts/body_hold_table.py $(BEYOND_OUT)/sweeps > $(BEYOND_OUT)/body_hold.md && \
   scripts/beyond_tables.py $(BEYOND_OUT)/sweeps --ablation $(BEYOND_OUT)/ablation.md \
     --free-walk $(BEYOND_OUT)/free_walk.md --validation $(BEYOND_OUT)/validation.md && \
-  echo "beyond: tables in $(BEYOND_OUT)/{grid,ablation,free_walk,mismatch}.md (validation.md with validation sweeps), maps in docs/images/beyond_{maps,energy}.png"
+  echo "beyond: tables in $(BEYOND_OUT)/{grid,ablation,free_walk,mismatch,body_hold}.md (validation.md with validation sweeps), maps in docs/images/beyond_{maps,energy}.png"
 
 beyond: build
 	@mkdir -p $(BEYOND_OUT)/sweeps $(BEYOND_OUT)/logs
