@@ -5,7 +5,7 @@
 # reaction/swing_reaction.hpp: add a key here when an addition is added).
 #   sim_host sweep scenarios/sweeps/beyond/ablation_bungee.yaml -j2    (or make beyond)
 name: ablation_bungee
-scenario: one_bungee.yaml
+scenario: ../one_bungee.yaml
 trials: 3
 seed: 1
 axes:
