@@ -13,6 +13,9 @@ One Markdown row per error and value (to stdout, and to --table); each cell is
 "ours / ours_plus":
   free: false detections   summed over the 3 free walks (every detection there
                            is false: nothing touches the legs)
+  free: retractions        summed likewise: every one is a false reaction, the
+                           detector's or one of ours_plus's own (held_load's
+                           counts no detection)
   free: J/m                the mean energy per metre walked (energy_per_m_Jpm)
   free: walked             free walks that ran the 60 s out (a timeout; a fall
                            or a stall is a walk that broke)
@@ -91,9 +94,9 @@ def successes(rs):
 
 
 def table(out):
-    head = ("| error | value | free: false detections | free: J/m | free: walked 60 s | bungee: successes | "
-            "bungee: missed | bungee: false | bungee: J/m |")
-    lines = [head, "|" + "---|" * 9]
+    head = ("| error | value | free: false detections | free: retractions | free: J/m | free: walked 60 s | "
+            "bungee: successes | bungee: missed | bungee: false | bungee: J/m |")
+    lines = [head, "|" + "---|" * 10]
     notes = []
     for stem, key, label, fmt in ERRORS:
         free, free_faults = group(load(out, stem, "free") + load_far(out, stem, "free"), key)
@@ -101,9 +104,10 @@ def table(out):
         for r in free_faults + bungee_faults:
             notes.append("sim_fault: %s = %s, %s, trial %d (%s)" % (key, r[key], r[STRATEGY], r["trial"], r["fault"]))
         for value in sorted({v for v, _ in free} | {v for v, _ in bungee}):
-            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 label, fmt.format(value),
-                pair(free, value, total("false_detections")), pair(free, value, mean_energy),
+                pair(free, value, total("false_detections")), pair(free, value, total("retractions")),
+                pair(free, value, mean_energy),
                 pair(free, value, walked), pair(bungee, value, successes),
                 pair(bungee, value, total("missed_detections")), pair(bungee, value, total("false_detections")),
                 pair(bungee, value, mean_energy)))
