@@ -7,9 +7,9 @@ beyond uses out/beyond/sweeps), one folder per sweep named as its file's stem.
 Each table goes to stdout, and as Markdown to the file named (written whole or
 not at all).
 
-Ablation (ablation_{bungee,rope,rigid}, grid_{bungee,rope,rigid}): the sweep
-format has no "one switch off at a time", so the ablation sweeps are the
-factorial over the plus_ keys; this script picks out the rows that matter.
+Ablation (ablation_{bungee,rope,rigid}, grid_{bungee,rope,rigid}): the ablation
+sweeps give the plus_ keys as linked variants (all on, each off in turn, all
+off; a factorial over them reads the same); this script picks out those rows.
 The additions and their order are read from the one table that defines them,
 kPlusPartNames in reaction/include/reaction/swing_reaction.hpp. Rows: all on,
 without <name> for each entry (that key false, every other true), all off

@@ -822,11 +822,12 @@ namespace {
 /// One swing with no detector decision at all and the knee's estimate
 /// opposing travel at `knee_Nm` from tick 10 on (Spirit forward: s_knee =
 /// +1), except at tick `gap`: the state at every tick.
-std::vector<ReactionState> held_swing(SwingStrategy strategy, double knee_Nm, int gap = -1) {
+std::vector<ReactionState> held_swing(SwingStrategy strategy, double knee_Nm, int gap = -1, double min_switch_s = 0.1) {
   const Leg leg = spirit_leg();
   Reaction r;
   ReactionParams<double> p;
   p.plus_parts = kPlusHeldLoad;
+  p.min_switch_s = min_switch_s;
   CHECK(r.configure(p, leg, strategy, TravelDirection::kForward) == ReactionConfigStatus::kOk);
   std::vector<ReactionState> states;
   for (int k = 0; k < 270; ++k) {
@@ -853,13 +854,16 @@ std::vector<ReactionState> held_swing(SwingStrategy strategy, double knee_Nm, in
 // ignores it.
 TEST(OursPlus, HeldLoadRetractsOnALoadThatStays) {
   const std::vector<ReactionState> plus = held_swing(SwingStrategy::kOursPlus, 1.2);
-  CHECK(plus[107] == ReactionState::kNominal);
+  CHECK(plus[108] == ReactionState::kNominal);
   CHECK(plus[109] == ReactionState::kRetract);
   const std::vector<ReactionState> broken = held_swing(SwingStrategy::kOursPlus, 1.2, 20);
-  CHECK(broken[118] == ReactionState::kNominal);
+  CHECK(broken[119] == ReactionState::kNominal);
   CHECK(broken[120] == ReactionState::kRetract);  // 100 loaded ticks from 21
   LONGS_EQUAL(0, retractions_in(held_swing(SwingStrategy::kOursPlus, 0.9)));
   LONGS_EQUAL(0, retractions_in(held_swing(SwingStrategy::kOurs, 1.2)));
   // A load of the other sign (an obstacle behind the leg) does not count.
   LONGS_EQUAL(0, retractions_in(held_swing(SwingStrategy::kOursPlus, -1.2)));
+  // With no dwell at all a loaded tick counts at once, and no load never does.
+  CHECK(held_swing(SwingStrategy::kOursPlus, 1.2, -1, 0.0)[10] == ReactionState::kRetract);
+  LONGS_EQUAL(0, retractions_in(held_swing(SwingStrategy::kOursPlus, 0.0, -1, 0.0)));
 }

@@ -56,7 +56,7 @@
 // Measured in the closed loop (sim_plant_tests -g BodyForce, default sensor
 // and IMU noise): 60 s of free walking at +-0.5 m/s, at most 0.73 N against
 // travel; a scripted 20 N on the torso, estimated within 0.2 N on average
-// (1.5 N at worst) of the true force through the same filters.
+// (1.6 N at worst) of the true force through the same filters.
 //
 // "Body held": the horizontal world component against the travel direction
 // (the direction the robot is trying to make progress in, given per step)
@@ -94,6 +94,11 @@ template <typename T> struct BodyForceConfig {
   T held_threshold_N = T(15);      ///< against travel, above this for the dwell: held
   T release_threshold_N = T(7.5);  ///< ... and free again below this
   T held_dwell_s = T(0.3);
+  /// The board re-initialises each leg's observer at its swing start (a
+  /// reset window above 0): then the leg's last stance force is carried and
+  /// decayed; without the re-initialisation the observer's own filter does
+  /// that, and a carry would count the force twice.
+  bool observer_resets_at_swing_start = true;
   T min_jacobian_det_m2 = T(0.002);  ///< a leg nearer singular than this (|det J|) gives no force: the step is held
 };
 
@@ -216,7 +221,9 @@ template <typename T, int Legs> class BodyForceEstimator {
     if (output_.faults != kBodyForceOk) return output_;
     for (std::size_t i = 0; i < kLegs; ++i) {
       // The stance force left at the swing start decays as the observer's filter would let it.
-      if (legs[i].swing && !was_swing_[i])
+      if (!config_.observer_resets_at_swing_start)
+        carry_N_[i] = Vec2<T>::Zero();
+      else if (legs[i].swing && !was_swing_[i])
         carry_N_[i] = last_foot_N_[i];
       else if (!legs[i].swing)
         carry_N_[i] = Vec2<T>::Zero();

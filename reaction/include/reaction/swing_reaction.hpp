@@ -378,12 +378,14 @@ template <typename T> class SwingReaction {
   }
 
   /// kPlusHeldLoad: the knee's opposing estimate (s_knee = -knee_forward_sign)
-  /// has stayed above kHeldLoadNm for min_switch.
+  /// has stayed above kHeldLoadNm for min_switch. Counted only on ticks the
+  /// detector does not already say stuck (update() asks it second): a load
+  /// the detector lets go of counts from there.
   __attribute__((noinline)) bool held_by_load(const SwingInput<T>& in) {
     if (!uses(kPlusHeldLoad)) return false;
     const bool loaded = -knee_forward_sign_ * in.r_Nm(1) > kHeldLoadNm<T>;
     held_ticks_ = loaded ? (held_ticks_ < min_switch_ticks_ ? held_ticks_ + 1 : held_ticks_) : 0;
-    return held_ticks_ >= min_switch_ticks_;
+    return loaded && held_ticks_ >= min_switch_ticks_;
   }
 
   /// The strategies whose detector decisions move the state machine.

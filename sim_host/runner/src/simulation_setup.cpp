@@ -158,6 +158,10 @@ SimulationConfig simulation_config(const Scenario& s, uint64_t seed) {
   // body_hold is the planner's part of ours_plus (the board ignores its bit).
   c.controller.body_hold_enabled =
       s.controller.strategy == Strategy::kOursPlus && (s.controller.plus_parts & untangle::kPlusBodyHold) != 0;
+  // Its two terms pass one filter: the board's observer's (1/K_O), and its
+  // swing-start carry stands in for the board's re-initialisation, if there is one.
+  c.controller.body_force.input_time_constant_s = 1.0 / s.controller.observer_gain_per_s;
+  c.controller.body_force.observer_resets_at_swing_start = s.controller.reset_window_s > 0.0;
   c.imu.accel_noise_mps2 = s.sensors.imu_accel_noise_mps2;
   c.imu.gyro_noise_radps = s.sensors.imu_gyro_noise_radps;
   c.imu.pitch_noise_rad = s.sensors.imu_pitch_noise_rad;
