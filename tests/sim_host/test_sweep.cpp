@@ -250,7 +250,7 @@ TEST(SweepErrors, EachNamesWhatIsWrong) {
   CHECK(contains(refusal(kBase + "axes:\n  obstacles[5].height: [0.1]\n"), "has 2 entries (indices 0 to 1)"));
   CHECK(contains(refusal(kBase + "axes:\n  gait.speed: []\n"), "axes.gait.speed: an empty list"));
   CHECK(contains(refusal(kBase + "axes: {}\n"), "axes: no axes"));
-  CHECK(contains(refusal(kBase), "a sweep needs axes, samples, or both"));
+  CHECK(contains(refusal(kBase), "a sweep needs axes, linked keys, samples, or some of them"));
   CHECK(contains(refusal(kBase + "axes:\n  gait.speed: [0.3, 0.3]\n"), "listed twice"));
   CHECK(contains(refusal(kBase + "axes:\n  gait.speed: {from: 0.4, to: 0.4000000000005, step: 1e-13}\n"),
                  "axes.gait.speed: the step 1e-13 is below the values' resolution (12 significant digits): 0.4 would be "
