@@ -26,6 +26,8 @@ import math
 import os
 import sys
 
+from sweep_doc import read_sweep_doc
+
 GRIDS = [  # (sweep, axis that picks the row, its values, row label format)
     ("grid_bungee", "obstacles[0].force_scale", [0.5, 1, 2, 4], "bungee {}x"),
     ("grid_rope", "obstacles[0].slack", [0.02, 0.05, 0.1], "rope slack {} m"),
@@ -36,11 +38,7 @@ STRATEGY = "controller.strategy"
 
 
 def read_rows(path):
-    with open(path) as f:
-        doc = json.load(f)
-    if doc.get("format") != "untangle.sim_host.sweep":
-        sys.exit("beyond_maps.py: %s is not a sweep's trials.json" % path)
-    return doc["rows"]
+    return read_sweep_doc(path, "beyond_maps.py")["rows"]
 
 
 def main(argv):

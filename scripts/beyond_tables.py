@@ -36,6 +36,8 @@ import os
 import re
 import sys
 
+from sweep_doc import read_sweep_doc
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 PLUS_HEADER = os.path.join(HERE, "..", "reaction", "include", "reaction", "swing_reaction.hpp")
 STRATEGY = "controller.strategy"
@@ -63,11 +65,7 @@ def load(out, name, required=True):
             return None
         sys.exit("beyond_tables.py: %s: missing (run: sim_host sweep scenarios/sweeps/beyond/%s.yaml -j2 --out %s)"
                  % (path, name, os.path.join(out, name)))
-    with open(path) as f:
-        doc = json.load(f)
-    if doc.get("format") != "untangle.sim_host.sweep":
-        sys.exit("beyond_tables.py: %s is not a sweep's trials.json" % path)
-    return doc
+    return read_sweep_doc(path, "beyond_tables.py")
 
 
 def axis_keys(doc):

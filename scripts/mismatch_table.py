@@ -29,6 +29,8 @@ import json
 import os
 import sys
 
+from sweep_doc import read_sweep_doc
+
 ERRORS = [  # (sweep stem, scenario key, label, value format)
     ("mass", "mismatch.leg_mass", "leg mass", "{:+.0%}"),
     ("friction", "mismatch.joint_friction", "joint friction", "{:+.0%}"),
@@ -40,11 +42,7 @@ STRATEGY = "controller.strategy"
 
 
 def read_rows(path):
-    with open(path) as f:
-        doc = json.load(f)
-    if doc.get("format") != "untangle.sim_host.sweep":
-        sys.exit("mismatch_table.py: %s is not a sweep's trials.json" % path)
-    return doc["rows"]
+    return read_sweep_doc(path, "mismatch_table.py")["rows"]
 
 
 def load(out, stem, scene):
