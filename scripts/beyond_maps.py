@@ -26,7 +26,8 @@ import math
 import os
 import sys
 
-from sweep_doc import read_sweep_doc
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # sweep_doc beside this script
+from sweep_doc import read_sweep_doc  # noqa: E402
 
 GRIDS = [  # (sweep, axis that picks the row, its values, row label format)
     ("grid_bungee", "obstacles[0].force_scale", [0.5, 1, 2, 4], "bungee {}x"),

@@ -36,7 +36,8 @@ import os
 import re
 import sys
 
-from sweep_doc import read_sweep_doc
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # sweep_doc beside this script
+from sweep_doc import read_sweep_doc  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PLUS_HEADER = os.path.join(HERE, "..", "reaction", "include", "reaction", "swing_reaction.hpp")

@@ -29,7 +29,8 @@ import json
 import os
 import sys
 
-from sweep_doc import read_sweep_doc
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # sweep_doc beside this script
+from sweep_doc import read_sweep_doc  # noqa: E402
 
 ERRORS = [  # (sweep stem, scenario key, label, value format)
     ("mass", "mismatch.leg_mass", "leg mass", "{:+.0%}"),
