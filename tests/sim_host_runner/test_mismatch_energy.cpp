@@ -10,6 +10,7 @@
 
 #include "sim_cli/run_command.hpp"
 #include "sim_runner/metrics.hpp"
+#include "scenario_error.hpp"
 #include "sim_runner/scenario.hpp"
 #include "sim_runner/trial.hpp"
 
@@ -20,16 +21,9 @@ using sim_runner::ScenarioError;
 using untangle::sim::TickState;
 using untangle::sim::Vec2d;
 
-namespace {
+using sim_runner_test::parse_error;
 
-std::string parse_error(const std::string& text) {
-  try {
-    parse_scenario(text, "scenarios/x.yaml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+namespace {
 
 /// Every number of every tick a trial logs that the mismatch could touch.
 class TickRecord : public sim_runner::TickSink {
@@ -87,14 +81,17 @@ TEST(MismatchKeys, DefaultsAreTheModel) {
 }
 
 TEST(MismatchKeys, OutOfRangeUnknownAndDuplicateKeysAreOneLine) {
-  STRCMP_EQUAL("scenarios/x.yaml:2: mismatch.leg_mass: 0.6 is too large: a relative error must be in [-0.5, 0.5] (the "
-                "true robot's value is (1 + e) times the model's)",
-                parse_error("gait: {speed: 0.5}\nmismatch: {leg_mass: 0.6}\n").c_str());
-  STRCMP_CONTAINS("scenarios/x.yaml:1: mismatch.torque_constant: -0.51 is too small: a relative error must be in [-0.5, 0.5]",
-                  parse_error("mismatch: {torque_constant: -0.51}\n").c_str());
-  STRCMP_CONTAINS("scenarios/x.yaml:1: mismatch.current_bias: 70 A is too large: a current bias must be within the "
-                  "phase-current ADC's range, [-65.532, 65.532] A",
-                  parse_error("mismatch: {current_bias: 70}\n").c_str());
+  STRCMP_EQUAL(
+      "scenarios/x.yaml:2: mismatch.leg_mass: 0.6 is too large: a relative error must be in [-0.5, 0.5] (the "
+      "true robot's value is (1 + e) times the model's)",
+      parse_error("gait: {speed: 0.5}\nmismatch: {leg_mass: 0.6}\n").c_str());
+  STRCMP_CONTAINS(
+      "scenarios/x.yaml:1: mismatch.torque_constant: -0.51 is too small: a relative error must be in [-0.5, 0.5]",
+      parse_error("mismatch: {torque_constant: -0.51}\n").c_str());
+  STRCMP_CONTAINS(
+      "scenarios/x.yaml:1: mismatch.current_bias: 70 A is too large: a current bias must be within the "
+      "phase-current ADC's range, [-65.532, 65.532] A",
+      parse_error("mismatch: {current_bias: 70}\n").c_str());
   STRCMP_CONTAINS("scenarios/x.yaml:2: mismatch.leg_mas: unknown key (did you mean 'leg_mass'?)",
                   parse_error("mismatch:\n  leg_mas: 0.1\n").c_str());
   STRCMP_CONTAINS("scenarios/x.yaml:3: mismatch.joint_friction: duplicate key",
@@ -110,7 +107,8 @@ TEST(MismatchKeys, ZeroIsTodaysTrialBitForBit) {
   TickRecord without, zeros;
   const sim_runner::TrialMetrics a = sim_runner::run_trial(parse_scenario(base, "a.yaml"), 0, 1, &without);
   const sim_runner::TrialMetrics b = sim_runner::run_trial(
-      parse_scenario(base + "mismatch: {leg_mass: 0, joint_friction: 0, torque_constant: 0, current_bias: 0}\n", "b.yaml"),
+      parse_scenario(base + "mismatch: {leg_mass: 0, joint_friction: 0, torque_constant: 0, current_bias: 0}\n",
+                     "b.yaml"),
       0, 1, &zeros);
   CHECK(without.values.size() > 20000);
   CHECK(without.values == zeros.values);
@@ -167,9 +165,10 @@ TEST(EnergyPerMetre, MatchesTheTicksPowerIntegratedByTheTest) {
   const sim_runner::TrialMetrics m = sim_runner::run_trial(parse_scenario(kWalk, "e.yaml"), 0, 1, &ticks);
   CHECK(ticks.last_x_m > 0.5);
   const double expected = ticks.energy_J / ticks.last_x_m;
-  std::printf("\n  2.5 s walk into a bungee: %.4f J over %.4f m = %.3f J/m (P_f %.2f W at %.3f m/s: %.1f J/m walking free)\n",
-              ticks.energy_J, ticks.last_x_m, expected, m.P_f_W.value(), m.v_f_mps.value(),
-              m.P_f_W.value() / m.v_f_mps.value());
+  std::printf(
+      "\n  2.5 s walk into a bungee: %.4f J over %.4f m = %.3f J/m (P_f %.2f W at %.3f m/s: %.1f J/m walking free)\n",
+      ticks.energy_J, ticks.last_x_m, expected, m.P_f_W.value(), m.v_f_mps.value(),
+      m.P_f_W.value() / m.v_f_mps.value());
   DOUBLES_EQUAL(expected, m.energy_per_m_Jpm.value(), 1e-9 * expected);
   // Physics, a third path: the electrical energy (each joint's tau qd + i^2 R,
   // clamped at 0) is at least the motors' net mechanical work, which the
@@ -179,7 +178,8 @@ TEST(EnergyPerMetre, MatchesTheTicksPowerIntegratedByTheTest) {
   CHECK(ticks.actuator_J > 1.0);
   CHECK(ticks.energy_J > 1.2 * ticks.actuator_J);
   bool written = false;
-  for (const sim_cli::TrialField& f : sim_cli::trial_fields(m)) written = written || std::string(f.key) == "energy_per_m_Jpm";
+  for (const sim_cli::TrialField& f : sim_cli::trial_fields(m))
+    written = written || std::string(f.key) == "energy_per_m_Jpm";
   CHECK(written);
   // A sim_fault trial writes it null, with every other figure.
   sim_runner::TrialMetrics faulted = m;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "scenario_error.hpp"
 #include "sim_runner/scenario.hpp"
 #include "sim_runner/simulation_setup.hpp"
 
@@ -16,17 +17,9 @@ using sim_runner::parse_scenario;
 using sim_runner::Scenario;
 using sim_runner::ScenarioError;
 
-namespace {
+using sim_runner_test::parse_error;
 
-/// The error message parse_scenario gives for `text`, or "" if it accepts it.
-std::string parse_error(const std::string& text) {
-  try {
-    parse_scenario(text, "scenarios/x.yaml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+namespace {
 
 /// The same for check_runnable after a successful parse.
 std::string runnable_error(const std::string& text) {
@@ -63,7 +56,8 @@ TEST(ScenarioRejects, WrongTypeForANumber) {
   check_one_line(m);
   STRCMP_CONTAINS("scenarios/x.yaml:2: sim.duration: expected a number, got \"long\"", m.c_str());
   // A quoted number is a string in YAML.
-  STRCMP_CONTAINS("gait.speed: expected a number, got the string \"0.5\"", parse_error("gait: {speed: \"0.5\"}\n").c_str());
+  STRCMP_CONTAINS("gait.speed: expected a number, got the string \"0.5\"",
+                  parse_error("gait: {speed: \"0.5\"}\n").c_str());
   // YAML's own spellings of infinity are not numbers here.
   STRCMP_CONTAINS("sim.duration: expected a number", parse_error("sim: {duration: .inf}\n").c_str());
 }
@@ -71,21 +65,26 @@ TEST(ScenarioRejects, WrongTypeForANumber) {
 TEST(ScenarioRejects, WrongTypeForASection) {
   STRCMP_CONTAINS("scenarios/x.yaml:1: gait: expected a mapping", parse_error("gait: 0.54\n").c_str());
   STRCMP_CONTAINS("scenarios/x.yaml:1: obstacles: expected a list", parse_error("obstacles: {type: rigid}\n").c_str());
-  STRCMP_CONTAINS("sensors.encoder_bits: expected a whole number", parse_error("sensors: {encoder_bits: 16.5}\n").c_str());
+  STRCMP_CONTAINS("sensors.encoder_bits: expected a whole number",
+                  parse_error("sensors: {encoder_bits: 16.5}\n").c_str());
 }
 
 TEST(ScenarioRejects, NegativeLength) {
-  const std::string m = parse_error("obstacles:\n  - {type: bungee, x: 0.6, height: 0.2}\n  - {type: rope, x: 1.0, height: -0.15}\n");
+  const std::string m =
+      parse_error("obstacles:\n  - {type: bungee, x: 0.6, height: 0.2}\n  - {type: rope, x: 1.0, height: -0.15}\n");
   check_one_line(m);
-  STRCMP_CONTAINS("scenarios/x.yaml:3: obstacles[1].height: -0.15 m is negative: a height must be in [0.005, 1] m", m.c_str());
-  STRCMP_CONTAINS("obstacles[0].slack: -0.05 m is negative", parse_error("obstacles:\n  - {type: rope, x: 1, slack: -0.05}\n").c_str());
+  STRCMP_CONTAINS("scenarios/x.yaml:3: obstacles[1].height: -0.15 m is negative: a height must be in [0.005, 1] m",
+                  m.c_str());
+  STRCMP_CONTAINS("obstacles[0].slack: -0.05 m is negative",
+                  parse_error("obstacles:\n  - {type: rope, x: 1, slack: -0.05}\n").c_str());
   STRCMP_CONTAINS("gait.body_height: -0.27 m is negative", parse_error("gait: {body_height: -0.27}\n").c_str());
 }
 
 TEST(ScenarioRejects, NegativeStiffness) {
   const std::string m = parse_error("obstacles:\n  - type: bungee\n    x: 0.6\n    stiffness: -250\n");
   check_one_line(m);
-  STRCMP_CONTAINS("scenarios/x.yaml:4: obstacles[0].stiffness: -250 N/m is negative: a stiffness must be in [1, ", m.c_str());
+  STRCMP_CONTAINS("scenarios/x.yaml:4: obstacles[0].stiffness: -250 N/m is negative: a stiffness must be in [1, ",
+                  m.c_str());
 }
 
 TEST(ScenarioRejects, InfeasiblePeriodSaysTheMinimum) {
@@ -105,9 +104,10 @@ TEST(ScenarioRejects, PeriodNotWholeTicks) {
 TEST(ScenarioRejects, OddPeriodNamesTheTrotsHalfPeriod) {
   const std::string m = parse_error("gait: {period: 0.575, duty: 0.6}\n");
   check_one_line(m);
-  STRCMP_CONTAINS("scenarios/x.yaml:1: gait.period: 0.575 s (575 ticks): the BL/FR pair is offset by half a period, so the "
-                  "trot's half period (0.2875 s) must be a whole number of 1 ms control ticks",
-                  m.c_str());
+  STRCMP_CONTAINS(
+      "scenarios/x.yaml:1: gait.period: 0.575 s (575 ticks): the BL/FR pair is offset by half a period, so the "
+      "trot's half period (0.2875 s) must be a whole number of 1 ms control ticks",
+      m.c_str());
   // The nearest periods that keep every rule at duty 0.6 (whole stance too): 0.57 and 0.58 s.
   STRCMP_CONTAINS("the period must be an even number of ticks (at duty 0.6: e.g. 0.57 or 0.58 s)", m.c_str());
   CHECK(m.find("stance") == std::string::npos);
@@ -120,15 +120,18 @@ TEST(ScenarioRejects, OddPeriodNamesTheTrotsHalfPeriod) {
 
 TEST(ScenarioRejects, StanceNotWholeTicksNamesTheStance) {
   const std::string m = parse_error("gait:\n  period: 0.54\n  duty: 0.6005\n");
-  STRCMP_CONTAINS("scenarios/x.yaml:3: gait.duty: the stance time duty x period = 0.6005 x 0.54 s = 0.32427 s must be a whole "
-                  "number (at least 1) of 1 ms control ticks",
-                  m.c_str());
+  STRCMP_CONTAINS(
+      "scenarios/x.yaml:3: gait.duty: the stance time duty x period = 0.6005 x 0.54 s = 0.32427 s must be a whole "
+      "number (at least 1) of 1 ms control ticks",
+      m.c_str());
 }
 
 TEST(ScenarioRejects, OutOfRangeValues) {
   STRCMP_CONTAINS("gait.duty: 1 is too large: must be in [0.5, 0.99]", parse_error("gait: {duty: 1.0}\n").c_str());
-  STRCMP_CONTAINS("gait.speed: 3 m/s is too large: |speed| must be in [0.01, 2] m/s", parse_error("gait: {speed: 3}\n").c_str());
-  STRCMP_CONTAINS("controller.retract_vel: 40 rad/s is too large", parse_error("controller: {retract_vel: 40}\n").c_str());
+  STRCMP_CONTAINS("gait.speed: 3 m/s is too large: |speed| must be in [0.01, 2] m/s",
+                  parse_error("gait: {speed: 3}\n").c_str());
+  STRCMP_CONTAINS("controller.retract_vel: 40 rad/s is too large",
+                  parse_error("controller: {retract_vel: 40}\n").c_str());
   STRCMP_CONTAINS("controller.tau_contact_end: 3 N m is above tau_contact_start",
                   parse_error("controller: {tau_contact_start: 2.0, tau_contact_end: 3.0}\n").c_str());
   STRCMP_CONTAINS("controller.observer_gain: 1000 1/s is too large: must be in [0.1, 999.9999] 1/s",
@@ -164,7 +167,8 @@ TEST(ScenarioRejects, EveryKnownStrategyIsRunnable) {
 }
 
 TEST(ScenarioRejects, DuplicateKey) {
-  STRCMP_CONTAINS("scenarios/x.yaml:3: gait.period: duplicate key", parse_error("gait:\n  period: 0.54\n  period: 0.6\n").c_str());
+  STRCMP_CONTAINS("scenarios/x.yaml:3: gait.period: duplicate key",
+                  parse_error("gait:\n  period: 0.54\n  period: 0.6\n").c_str());
 }
 
 TEST(ScenarioRejects, YamlSyntaxErrorHasALine) {
@@ -213,7 +217,8 @@ TEST(ScenarioDefaults, EmptyFileIsEveryDefault) {
 }
 
 TEST(ScenarioDefaults, PartialSectionsKeepTheOtherDefaults) {
-  const Scenario s = parse_scenario("gait: {speed: 0.4}\nobstacles:\n  - {type: rope, x: 1.5, slack: 0.05}\n", "p.yaml");
+  const Scenario s =
+      parse_scenario("gait: {speed: 0.4}\nobstacles:\n  - {type: rope, x: 1.5, slack: 0.05}\n", "p.yaml");
   DOUBLES_EQUAL(0.4, s.gait.speed_mps, 0.0);
   DOUBLES_EQUAL(0.54, s.gait.period_s, 0.0);
   LONGS_EQUAL(1, static_cast<long>(s.obstacles.size()));
@@ -398,14 +403,16 @@ TEST(ScenarioLimits, StiffnessAboveThePlantsLimitIsRefusedWithItsDerivation) {
   const std::string m = parse_error("obstacles:\n  - {type: bungee, x: 0.6, stiffness: 1e8}\n");
   check_one_line(m);
   STRCMP_CONTAINS("scenarios/x.yaml:2: obstacles[0].stiffness: 1e+08 N/m is above 3.48", m.c_str());
-  STRCMP_CONTAINS("e+06 N/m, the stiffest contact the 0.333333 ms plant step integrates (omega dt <= 1 on the 0.387", m.c_str());
+  STRCMP_CONTAINS("e+06 N/m, the stiffest contact the 0.333333 ms plant step integrates (omega dt <= 1 on the 0.387",
+                  m.c_str());
   STRCMP_CONTAINS("kg lightest contact mass", m.c_str());
   const double k_max = sim_runner::max_contact_stiffness_Npm();
   char at[64], over[64];
   std::snprintf(at, sizeof at, "%.17g", k_max * 0.999);
   std::snprintf(over, sizeof over, "%.17g", k_max * 1.001);
   STRCMP_EQUAL("", parse_error(std::string("obstacles:\n  - {type: net, x: 0.6, stiffness: ") + at + "}\n").c_str());
-  STRCMP_CONTAINS("is above", parse_error(std::string("obstacles:\n  - {type: rope, x: 0.6, stiffness: ") + over + "}\n").c_str());
+  STRCMP_CONTAINS("is above",
+                  parse_error(std::string("obstacles:\n  - {type: rope, x: 0.6, stiffness: ") + over + "}\n").c_str());
 }
 
 TEST(ScenarioLimits, LongAndBinaryValuesAreCutAndEscaped) {
@@ -425,7 +432,8 @@ TEST(ScenarioLimits, LongAndBinaryValuesAreCutAndEscaped) {
   CHECK(k.size() < 700);
   STRCMP_EQUAL("ab", sim_runner::shown_value("ab").c_str());
   STRCMP_EQUAL("\\x00\\x0A\\xFF", sim_runner::shown_value(std::string("\0\n\xff", 3)).c_str());
-  LONGS_EQUAL(60 + 3, static_cast<long>(sim_runner::shown_value(std::string(100, 'x')).size()));  // 60 + the ellipsis' 3 bytes
+  LONGS_EQUAL(60 + 3,
+              static_cast<long>(sim_runner::shown_value(std::string(100, 'x')).size()));  // 60 + the ellipsis' 3 bytes
 }
 
 TEST(ScenarioLimits, ASecondDocumentIsRefused) {
@@ -434,12 +442,14 @@ TEST(ScenarioLimits, ASecondDocumentIsRefused) {
   STRCMP_CONTAINS("scenarios/x.yaml:2: a second YAML document", m.c_str());
   // A leading marker opens the first document, not a second.
   STRCMP_EQUAL("", parse_error("---\ngait: {speed: 0.4}\n").c_str());
-  STRCMP_CONTAINS("scenarios/x.yaml:3: a second YAML document", parse_error("---\ngait: {speed: 0.4}\n---\nsim: {}\n").c_str());
+  STRCMP_CONTAINS("scenarios/x.yaml:3: a second YAML document",
+                  parse_error("---\ngait: {speed: 0.4}\n---\nsim: {}\n").c_str());
 }
 
 TEST(ScenarioLimits, DocumentMarkersAndEndsAreCountedFromTheText) {
   // "..." ends a document: content after it is a second one.
-  STRCMP_CONTAINS("scenarios/x.yaml:3: a second YAML document", parse_error("gait: {speed: 0.4}\n...\nsim: {}\n").c_str());
+  STRCMP_CONTAINS("scenarios/x.yaml:3: a second YAML document",
+                  parse_error("gait: {speed: 0.4}\n...\nsim: {}\n").c_str());
   // A trailing end marker, comments and a directive are not documents.
   STRCMP_EQUAL("", parse_error("%YAML 1.2\n---\ngait: {speed: 0.4}\n...\n# done\n").c_str());
   // A marker line carrying content ("--- {...}") is one document.
@@ -473,7 +483,8 @@ TEST(ScenarioLimits, YamlTagsAreRefused) {
   const std::string m = parse_error("robot: spirit40\ngait: {speed: !!float 0.4}\n");
   check_one_line(m);
   STRCMP_CONTAINS("scenarios/x.yaml:2: gait.speed: YAML tag '!!float' is not read", m.c_str());
-  STRCMP_CONTAINS("scenarios/x.yaml:1: robot: YAML tag '!foo' is not read", parse_error("robot: !foo spirit40\n").c_str());
+  STRCMP_CONTAINS("scenarios/x.yaml:1: robot: YAML tag '!foo' is not read",
+                  parse_error("robot: !foo spirit40\n").c_str());
   STRCMP_CONTAINS("YAML tag '!!str'", parse_error("controller: {strategy: !!str default}\n").c_str());
   STRCMP_CONTAINS("obstacles[0]: YAML tag '!!map'", parse_error("obstacles:\n  - !!map {type: rigid, x: 1}\n").c_str());
 }
@@ -483,8 +494,9 @@ TEST(ScenarioLimits, YamlTagsAreRefused) {
 TEST(ScenarioRejects, OursPlusSwitchesAndForceScale) {
   STRCMP_CONTAINS("scenarios/x.yaml:1: controller.plus_free_by_load: expected true or false",
                   parse_error("controller: {strategy: ours_plus, plus_free_by_load: 1}\n").c_str());
-  STRCMP_CONTAINS("scenarios/x.yaml:1: controller.plus_retract_again: applies to strategy ours_plus only; the strategy is ours",
-                  parse_error("controller: {strategy: ours, plus_retract_again: false}\n").c_str());
+  STRCMP_CONTAINS(
+      "scenarios/x.yaml:1: controller.plus_retract_again: applies to strategy ours_plus only; the strategy is ours",
+      parse_error("controller: {strategy: ours, plus_retract_again: false}\n").c_str());
   STRCMP_EQUAL("", parse_error("controller: {strategy: ours_plus, plus_retract_again: false}\n").c_str());
   STRCMP_CONTAINS("obstacles[0].force_scale: 20 is too large: a force_scale must be in [0.1, 10]",
                   parse_error("obstacles:\n  - {type: bungee, x: 0.6, force_scale: 20}\n").c_str());

@@ -79,6 +79,7 @@
 
 #include "hal/body_imu.hpp"
 #include "leg_model/leg_params.hpp"
+#include "leg_model/sagittal_chain.hpp"
 #include "leg_model/scalar_math.hpp"
 #include "leg_model/setup_code.hpp"
 
@@ -248,9 +249,8 @@ template <typename T, int Legs> class BodyForceEstimator {
       output_.force_body_N += (raw - output_.force_body_N) * output_gain_;
     }
     const SinCos<T> pitch = imu.has_pitch ? sin_cos(imu.pitch_rad) : SinCos<T>{T(0), T(1)};
-    // Body to world: (x c + z s, -x s + z c), the sagittal chain's rotation.
-    const Vec2<T>& f = output_.force_body_N;
-    output_.force_world_N = Vec2<T>(f.x() * pitch.cos + f.y() * pitch.sin, -f.x() * pitch.sin + f.y() * pitch.cos);
+    // Body to world: the sagittal chain's rotation.
+    output_.force_world_N = SagittalGeometry<T>::rotate(pitch, output_.force_body_N);
     output_.against_travel_N = travel_sign < T(0) ? output_.force_world_N.x() : -output_.force_world_N.x();
     update_held();
     return output_;

@@ -83,6 +83,10 @@ enum PlusPart : uint8_t {
 constexpr uint8_t kPlusPartsAll = kPlusFreeByLoad | kPlusRetractAgain | kPlusLocalise | kPlusBodyHold | kPlusHeldLoad;
 /// kPlusHeldLoad's level: half the published 2 N m detection threshold.
 template <typename T> constexpr T kHeldLoadNm = T(1);
+/// kPlusLocalise: the toe clears a placed contact by its own radius and this.
+template <typename T> constexpr T kContactClearanceMarginM = T(0.02);
+/// kPlusLocalise: RETRACT may also end this close below the highest the soft stops lift the toe.
+template <typename T> constexpr T kToeAtStopsToleranceM = T(0.01);
 
 /// Each part's name (logs, the ablation tables) and its scenario key.
 struct PlusPartName {
@@ -335,7 +339,7 @@ template <typename T> class SwingReaction {
     // (the most the retraction can lift it), and the clearance kept above a
     // placed contact (the toe's radius and 2 cm).
     toe_height_at_stops_m_ = foot_at(Vec2<T>(p.hip_soft_stop_rad, p.knee_soft_stop_rad)).y();
-    contact_clearance_m_ = leg.params().foot_radius_m + T(0.02);
+    contact_clearance_m_ = leg.params().foot_radius_m + kContactClearanceMarginM<T>;
   }
 
   int32_t ticks_of(T seconds) const { return static_cast<int32_t>(seconds / params_.period_s + T(0.5)); }
@@ -491,7 +495,7 @@ template <typename T> class SwingReaction {
   bool toe_cleared(const Vec2<T>& toe) const {
     T goal_m = T(0);
     if (!contact_goal(goal_m)) return true;
-    const T reachable_m = toe_height_at_stops_m_ - T(0.01);
+    const T reachable_m = toe_height_at_stops_m_ - kToeAtStopsToleranceM<T>;
     return toe.y() >= (goal_m < reachable_m ? goal_m : reachable_m);
   }
 
